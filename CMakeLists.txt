@@ -1,0 +1,46 @@
+# SPDX-License-Identifier: Apache-2.0
+# FlyCo onboard: top-level build. Presets in CMakePresets.json select host, sanitizer and
+# Jetson cross builds; every folder below declares its targets with the helpers in
+# toolchain/cmake/FlycoTargets.cmake.
+cmake_minimum_required(VERSION 3.25)
+project(flyco VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FLYCO_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(FLYCO_BUILD_BENCH "Build the Google Benchmark binaries in tests/bench" ON)
+option(FLYCO_BUILD_APPS "Build the applications in app/" ON)
+set(FLYCO_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address;undefined' or 'thread'")
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/toolchain/cmake")
+include(FlycoTargets)
+include(FlycoDependencies)
+
+if(CMAKE_CROSSCOMPILING AND NOT CMAKE_SYSROOT)
+  message(WARNING "Cross-building without FLYCO_SYSROOT: the binaries link Debian's arm64 glibc "
+                  "2.36 and will not start on JetPack 6 (glibc 2.35). Fine for qemu tests; for "
+                  "flashing see toolchain/SYSROOT.md.")
+endif()
+
+if(FLYCO_SANITIZE)
+  list(JOIN FLYCO_SANITIZE "," _flyco_sanitizers)
+  add_compile_options(-fsanitize=${_flyco_sanitizers} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${_flyco_sanitizers})
+endif()
+
+if(FLYCO_BUILD_TESTS)
+  enable_testing()
+endif()
+
+add_subdirectory(platform)
+add_subdirectory(hal)
+add_subdirectory(modules)
+if(FLYCO_BUILD_APPS)
+  add_subdirectory(app)
+endif()
+if(FLYCO_BUILD_TESTS OR FLYCO_BUILD_BENCH)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,10 @@
+# SPDX-License-Identifier: Apache-2.0
+# unit/: algorithm and platform cores; app/: tests that run the built binaries;
+# bench/: Google Benchmark binaries (not run by ctest: run them by hand, see README).
+add_subdirectory(unit)
+if(FLYCO_BUILD_APPS AND NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(app)
+endif()
+if(FLYCO_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,12 @@
+# SPDX-License-Identifier: Apache-2.0
+# Tests of flyco-onboard itself: its thread table and parameters, and the binary run for real.
+flyco_test(onboard_app_tests
+  SOURCES test_thread_table.cpp test_field_config.cpp test_cli.cpp test_health_monitor.cpp
+          test_onboard_binary.cpp
+  DEPS flyco::onboard_app
+  LABELS app
+  TIMEOUT 120)
+target_compile_definitions(onboard_app_tests PRIVATE
+  FLYCO_ONBOARD_BINARY="$<TARGET_FILE:flyco-onboard>"
+  FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(onboard_app_tests flyco-onboard)

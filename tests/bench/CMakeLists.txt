@@ -1,0 +1,6 @@
+# SPDX-License-Identifier: Apache-2.0
+# Benchmarks (Google Benchmark). Build with the host-release preset and run by hand:
+#   ./build/host-release/tests/bench/bench_channels
+#   ./build/host-release/tests/bench/bench_rate_jitter     (as root for the SCHED_FIFO rows)
+flyco_bench(bench_channels SOURCES bench_channels.cpp DEPS flyco::platform)
+flyco_bench(bench_rate_jitter SOURCES bench_rate_jitter.cpp DEPS flyco::platform)

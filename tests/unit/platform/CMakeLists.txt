@@ -1,0 +1,18 @@
+# SPDX-License-Identifier: Apache-2.0
+# Labelled "cross": these also run on aarch64 under qemu in CI (ctest --preset jetson).
+flyco_test(platform_unit_tests
+  SOURCES
+    test_sim_clock.cpp
+    test_monotonic_clock.cpp
+    test_rate_loop.cpp
+    test_latest_value.cpp
+    test_spsc_ring.cpp
+    test_bounded_mpsc_queue.cpp
+    test_realtime.cpp
+    test_thread_group.cpp
+    test_params.cpp
+    test_param_file.cpp
+    test_log.cpp
+  DEPS flyco::platform
+  LABELS cross platform
+  TIMEOUT 120)

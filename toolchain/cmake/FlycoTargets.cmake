@@ -1,0 +1,80 @@
+# SPDX-License-Identifier: Apache-2.0
+# Helpers that declare a module, a HAL back end, a test or a benchmark in a few lines, with the
+# project's warnings and include layout applied the same way everywhere.
+#
+#   flyco_library(platform            # target flyco_platform, alias flyco::platform
+#     SOURCES src/a.cpp src/b.cpp
+#     DEPS Threads::Threads           # public link dependencies
+#     PRIVATE_DEPS flyco_tomlpp)      # private link dependencies
+#   flyco_test(platform_unit SOURCES test_a.cpp DEPS flyco::platform)
+#   flyco_bench(bench_channels SOURCES bench_channels.cpp DEPS flyco::platform)
+#
+# A library's public headers live in <folder>/include/flyco/<name>/.
+include_guard(GLOBAL)
+
+function(flyco_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+    -Wno-sign-conversion -Werror=return-type)
+  # GCC 12 reports -Wrestrict false positives inside libstdc++'s std::string operator+ at -O2
+  # (GCC bug 105329, fixed in 13); they are not in our code.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
+endfunction()
+
+function(flyco_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  set(target flyco_${name})
+  if(ARG_SOURCES)
+    add_library(${target} STATIC ${ARG_SOURCES})
+    target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+    flyco_warnings(${target})
+  else()
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(${target} INTERFACE ${ARG_DEPS})
+  endif()
+  add_library(flyco::${name} ALIAS ${target})
+endfunction()
+
+# A HAL back end is a library like any other; the separate name keeps the intent readable
+# where an app composes its back ends.
+function(flyco_hal_backend name)
+  flyco_library(hal_${name} ${ARGN})
+endfunction()
+
+function(flyco_executable name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS})
+  flyco_warnings(${name})
+endfunction()
+
+# TIMEOUT (seconds) and LABELS are passed to every discovered test case.
+function(flyco_test name)
+  if(NOT FLYCO_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 60)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+  flyco_warnings(${name})
+  # PRE_TEST discovery: listing the tests at ctest time (under the emulator when cross-built)
+  # instead of at build time keeps cross builds from needing qemu while compiling.
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+endfunction()
+
+function(flyco_bench name)
+  if(NOT FLYCO_BUILD_BENCH)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  flyco_warnings(${name})
+endfunction()

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# Installs every Debian 12 package FlyCo needs to build, test and cross-build for the Jetson.
+# Idempotent: packages already present are left alone, so it is cheap to run on every CI job.
+# Each issue that adds a dependency adds it to exactly one of the lists below.
+set -euo pipefail
+
+# Build tools and the test/benchmark frameworks.
+build_packages=(
+  build-essential cmake ninja-build ccache git pkg-config
+  googletest libgtest-dev libgmock-dev libbenchmark-dev
+)
+# Libraries the onboard code links (header-only ones cross-build for free).
+library_packages=(
+  libtomlplusplus-dev   # parameter override files (platform/params)
+)
+# Cross toolchain for the Jetson Orin NX and the emulator that runs its tests here.
+cross_packages=(
+  g++-aarch64-linux-gnu qemu-user-static
+)
+
+all=("${build_packages[@]}" "${library_packages[@]}" "${cross_packages[@]}")
+
+missing=()
+for pkg in "${all[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$pkg")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup-host: all ${#all[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "setup-host: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "setup-host: done"
