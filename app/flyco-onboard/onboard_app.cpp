@@ -180,18 +180,19 @@ void OnboardApp::run_until_end() {
 
 int OnboardApp::run() {
   static constexpr Phase kPhases[] = {
-      {"construct", &OnboardApp::construct, &OnboardApp::destruct},
-      {"connect", &OnboardApp::connect, &OnboardApp::disconnect},
-      {"configure", &OnboardApp::configure, &OnboardApp::unconfigure},
-      {"load parameters", &OnboardApp::load_parameters, &OnboardApp::unload_parameters},
-      {"start", &OnboardApp::start, &OnboardApp::stop},
+      {"construct", [](OnboardApp& a) { return a.construct(); }, [](OnboardApp& a) { a.destruct(); }},
+      {"connect", [](OnboardApp& a) { return a.connect(); }, [](OnboardApp& a) { a.disconnect(); }},
+      {"configure", [](OnboardApp& a) { return a.configure(); }, [](OnboardApp& a) { a.unconfigure(); }},
+      {"load parameters", [](OnboardApp& a) { return a.load_parameters(); },
+       [](OnboardApp& a) { a.unload_parameters(); }},
+      {"start", [](OnboardApp& a) { return a.start(); }, [](OnboardApp& a) { a.stop(); }},
   };
   constexpr std::size_t kCount = std::size(kPhases);
   std::size_t reached = 0;
   int exit_code = 0;
   for (; reached < kCount; ++reached) {
     FLYCO_LOG_INFO("onboard", "boot: %s", kPhases[reached].name);
-    if (auto s = (this->*kPhases[reached].up)(); !s) {
+    if (auto s = kPhases[reached].up(*this); !s) {
       FLYCO_LOG_ERROR("onboard", "boot failed in phase '%s':", kPhases[reached].name);
       // Multi-line reasons (every bad parameter, every thread) go out whole, one per line.
       std::string msg = s.message();
@@ -212,7 +213,7 @@ int OnboardApp::run() {
     --reached;
     FLYCO_LOG_INFO("onboard", "teardown: %s", kPhases[reached].name);
     if (reached == 0) FLYCO_LOG_INFO("onboard", "stopped cleanly");
-    (this->*kPhases[reached].down)();
+    kPhases[reached].down(*this);
   }
   return exit_code;
 }

@@ -38,8 +38,8 @@ class OnboardApp {
  private:
   struct Phase {
     const char* name;
-    platform::Status (OnboardApp::*up)();
-    void (OnboardApp::*down)();
+    platform::Status (*up)(OnboardApp&);
+    void (*down)(OnboardApp&);
   };
 
   platform::Status construct();

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "topology.hpp"
 
+#include <sched.h>
+
 #include <string>
 
 namespace flyco::onboard {
@@ -12,6 +14,15 @@ std::string rate_text(const platform::ThreadSpec& t) {
   std::snprintf(buf, sizeof buf, "%.1f Hz (%.1f ms)", 1e9 / double(t.period.count()),
                 double(t.period.count()) / 1e6);
   return buf;
+}
+
+std::string os_policy_name(int policy) {
+  switch (policy) {
+    case SCHED_FIFO: return "FIFO";
+    case SCHED_OTHER: return "OTHER";
+    case SCHED_RR: return "RR";
+    default: return "policy " + std::to_string(policy);
+  }
 }
 
 double ms(std::int64_t ns) { return double(ns) / 1e6; }
@@ -44,9 +55,7 @@ void print_applied(const std::vector<platform::StartedThread>& threads, bool rea
   for (const auto& t : threads) {
     std::fprintf(out, "  %-12.*s tid %-7d %-6s prio %-3d cpus {%s} (requested {%s})\n",
                  static_cast<int>(t.spec.name.size()), t.spec.name.data(), t.applied.tid,
-                 t.applied.os_policy == 0 && t.applied.policy == platform::SchedPolicy::kOther
-                     ? "OTHER"
-                     : std::string(to_string(t.applied.policy)).c_str(),
+                 os_policy_name(t.applied.os_policy).c_str(),
                  t.applied.priority, platform::describe(t.applied.cpus).c_str(),
                  platform::describe(t.requested_cpus).c_str());
   }

@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <string>
+#include <thread>
 
 namespace flyco::platform {
 namespace {
@@ -56,6 +57,17 @@ CpuSet fold_cpus(CpuSet wanted, int n_cpus) {
   for (int c = 0; c < 64; ++c)
     if (wanted.contains(c)) folded.bits |= std::uint64_t{1} << (c % n_cpus);
   return folded;
+}
+
+bool fifo_permitted() {
+  bool ok = false;
+  std::thread probe([&] {
+    sched_param param{};
+    param.sched_priority = 1;
+    ok = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
+  });
+  probe.join();
+  return ok;
 }
 
 void set_thread_name(std::string_view name) {

@@ -19,6 +19,8 @@
 #include <thread>
 #include <vector>
 
+#include "flyco/platform/realtime.hpp"
+
 extern char** environ;
 
 namespace {
@@ -100,16 +102,6 @@ class Child {
   bool spawned_ = false;
   bool reaped_ = false;
 };
-
-bool can_use_fifo() {
-  bool ok = false;
-  std::thread([&] {
-    sched_param p{};
-    p.sched_priority = 1;
-    ok = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
-  }).join();
-  return ok;
-}
 
 struct TaskSched {
   std::string comm;
@@ -199,7 +191,7 @@ TEST(OnboardBinary, SimulatedRunIsExactAndFasterThanRealTime) {
 }
 
 TEST(OnboardBinary, RealtimeRunAppliesTheTableAndStopsOnSigterm) {
-  if (!can_use_fifo()) GTEST_SKIP() << "SCHED_FIFO not permitted here (needs root or CAP_SYS_NICE)";
+  if (!flyco::platform::fifo_permitted()) GTEST_SKIP() << "SCHED_FIFO not permitted here (needs root or CAP_SYS_NICE)";
   Child app({"--fold-cpus"});
   ASSERT_TRUE(app.spawned());
   // Wait until the health thread exists and has been configured.

@@ -12,17 +12,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-bool can_use_fifo() {
-  // Probe on a throwaway thread so the test thread keeps its own policy.
-  bool ok = false;
-  std::thread([&] {
-    sched_param p{};
-    p.sched_priority = 1;
-    ok = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
-  }).join();
-  return ok;
-}
-
 ThreadSpec spec(std::string_view name, SchedPolicy policy, int priority, CpuSet cpus) {
   return ThreadSpec{name, policy, priority, cpus, 10ms, "", 64 * 1024, 1ms};
 }
@@ -38,7 +27,7 @@ TEST(Realtime, CpuSetHelpers) {
 }
 
 TEST(Realtime, FifoPriorityAndAffinityAreAppliedAndReadBack) {
-  if (!can_use_fifo()) GTEST_SKIP() << "SCHED_FIFO not permitted here (needs root or CAP_SYS_NICE)";
+  if (!fifo_permitted()) GTEST_SKIP() << "SCHED_FIFO not permitted here (needs root or CAP_SYS_NICE)";
   const CpuSet cpu0 = CpuSet::of({0});
   Status result = Status::ok();
   AppliedScheduling got;

@@ -13,22 +13,12 @@ namespace {
 
 using namespace std::chrono_literals;
 
-bool can_use_fifo() {
-  bool ok = false;
-  std::thread([&] {
-    sched_param p{};
-    p.sched_priority = 1;
-    ok = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
-  }).join();
-  return ok;
-}
-
 // Two threads written for an 8-core Orin, folded onto this host.
 constexpr ThreadSpec kFast{"tg-fast", SchedPolicy::kFifo, 30, CpuSet::of({5}), 10ms, "", 64 * 1024, 1ms};
 constexpr ThreadSpec kSlow{"tg-slow", SchedPolicy::kFifo, 20, CpuSet::of({2, 3}), 50ms, "", 64 * 1024, 5ms};
 
 TEST(ThreadGroup, AppliesEveryThreadsSchedulingBeforeAnyBodyRuns) {
-  if (!can_use_fifo()) GTEST_SKIP() << "SCHED_FIFO not permitted here";
+  if (!fifo_permitted()) GTEST_SKIP() << "SCHED_FIFO not permitted here";
   ThreadGroup group({.realtime = true, .fold_cpus = true, .lockstep = nullptr});
   std::atomic<int> bodies{0};
   AppliedScheduling seen_fast, seen_slow;

@@ -36,6 +36,10 @@ CpuSet fold_cpus(CpuSet wanted, int n_cpus);
 // fails if any differs. `cpus` is the set to apply (the spec's, possibly folded).
 Status apply_scheduling(const ThreadSpec& spec, CpuSet cpus);
 
+// Whether this process may use SCHED_FIFO at all (probed on a short-lived thread, so the
+// caller's own scheduling is untouched). For tests and diagnostics.
+bool fifo_permitted();
+
 // Only the thread name; used when real-time scheduling is disabled.
 void set_thread_name(std::string_view name);
 
