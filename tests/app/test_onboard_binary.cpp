@@ -194,16 +194,14 @@ TEST(OnboardBinary, RealtimeRunAppliesTheTableAndStopsOnSigterm) {
   if (!flyco::platform::fifo_permitted()) GTEST_SKIP() << "SCHED_FIFO not permitted here (needs root or CAP_SYS_NICE)";
   Child app({"--fold-cpus"});
   ASSERT_TRUE(app.spawned());
-  // Wait until the health thread exists and has been configured.
-  TaskSched health;
-  for (int i = 0; i < 300 && health.policy != SCHED_FIFO; ++i) {
+  // The app prints its applied scheduling once every thread has passed the start barrier.
+  for (int i = 0; i < 500 && app.out().find("applied scheduling") == std::string::npos; ++i)
     std::this_thread::sleep_for(10ms);
-    for (const auto& t : read_tasks(app.pid()))
-      if (t.comm == "health") health = t;
-  }
-  TaskSched writer;
-  for (const auto& t : read_tasks(app.pid()))
+  TaskSched health, writer;
+  for (const auto& t : read_tasks(app.pid())) {
+    if (t.comm == "health") health = t;
     if (t.comm == "log-writer") writer = t;
+  }
   app.signal(SIGTERM);
   const int code = app.wait();
   ASSERT_EQ(code, 0) << app.err();
