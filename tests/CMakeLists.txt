@@ -1,7 +1,11 @@
 # SPDX-License-Identifier: Apache-2.0
-# unit/: algorithm and platform cores; app/: tests that run the built binaries;
+# unit/: algorithm and platform cores; hil/: the onboard stack's drivers and runtime against
+# the simulator and HAL mocks; app/: tests that run the built binaries;
 # bench/: Google Benchmark binaries (not run by ctest: run them by hand, see README).
 add_subdirectory(unit)
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(hil)
+endif()
 if(FLYCO_BUILD_APPS AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(app)
 endif()

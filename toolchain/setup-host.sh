@@ -13,6 +13,7 @@ build_packages=(
 # Libraries the onboard code links (header-only ones cross-build for free).
 library_packages=(
   libtomlplusplus-dev   # parameter override files (platform/params)
+  libboost-dev          # Boost.CRC for the Livox and DJI R SDK checksums (hal/), header-only
 )
 # Cross toolchain for the Jetson Orin NX and the emulator that runs its tests here.
 cross_packages=(

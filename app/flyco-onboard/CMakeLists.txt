@@ -8,7 +8,7 @@ flyco_library(onboard_app
     topology.cpp
     cli.cpp
     onboard_app.cpp
+  INCLUDE .
   DEPS flyco::platform)
-target_include_directories(flyco_onboard_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 flyco_executable(flyco-onboard SOURCES main.cpp DEPS flyco::onboard_app)

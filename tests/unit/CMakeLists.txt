@@ -1,2 +1,3 @@
 # SPDX-License-Identifier: Apache-2.0
 add_subdirectory(platform)
+add_subdirectory(hal)

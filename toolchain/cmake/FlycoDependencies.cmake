@@ -3,20 +3,29 @@
 # (see toolchain/setup-host.sh); nothing is downloaded at configure time.
 find_package(Threads REQUIRED)
 
-# toml++ is used header-only (one translation unit, platform/src/param_file.cpp), so the same
-# headers serve the aarch64 build. A cross build cannot put the host's /usr/include on its
-# include path (host glibc headers would shadow the target's), so it gets a directory holding
-# only a link to the toml++ headers.
-find_path(FLYCO_TOMLPP_DIR toml++/toml.h PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
-if(CMAKE_CROSSCOMPILING AND FLYCO_TOMLPP_DIR STREQUAL "/usr/include")
-  set(_flyco_isolated "${CMAKE_BINARY_DIR}/host-header-only")
-  file(MAKE_DIRECTORY "${_flyco_isolated}")
-  file(CREATE_LINK "${FLYCO_TOMLPP_DIR}/toml++" "${_flyco_isolated}/toml++" SYMBOLIC)
-  set(FLYCO_TOMLPP_DIR "${_flyco_isolated}")
-endif()
-add_library(flyco_tomlpp INTERFACE)
-target_include_directories(flyco_tomlpp SYSTEM INTERFACE "${FLYCO_TOMLPP_DIR}")
+# Header-only libraries from Debian's /usr/include, usable by host and cross builds alike. A
+# cross build cannot put the host's /usr/include on its include path (host glibc headers would
+# shadow the target's), so it gets a directory holding only a link to the library's headers.
+function(flyco_header_only_library target subdir probe)
+  find_path(_flyco_dir_${target} "${subdir}/${probe}" PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
+  set(dir "${_flyco_dir_${target}}")
+  if(CMAKE_CROSSCOMPILING AND dir STREQUAL "/usr/include")
+    set(isolated "${CMAKE_BINARY_DIR}/host-header-only/${target}")
+    file(MAKE_DIRECTORY "${isolated}")
+    if(NOT EXISTS "${isolated}/${subdir}")
+      file(CREATE_LINK "/usr/include/${subdir}" "${isolated}/${subdir}" SYMBOLIC)
+    endif()
+    set(dir "${isolated}")
+  endif()
+  add_library(${target} INTERFACE)
+  target_include_directories(${target} SYSTEM INTERFACE "${dir}")
+endfunction()
+
+# toml++ (parameter files), used header-only in one translation unit: platform/src/param_file.cpp.
+flyco_header_only_library(flyco_tomlpp toml++ toml.h)
 target_compile_definitions(flyco_tomlpp INTERFACE TOML_HEADER_ONLY=1 TOML_EXCEPTIONS=0)
+# Boost.CRC (wire checksums): hal/src/checksums.cpp.
+flyco_header_only_library(flyco_boost_headers boost crc.hpp)
 
 if(FLYCO_BUILD_TESTS)
   if(CMAKE_CROSSCOMPILING)

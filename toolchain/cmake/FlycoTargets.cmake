@@ -4,12 +4,13 @@
 #
 #   flyco_library(platform            # target flyco_platform, alias flyco::platform
 #     SOURCES src/a.cpp src/b.cpp
+#     INCLUDE include                 # public header folder (default: include)
 #     DEPS Threads::Threads           # public link dependencies
 #     PRIVATE_DEPS flyco_tomlpp)      # private link dependencies
 #   flyco_test(platform_unit SOURCES test_a.cpp DEPS flyco::platform)
 #   flyco_bench(bench_channels SOURCES bench_channels.cpp DEPS flyco::platform)
 #
-# A library's public headers live in <folder>/include/flyco/<name>/.
+# A library's public headers live in <INCLUDE>/flyco/<name>/.
 include_guard(GLOBAL)
 
 function(flyco_warnings target)
@@ -23,16 +24,20 @@ function(flyco_warnings target)
 endfunction()
 
 function(flyco_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "INCLUDE" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   set(target flyco_${name})
+  if(NOT ARG_INCLUDE)
+    set(ARG_INCLUDE include)
+  endif()
+  set(include_dir ${CMAKE_CURRENT_SOURCE_DIR}/${ARG_INCLUDE})
   if(ARG_SOURCES)
     add_library(${target} STATIC ${ARG_SOURCES})
-    target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(${target} PUBLIC ${include_dir})
     target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
     flyco_warnings(${target})
   else()
     add_library(${target} INTERFACE)
-    target_include_directories(${target} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(${target} INTERFACE ${include_dir})
     target_link_libraries(${target} INTERFACE ${ARG_DEPS})
   endif()
   add_library(flyco::${name} ALIAS ${target})

@@ -79,6 +79,33 @@ void log_message(LogLevel level, std::string_view tag, const char* format, ...) 
   ::flyco::platform::log_message(::flyco::platform::LogLevel::kError, tag, __VA_ARGS__)
 
 namespace flyco::platform {
+
+// Lets one record through per `interval` and counts the ones it held back, for errors that can
+// repeat thousands of times a second (a stream of malformed packets). Single thread.
+class LogThrottle {
+ public:
+  explicit LogThrottle(Nanos interval) : interval_(interval) {}
+  // True when a record may be written now; `suppressed` then says how many were held back
+  // since the last one that went through.
+  bool allow(Nanos now, std::uint64_t& suppressed) noexcept {
+    if (have_last_ && now - last_ < interval_) {
+      ++held_back_;
+      return false;
+    }
+    have_last_ = true;
+    last_ = now;
+    suppressed = held_back_;
+    held_back_ = 0;
+    return true;
+  }
+
+ private:
+  Nanos interval_;
+  Nanos last_{0};
+  bool have_last_ = false;
+  std::uint64_t held_back_ = 0;
+};
+
 // Body of the log writer thread: drains `logger` to `out` every `interval` of real time until
 // `stop`, then once more. Runs at SCHED_OTHER; it is the only consumer of the queue.
 void run_log_writer(Logger& logger, const std::atomic<bool>& stop, std::FILE* out,

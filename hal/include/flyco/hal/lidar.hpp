@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// A spinning or non-repetitive LiDAR (Livox Mid-360 on FlyCo). The driver decodes packets on the
+// LiDAR driver thread and hands them to consumers through a lock-free ring.
+#include <array>
+#include <cstdint>
+
+#include "flyco/platform/clock.hpp"
+#include "flyco/platform/status.hpp"
+
+namespace flyco::hal {
+
+struct LidarPoint {
+  float x = 0, y = 0, z = 0;  // m, sensor frame (x forward, y left, z up)
+  std::uint32_t t_offset_ns = 0;  // after the packet's t_sample
+  std::uint8_t reflectivity = 0;  // 0..255
+  std::uint8_t tag = 0;           // sensor confidence bits (Livox: 0 = normal)
+};
+
+// One packet's worth of points, as the sensor sent them.
+struct LidarPacket {
+  static constexpr std::size_t kMaxPoints = 96;  // Mid-360: 96 points per packet
+  platform::Nanos t_sample{0};   // stack clock time of the first point
+  std::uint64_t sensor_time_ns = 0;  // the sensor's own time stamp of the first point
+  platform::Nanos t_pub{0};      // stack clock time the driver decoded it
+  std::uint32_t sequence = 0;    // driver's running packet number (gaps = loss)
+  std::uint16_t count = 0;
+  std::array<LidarPoint, kMaxPoints> points{};
+};
+
+struct LidarCounters {
+  std::uint64_t packets = 0;      // accepted point packets
+  std::uint64_t points = 0;
+  std::uint64_t lost = 0;         // packets missing according to the sensor's counter
+  std::uint64_t reordered = 0;    // arrived after a later one
+  std::uint64_t duplicated = 0;
+  std::uint64_t crc_errors = 0;
+  std::uint64_t malformed = 0;    // truncated, bad length, bad version, bad point count
+  std::uint64_t unknown = 0;      // valid framing but a data type we do not decode
+  std::uint64_t ring_full = 0;    // decoded but dropped because the consumer fell behind
+};
+
+class Lidar {
+ public:
+  virtual ~Lidar() = default;
+
+  // Boot thread, before the driver thread starts. May block (discovery, configuration) up to a
+  // back end's stated timeout; returns why it failed.
+  virtual platform::Status start() = 0;
+  // Boot thread, after the driver thread stopped.
+  virtual void stop() = 0;
+
+  // LiDAR driver thread: waits up to `timeout` for data and decodes everything pending.
+  // Returns false once the device is unusable (socket closed); never throws.
+  virtual bool service(platform::Nanos timeout) = 0;
+
+  // Consumer thread (one): the next decoded packet, or false if none. Never blocks, O(1).
+  virtual bool read_packet(LidarPacket& out) = 0;
+
+  // Any thread, lock-free.
+  virtual LidarCounters counters() const = 0;
+};
+
+}  // namespace flyco::hal
