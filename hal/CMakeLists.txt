@@ -11,7 +11,17 @@ flyco_hal_backend(livox
   INCLUDE livox/include
   DEPS flyco::hal)
 
+flyco_hal_backend(dji_rsdk
+  SOURCES dji_rsdk/src/protocol.cpp dji_rsdk/src/rsdk_gimbal.cpp
+  INCLUDE dji_rsdk/include
+  DEPS flyco::hal)
+
+flyco_hal_backend(socketcan
+  SOURCES socketcan/src/linux_can_bus.cpp
+  INCLUDE socketcan/include
+  DEPS flyco::hal)
+
 flyco_hal_backend(sim
-  SOURCES sim/src/livox_emulator.cpp
+  SOURCES sim/src/livox_emulator.cpp sim/src/rsdk_gimbal_sim.cpp
   INCLUDE sim/include
-  DEPS flyco::hal_livox)
+  DEPS flyco::hal_livox flyco::hal_dji_rsdk)
