@@ -8,6 +8,7 @@ set -euo pipefail
 # Build tools and the test/benchmark frameworks.
 build_packages=(
   build-essential cmake ninja-build ccache git pkg-config
+  clang libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for the fuzz preset
   googletest libgtest-dev libgmock-dev libbenchmark-dev
 )
 # Libraries the onboard code links (header-only ones cross-build for free).
