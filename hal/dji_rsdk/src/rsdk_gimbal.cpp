@@ -170,11 +170,13 @@ bool RsdkGimbal::service(platform::Nanos timeout) {
     next_poll_ = start + config_.attitude_poll_period;
   }
 
-  // Receive until the next thing to do, at most `timeout`.
+  // Take what has arrived, waiting up to `timeout` for more (0: just what is pending, as the
+  // lockstep simulation calls it).
   const platform::Nanos until = start + timeout;
   CanFrame frame;
-  for (platform::Nanos now = clock_.now(); now < until; now = clock_.now()) {
-    if (!bus_.receive(frame, until - now)) break;
+  for (;;) {
+    const platform::Nanos left = std::max(platform::Nanos{0}, until - clock_.now());
+    if (!bus_.receive(frame, left)) break;
     if (frame.id != kCanIdFromGimbal || frame.extended) continue;
     reassembler_.push({frame.data.data(), frame.length}, [&](const Frame& f) { handle(f, clock_.now()); });
   }

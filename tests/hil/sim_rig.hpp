@@ -1,0 +1,161 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The onboard drivers (real Mid-360 driver over UDP, real R SDK gimbal driver over the CAN test
+// transport, the simulated flight controller) running on lockstep threads against the
+// simulator, with the test's main thread as the simulation driver.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <functional>
+#include <thread>
+
+#include "flyco/hal/dji_rsdk/rsdk_gimbal.hpp"
+#include "flyco/hal/livox/mid360_driver.hpp"
+#include "flyco/hal/sim/simulator.hpp"
+#include "flyco/platform/rate_loop.hpp"
+#include "flyco/platform/sim_clock.hpp"
+#include "flyco/platform/thread_group.hpp"
+
+namespace flyco::test {
+
+using namespace std::chrono_literals;
+
+inline hal::livox::Ports unique_livox_ports() {
+  const auto base = static_cast<std::uint16_t>(40000 + (getpid() % 1500) * 16);
+  hal::livox::Ports p;
+  p.lidar_discovery = base;
+  p.lidar_command = base + 1;
+  p.lidar_push = base + 2;
+  p.lidar_point = base + 3;
+  p.lidar_imu = base + 4;
+  p.host_command = base + 5;
+  p.host_push = base + 6;
+  p.host_point = base + 7;
+  p.host_imu = base + 8;
+  return p;
+}
+
+inline std::string default_scene_dir() { return std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/default"; }
+
+// A world with the ground, the fire station 25 m east and a pine tree 12 m north.
+inline void build_test_world(hal::sim::World& world) {
+  world.add_ground(200);
+  std::uint32_t id = 0;
+  const hal::sim::Rgb brick{150, 62, 45};
+  ASSERT_TRUE(world.load_mesh(default_scene_dir() + "/fire_station.obj", "fire_station", hal::sim::ObjectRole::kTarget,
+                              {{25, 0, 0}, 0, 1}, id, &brick));
+  ASSERT_TRUE(world.load_mesh(default_scene_dir() + "/pine_tree.obj", "pine", hal::sim::ObjectRole::kClutter,
+                              {{0, 12, 0}, 0, 1}, id));
+  ASSERT_TRUE(world.commit());
+}
+
+class SimRig {
+ public:
+  // `control(now)` runs at 50 Hz on the control thread.
+  explicit SimRig(const hal::sim::World& world)
+      : clock_({.start = 0ns, .charge = platform::ComputeCharge::kFixed, .fixed_charge = 50us}),
+        sim_(world, sim_config(), clock_),
+        lidar_(clock_, lidar_config()),
+        gimbal_(clock_, sim_.onboard_can(), {}),
+        threads_({.realtime = false, .fold_cpus = false, .lockstep = &clock_}) {}
+
+  ~SimRig() { stop(); }
+
+  void start(std::function<void(platform::Nanos)> control) {
+    control_ = std::move(control);
+    ASSERT_TRUE(sim_.open());
+    std::atomic<bool> up{false};
+    std::thread serve([&] {
+      while (!up) {
+        sim_.serve_sensor_commands();
+        std::this_thread::sleep_for(1ms);
+      }
+    });
+    const platform::Status s = lidar_.start();
+    up = true;
+    serve.join();
+    ASSERT_TRUE(s) << s.message();
+    using platform::CpuSet;
+    using platform::SchedPolicy;
+    threads_.add({"lidar", SchedPolicy::kOther, 0, CpuSet::of({0}), 10ms, "", 256 * 1024, 5ms},
+                 [this](const std::atomic<bool>& stop) {
+                   lidar_loop_.run(
+                       [this](platform::LoopContext&) {
+                         lidar_.service(0ns);
+                         hal::LidarPacket p;
+                         while (lidar_.read_packet(p)) packets_.fetch_add(1);
+                         hal::ImuSample imu;
+                         while (lidar_.read_imu(imu)) imu_samples_.fetch_add(1);
+                       },
+                       stop);
+                 });
+    threads_.add({"gimbal", SchedPolicy::kOther, 0, CpuSet::of({0}), 20ms, "", 256 * 1024, 5ms},
+                 [this](const std::atomic<bool>& stop) {
+                   gimbal_loop_.run([this](platform::LoopContext&) { gimbal_.service(0ns); }, stop);
+                 });
+    threads_.add({"control", SchedPolicy::kOther, 0, CpuSet::of({0}), 20ms, "", 256 * 1024, 5ms},
+                 [this](const std::atomic<bool>& stop) {
+                   control_loop_.run([this](platform::LoopContext& ctx) { control_(ctx.now()); }, stop);
+                 });
+    ASSERT_TRUE(threads_.start());
+    started_ = true;
+  }
+
+  // Drives the simulation until `done()` or `limit` of simulated time.
+  platform::Nanos run_until(const std::function<bool()>& done, platform::Nanos limit) {
+    while (now_ < limit && !done()) {
+      now_ += 2ms;
+      sim_.step_to(now_);
+      clock_.advance_to(now_);
+    }
+    return now_;
+  }
+
+  void stop() {
+    if (!started_) return;
+    threads_.request_stop();
+    clock_.shutdown();
+    threads_.join();
+    lidar_.stop();
+    started_ = false;
+  }
+
+  platform::SimClock& clock() { return clock_; }
+  hal::sim::Simulator& sim() { return sim_; }
+  hal::livox::Mid360Driver& lidar() { return lidar_; }
+  hal::dji_rsdk::RsdkGimbal& gimbal() { return gimbal_; }
+  hal::FlightController& fc() { return sim_.flight_controller(); }
+  std::uint64_t packets() const { return packets_.load(); }
+  std::uint64_t imu_samples() const { return imu_samples_.load(); }
+
+ private:
+  static hal::sim::SimulatorConfig sim_config() {
+    hal::sim::SimulatorConfig c;
+    c.livox.ports = unique_livox_ports();
+    return c;
+  }
+  static hal::livox::Mid360Config lidar_config() {
+    hal::livox::Mid360Config c;
+    c.lidar_ip = {127, 0, 0, 1};
+    c.host_ip = {127, 0, 0, 1};
+    c.ports = unique_livox_ports();
+    c.host_discovery_port = static_cast<std::uint16_t>(c.ports.lidar_discovery + 9);
+    return c;
+  }
+
+  platform::SimClock clock_;
+  hal::sim::Simulator sim_;
+  hal::livox::Mid360Driver lidar_;
+  hal::dji_rsdk::RsdkGimbal gimbal_;
+  platform::RateLoop lidar_loop_{clock_, 10ms, 5ms};
+  platform::RateLoop gimbal_loop_{clock_, 20ms, 5ms};
+  platform::RateLoop control_loop_{clock_, 20ms, 5ms};
+  platform::ThreadGroup threads_;
+  std::function<void(platform::Nanos)> control_;
+  std::atomic<std::uint64_t> packets_{0}, imu_samples_{0};
+  platform::Nanos now_{0};
+  bool started_ = false;
+};
+
+}  // namespace flyco::test

@@ -1,0 +1,159 @@
+// SPDX-License-Identifier: Apache-2.0
+// HIL: the onboard drivers fly the simulated aircraft in lockstep: take off, fly a 6 m square
+// through the FlightController with the gimbal following commands over CAN, land, shut down
+// cleanly. Then the scripted faults.
+#include <cmath>
+
+#include "sim_rig.hpp"
+
+namespace flyco::test {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// A small mission script: authority, take-off, four corners at <= 1 m/s, land.
+struct SquareMission {
+  enum class Phase { kAuthority, kTakeOff, kClimb, kLeg, kLand, kDone, kFailed } phase = Phase::kAuthority;
+  hal::FlightController* fc = nullptr;
+  hal::Gimbal* gimbal = nullptr;
+  std::array<hal::Vec3, 5> corners{{{0, 0, 3}, {6, 0, 3}, {6, 6, 3}, {0, 6, 3}, {0, 0, 3}}};
+  std::size_t leg = 0;
+  std::vector<double> corner_errors;
+  std::string failure;
+
+  void step(platform::Nanos) {
+    const hal::FcTelemetry t = fc->telemetry();
+    switch (phase) {
+      case Phase::kAuthority:
+        if (auto s = fc->request_authority(); !s) {
+          failure = s.message();
+          phase = Phase::kFailed;
+          return;
+        }
+        phase = Phase::kTakeOff;
+        return;
+      case Phase::kTakeOff:
+        if (fc->take_off()) phase = Phase::kClimb;
+        return;
+      case Phase::kClimb:
+        if (t.state == hal::FlightState::kInAir) phase = Phase::kLeg;
+        (void)fc->brake();
+        return;
+      case Phase::kLeg: {
+        const hal::Vec3 goal = corners[leg];
+        const hal::Vec3 e{goal.x - t.position.x, goal.y - t.position.y, goal.z - t.position.z};
+        const double d = std::sqrt(e.x * e.x + e.y * e.y + e.z * e.z);
+        if (d < 0.15) {
+          corner_errors.push_back(d);
+          if (++leg == corners.size()) phase = Phase::kLand;
+          return;
+        }
+        const double speed = std::min(1.0, 0.8 * d);
+        (void)fc->command_velocity({{e.x / d * speed, e.y / d * speed, e.z / d * speed}, 0.0});
+        // The gimbal looks down at 30 deg and turns toward the direction of travel.
+        (void)gimbal->command_angles(-30 * kDeg, std::atan2(e.y, e.x), std::chrono::milliseconds(500));
+        return;
+      }
+      case Phase::kLand:
+        (void)fc->land();
+        phase = Phase::kDone;
+        return;
+      default: return;
+    }
+  }
+};
+
+TEST(SimFlight, TakeOffFlySquareAndLand) {
+  hal::sim::World world;
+  build_test_world(world);
+  SimRig rig(world);
+  SquareMission mission;
+  mission.fc = &rig.fc();
+  mission.gimbal = &rig.gimbal();
+  rig.start([&](platform::Nanos now) { mission.step(now); });
+  const auto end = rig.run_until(
+      [&] { return mission.phase == SquareMission::Phase::kDone && rig.sim().vehicle().flight == hal::FlightState::kOnGround; },
+      120s);
+  rig.stop();
+  const auto& v = rig.sim().vehicle();
+  EXPECT_FALSE(v.collided);
+  EXPECT_EQ(v.flight, hal::FlightState::kOnGround);
+  ASSERT_EQ(mission.corner_errors.size(), 5U) << mission.failure;
+  EXPECT_NEAR(v.position.x, 0, 0.3);
+  EXPECT_NEAR(v.position.y, 0, 0.3);
+  EXPECT_LT(end, 120s);
+  // The gimbal followed the commands over CAN: 30 deg down at the end.
+  EXPECT_NEAR(rig.sim().gimbal().pitch_deg, -30.0, 1.0);
+  EXPECT_GT(rig.gimbal().counters().replies, 100U);
+  // The LiDAR streamed the whole time: 2083 packets/s with no loss.
+  const hal::LidarCounters c = rig.lidar().counters();
+  const double seconds = double(end.count()) / 1e9;
+  EXPECT_NEAR(double(c.packets), 2083.3 * seconds, 2083.3 * 0.02);
+  EXPECT_EQ(c.lost, 0U);
+  // Everything sent arrived, except what the last simulation step sent after the driver's last
+  // run (at most 10 ms of data).
+  EXPECT_LE(rig.sim().stats().lidar_packets - c.packets, 21U);
+  EXPECT_EQ(rig.packets(), c.packets);
+  EXPECT_NEAR(double(rig.imu_samples()), 200.0 * seconds, 5.0);
+}
+
+TEST(SimFlightFaults, AuthorityRefusedKeepsTheAircraftOnTheGround) {
+  hal::sim::World world;
+  build_test_world(world);
+  SimRig rig(world);
+  rig.sim().flight_controller().refuse_authority(true);
+  SquareMission mission;
+  mission.fc = &rig.fc();
+  mission.gimbal = &rig.gimbal();
+  rig.start([&](platform::Nanos now) { mission.step(now); });
+  rig.run_until([&] { return mission.phase == SquareMission::Phase::kFailed; }, 5s);
+  rig.stop();
+  EXPECT_EQ(mission.phase, SquareMission::Phase::kFailed);
+  EXPECT_NE(mission.failure.find("refused control authority"), std::string::npos) << mission.failure;
+  EXPECT_EQ(rig.sim().vehicle().flight, hal::FlightState::kOnGround);
+  EXPECT_FALSE(rig.fc().take_off()) << "no take-off without authority";
+}
+
+TEST(SimFlightFaults, LidarSilenceAndMalformedBurstAreSurvivedAndCounted) {
+  hal::sim::World world;
+  build_test_world(world);
+  SimRig rig(world);
+  rig.start([](platform::Nanos) {});
+  rig.run_until([] { return false; }, 1s);
+  const std::uint64_t before = rig.lidar().counters().packets;
+  rig.sim().set_lidar_silent(true);
+  rig.run_until([] { return false; }, 3s);
+  const std::uint64_t during = rig.lidar().counters().packets;
+  EXPECT_EQ(during, before) << "nothing arrives while the sensor is silent";
+  rig.sim().set_lidar_silent(false);
+  rig.sim().send_malformed_lidar_burst(500);
+  rig.run_until([] { return false; }, 4s);
+  rig.stop();
+  const hal::LidarCounters c = rig.lidar().counters();
+  EXPECT_EQ(c.malformed, 500U);
+  EXPECT_NEAR(double(c.packets - during), 2083.3, 25.0) << "the stream resumed at full rate";
+  // A silent sensor sends nothing, so its packet counter does not jump: no loss is counted.
+  // The silence is a gap in time, which the stack's sensor timeout (mission issue) acts on.
+  EXPECT_EQ(c.lost, 0U);
+}
+
+TEST(SimFlightFaults, CanBusOffLeavesTheGimbalUnavailableAndTheFlightUnaffected) {
+  hal::sim::World world;
+  build_test_world(world);
+  SimRig rig(world);
+  SquareMission mission;
+  mission.fc = &rig.fc();
+  mission.gimbal = &rig.gimbal();
+  rig.start([&](platform::Nanos now) { mission.step(now); });
+  rig.run_until([&] { return mission.phase == SquareMission::Phase::kLeg; }, 10s);
+  ASSERT_TRUE(rig.sim().gimbal_side_can().inject_error(hal::CanErrorState::kBusOff));
+  rig.run_until([&] { return mission.phase == SquareMission::Phase::kDone && rig.sim().vehicle().flight == hal::FlightState::kOnGround; },
+                120s);
+  rig.stop();
+  EXPECT_EQ(rig.sim().vehicle().flight, hal::FlightState::kOnGround);
+  EXPECT_FALSE(rig.sim().vehicle().collided);
+  EXPECT_FALSE(rig.gimbal().command_angles(0, 0, std::chrono::milliseconds(100)));
+}
+
+}  // namespace
+}  // namespace flyco::test
