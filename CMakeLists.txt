@@ -13,6 +13,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(FLYCO_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FLYCO_BUILD_BENCH "Build the Google Benchmark binaries in tests/bench" ON)
 option(FLYCO_BUILD_APPS "Build the applications in app/" ON)
+# The simulator needs Embree and Assimp, which only the host has (Debian ships no arm64 copies
+# in the cross sysroot); it never runs on the drone.
+if(CMAKE_CROSSCOMPILING)
+  set(_flyco_sim_default OFF)
+else()
+  set(_flyco_sim_default ON)
+endif()
+option(FLYCO_BUILD_SIM "Build the simulator (hal/sim) and what depends on it" ${_flyco_sim_default})
 option(FLYCO_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 set(FLYCO_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address;undefined' or 'thread'")
 

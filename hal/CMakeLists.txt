@@ -21,6 +21,9 @@ flyco_hal_backend(socketcan
   INCLUDE socketcan/include
   DEPS flyco::hal)
 
+if(NOT FLYCO_BUILD_SIM)
+  return()
+endif()
 # The simulator: Embree and Assimp stay inside sim/src/world.cpp.
 find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)

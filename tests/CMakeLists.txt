@@ -3,7 +3,7 @@
 # the simulator and HAL mocks; app/: tests that run the built binaries;
 # bench/: Google Benchmark binaries (not run by ctest: run them by hand, see README).
 add_subdirectory(unit)
-if(NOT CMAKE_CROSSCOMPILING)
+if(FLYCO_BUILD_SIM)
   add_subdirectory(hil)
 endif()
 if(FLYCO_BUILD_APPS AND NOT CMAKE_CROSSCOMPILING)

@@ -15,6 +15,8 @@ build_packages=(
 library_packages=(
   libtomlplusplus-dev   # parameter override files (platform/params)
   libboost-dev          # Boost.CRC for the Livox and DJI R SDK checksums (hal/), header-only
+  libembree-dev         # ray casting in the simulator (hal/sim/src/world.cpp)
+  libassimp-dev         # OBJ/PLY/STL/OFF mesh loading in the simulator
 )
 # Cross toolchain for the Jetson Orin NX and the emulator that runs its tests here.
 cross_packages=(

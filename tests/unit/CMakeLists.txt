@@ -1,3 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 add_subdirectory(platform)
 add_subdirectory(hal)
+if(FLYCO_BUILD_SIM)
+  add_subdirectory(sim)
+endif()
