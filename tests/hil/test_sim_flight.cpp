@@ -4,6 +4,8 @@
 // cleanly. Then the scripted faults.
 #include <cmath>
 
+#include <gtest/gtest.h>
+
 #include "sim_rig.hpp"
 
 namespace flyco::test {
@@ -65,12 +67,12 @@ struct SquareMission {
 
 TEST(SimFlight, TakeOffFlySquareAndLand) {
   hal::sim::World world;
-  build_test_world(world);
+  ASSERT_TRUE(build_test_world(world));
   SimRig rig(world);
   SquareMission mission;
   mission.fc = &rig.fc();
   mission.gimbal = &rig.gimbal();
-  rig.start([&](platform::Nanos now) { mission.step(now); });
+  ASSERT_TRUE(rig.start([&](platform::Nanos now) { mission.step(now); }));
   const auto end = rig.run_until(
       [&] { return mission.phase == SquareMission::Phase::kDone && rig.sim().vehicle().flight == hal::FlightState::kOnGround; },
       120s);
@@ -99,13 +101,13 @@ TEST(SimFlight, TakeOffFlySquareAndLand) {
 
 TEST(SimFlightFaults, AuthorityRefusedKeepsTheAircraftOnTheGround) {
   hal::sim::World world;
-  build_test_world(world);
+  ASSERT_TRUE(build_test_world(world));
   SimRig rig(world);
   rig.sim().flight_controller().refuse_authority(true);
   SquareMission mission;
   mission.fc = &rig.fc();
   mission.gimbal = &rig.gimbal();
-  rig.start([&](platform::Nanos now) { mission.step(now); });
+  ASSERT_TRUE(rig.start([&](platform::Nanos now) { mission.step(now); }));
   rig.run_until([&] { return mission.phase == SquareMission::Phase::kFailed; }, 5s);
   rig.stop();
   EXPECT_EQ(mission.phase, SquareMission::Phase::kFailed);
@@ -116,9 +118,9 @@ TEST(SimFlightFaults, AuthorityRefusedKeepsTheAircraftOnTheGround) {
 
 TEST(SimFlightFaults, LidarSilenceAndMalformedBurstAreSurvivedAndCounted) {
   hal::sim::World world;
-  build_test_world(world);
+  ASSERT_TRUE(build_test_world(world));
   SimRig rig(world);
-  rig.start([](platform::Nanos) {});
+  ASSERT_TRUE(rig.start([](platform::Nanos) {}));
   rig.run_until([] { return false; }, 1s);
   const std::uint64_t before = rig.lidar().counters().packets;
   rig.sim().set_lidar_silent(true);
@@ -139,12 +141,12 @@ TEST(SimFlightFaults, LidarSilenceAndMalformedBurstAreSurvivedAndCounted) {
 
 TEST(SimFlightFaults, CanBusOffLeavesTheGimbalUnavailableAndTheFlightUnaffected) {
   hal::sim::World world;
-  build_test_world(world);
+  ASSERT_TRUE(build_test_world(world));
   SimRig rig(world);
   SquareMission mission;
   mission.fc = &rig.fc();
   mission.gimbal = &rig.gimbal();
-  rig.start([&](platform::Nanos now) { mission.step(now); });
+  ASSERT_TRUE(rig.start([&](platform::Nanos now) { mission.step(now); }));
   rig.run_until([&] { return mission.phase == SquareMission::Phase::kLeg; }, 10s);
   ASSERT_TRUE(rig.sim().gimbal_side_can().inject_error(hal::CanErrorState::kBusOff));
   rig.run_until([&] { return mission.phase == SquareMission::Phase::kDone && rig.sim().vehicle().flight == hal::FlightState::kOnGround; },

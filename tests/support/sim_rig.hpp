@@ -2,8 +2,8 @@
 #pragma once
 // The onboard drivers (real Mid-360 driver over UDP, real R SDK gimbal driver over the CAN test
 // transport, the simulated flight controller) running on lockstep threads against the
-// simulator, with the test's main thread as the simulation driver.
-#include <gtest/gtest.h>
+// simulator, with the caller's thread as the simulation driver. Used by the HIL tests and the
+// simulator benchmark.
 #include <unistd.h>
 
 #include <atomic>
@@ -39,15 +39,19 @@ inline hal::livox::Ports unique_livox_ports() {
 inline std::string default_scene_dir() { return std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/default"; }
 
 // A world with the ground, the fire station 25 m east and a pine tree 12 m north.
-inline void build_test_world(hal::sim::World& world) {
+inline platform::Status build_test_world(hal::sim::World& world) {
   world.add_ground(200);
   std::uint32_t id = 0;
   const hal::sim::Rgb brick{150, 62, 45};
-  ASSERT_TRUE(world.load_mesh(default_scene_dir() + "/fire_station.obj", "fire_station", hal::sim::ObjectRole::kTarget,
-                              {{25, 0, 0}, 0, 1}, id, &brick));
-  ASSERT_TRUE(world.load_mesh(default_scene_dir() + "/pine_tree.obj", "pine", hal::sim::ObjectRole::kClutter,
-                              {{0, 12, 0}, 0, 1}, id));
-  ASSERT_TRUE(world.commit());
+  if (auto s = world.load_mesh(default_scene_dir() + "/fire_station.obj", "fire_station",
+                               hal::sim::ObjectRole::kTarget, {{25, 0, 0}, 0, 1}, id, &brick);
+      !s)
+    return s;
+  if (auto s = world.load_mesh(default_scene_dir() + "/pine_tree.obj", "pine", hal::sim::ObjectRole::kClutter,
+                               {{0, 12, 0}, 0, 1}, id);
+      !s)
+    return s;
+  return world.commit();
 }
 
 class SimRig {
@@ -62,9 +66,9 @@ class SimRig {
 
   ~SimRig() { stop(); }
 
-  void start(std::function<void(platform::Nanos)> control) {
+  platform::Status start(std::function<void(platform::Nanos)> control) {
     control_ = std::move(control);
-    ASSERT_TRUE(sim_.open());
+    if (auto s = sim_.open(); !s) return s;
     std::atomic<bool> up{false};
     std::thread serve([&] {
       while (!up) {
@@ -75,7 +79,7 @@ class SimRig {
     const platform::Status s = lidar_.start();
     up = true;
     serve.join();
-    ASSERT_TRUE(s) << s.message();
+    if (!s) return s;
     using platform::CpuSet;
     using platform::SchedPolicy;
     threads_.add({"lidar", SchedPolicy::kOther, 0, CpuSet::of({0}), 10ms, "", 256 * 1024, 5ms},
@@ -98,8 +102,9 @@ class SimRig {
                  [this](const std::atomic<bool>& stop) {
                    control_loop_.run([this](platform::LoopContext& ctx) { control_(ctx.now()); }, stop);
                  });
-    ASSERT_TRUE(threads_.start());
+    if (auto t = threads_.start(); !t) return t;
     started_ = true;
+    return platform::Status::ok();
   }
 
   // Drives the simulation until `done()` or `limit` of simulated time.
