@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: Apache-2.0
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "flyco/hal/sim/coverage_evaluator.hpp"
+#include "sim_test_scenes.hpp"
+
+namespace flyco::hal::sim {
+namespace {
+
+// Optical frame looking along world +x from `position`.
+SensorPose looking_east(Vec3 position) { return {position, {0, 0, 1, -1, 0, 0, 0, -1, 0}}; }
+// Looking along world -x.
+SensorPose looking_west(Vec3 position) { return {position, {0, 0, -1, 1, 0, 0, 0, -1, 0}}; }
+
+CameraIntrinsics wide() { return {640, 480, 200, 200, 319.5, 239.5}; }
+
+TEST(Coverage, SamplesCoverTheSurfaceArea) {
+  World w;
+  const auto id = w.add_mesh("cube", ObjectRole::kTarget, test::box(10, -1, 0, 12, 1, 2));
+  ASSERT_TRUE(w.commit());
+  CoverageEvaluator eval(w, id);
+  EXPECT_NEAR(eval.surface_area(), 24.0, 1e-4);  // 6 faces of 2 x 2 m
+  EXPECT_GT(eval.samples().size(), 24.0 / (0.05 * 0.05));
+  EXPECT_EQ(eval.completeness(), 0.0);
+}
+
+TEST(Coverage, OneSideSeenFromTheFrontIsOneSixth) {
+  World w;
+  const auto id = w.add_mesh("cube", ObjectRole::kTarget, test::box(10, -1, 0, 12, 1, 2));
+  ASSERT_TRUE(w.commit());
+  CoverageEvaluator eval(w, id, {.max_incidence_deg = 60});
+  eval.observe(looking_east({0, 0, 1}), wide());
+  // Only the west face is within 60 deg of incidence (top and sides are grazing).
+  EXPECT_NEAR(eval.completeness(), 1.0 / 6.0, 0.01);
+  eval.observe(looking_west({22, 0, 1}), wide());
+  EXPECT_NEAR(eval.completeness(), 2.0 / 6.0, 0.01);
+}
+
+TEST(Coverage, OccludersRangeAndFrustumCount) {
+  World w;
+  const auto id = w.add_mesh("cube", ObjectRole::kTarget, test::box(10, -1, 0, 12, 1, 2));
+  w.add_mesh("wall", ObjectRole::kClutter, test::box(5, -5, 0, 5.5, 5, 5));
+  ASSERT_TRUE(w.commit());
+  CoverageEvaluator eval(w, id, {.max_range = 30, .max_incidence_deg = 60});
+  eval.observe(looking_east({0, 0, 1}), wide());
+  EXPECT_EQ(eval.completeness(), 0.0) << "hidden behind the wall";
+  eval.observe(looking_west({60, 0, 1}), wide());
+  EXPECT_EQ(eval.completeness(), 0.0) << "out of range";
+  eval.observe(looking_west({30, 50, 1}), wide());
+  EXPECT_EQ(eval.completeness(), 0.0) << "outside the frustum";
+  eval.observe(looking_west({20, 0, 1}), wide());
+  EXPECT_NEAR(eval.completeness(), 1.0 / 6.0, 0.01);
+}
+
+}  // namespace
+}  // namespace flyco::hal::sim
