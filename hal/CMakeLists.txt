@@ -21,6 +21,26 @@ flyco_hal_backend(socketcan
   INCLUDE socketcan/include
   DEPS flyco::hal)
 
+# DJI Payload SDK flight control: a prebuilt vendor library, never committed. Give its path:
+#   -DFLYCO_WITH_DJI_PSDK=ON -DFLYCO_DJI_PSDK_DIR=/opt/Payload-SDK/psdk_lib
+# (headers in include/, libpayloadsdk.a in lib/<triplet>-gcc/). Tests build the same adapter
+# source against a fake of the functions it calls (tests/fakes/dji_psdk).
+option(FLYCO_WITH_DJI_PSDK "Build the DJI PSDK flight-controller adapter" OFF)
+set(FLYCO_DJI_PSDK_DIR "" CACHE PATH "DJI Payload SDK psdk_lib folder")
+set(FLYCO_PSDK_ADAPTER_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/dji_psdk/src/psdk_flight_controller.cpp
+    CACHE INTERNAL "")
+set(FLYCO_PSDK_ADAPTER_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/dji_psdk/include CACHE INTERNAL "")
+if(FLYCO_WITH_DJI_PSDK)
+  if(NOT EXISTS "${FLYCO_DJI_PSDK_DIR}/include/dji_flight_controller.h")
+    message(FATAL_ERROR "FLYCO_WITH_DJI_PSDK: no include/dji_flight_controller.h under FLYCO_DJI_PSDK_DIR='${FLYCO_DJI_PSDK_DIR}'")
+  endif()
+  find_library(FLYCO_PSDK_LIBRARY payloadsdk PATHS "${FLYCO_DJI_PSDK_DIR}/lib/${CMAKE_SYSTEM_PROCESSOR}-linux-gnu-gcc"
+               NO_DEFAULT_PATH REQUIRED)
+  flyco_hal_backend(dji_psdk SOURCES dji_psdk/src/psdk_flight_controller.cpp INCLUDE dji_psdk/include DEPS flyco::hal)
+  target_include_directories(flyco_hal_dji_psdk SYSTEM PRIVATE "${FLYCO_DJI_PSDK_DIR}/include")
+  target_link_libraries(flyco_hal_dji_psdk PUBLIC ${FLYCO_PSDK_LIBRARY})
+endif()
+
 if(NOT FLYCO_BUILD_SIM)
   return()
 endif()

@@ -4,3 +4,14 @@ flyco_test(hal_unit_tests
           test_rsdk_protocol.cpp test_can_transport.cpp
   DEPS flyco::hal_livox flyco::hal_dji_rsdk flyco::hal_socketcan
   LABELS cross hal)
+
+# The PSDK adapter, compiled from its own source against the fake PSDK.
+flyco_test(psdk_adapter_tests
+  SOURCES test_psdk_adapter.cpp ${FLYCO_PSDK_ADAPTER_SOURCE}
+          ${PROJECT_SOURCE_DIR}/tests/fakes/dji_psdk/src/fake_psdk.cpp
+  DEPS flyco::hal
+  LABELS cross hal)
+if(TARGET psdk_adapter_tests)
+  target_include_directories(psdk_adapter_tests PRIVATE ${FLYCO_PSDK_ADAPTER_INCLUDE}
+                             ${PROJECT_SOURCE_DIR}/tests/fakes/dji_psdk/include)
+endif()
