@@ -51,6 +51,7 @@ flyco_hal_backend(sim
   SOURCES sim/src/livox_emulator.cpp sim/src/rsdk_gimbal_sim.cpp sim/src/world.cpp
           sim/src/lidar_sim.cpp sim/src/camera_sim.cpp sim/src/vehicle_sim.cpp
           sim/src/sim_flight_controller.cpp sim/src/simulator.cpp sim/src/coverage_evaluator.cpp
+          sim/src/scene.cpp
   INCLUDE sim/include
   DEPS flyco::hal_livox flyco::hal_dji_rsdk flyco::hal_socketcan
-  PRIVATE_DEPS embree assimp::assimp)
+  PRIVATE_DEPS embree assimp::assimp flyco_tomlpp)

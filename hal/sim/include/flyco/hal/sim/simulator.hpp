@@ -25,8 +25,10 @@ struct SimulatorConfig {
   LivoxEmulatorConfig livox;
   platform::Nanos physics_step = std::chrono::milliseconds(2);
   platform::Nanos imu_period = std::chrono::milliseconds(5);  // 200 Hz
-  Vec3 lidar_offset{0.0, 0.0, 0.12};   // m, body frame: the Mid-360 sits on top
-  Vec3 camera_offset{0.15, 0.0, -0.1};  // m, body frame: gimbal under the nose
+  // Body frame origin: the aircraft's reference point at the height of its landing gear's feet,
+  // so the vehicle's z is its height above the ground.
+  Vec3 lidar_offset{0.0, 0.0, 0.45};   // m: the Mid-360 sits on top
+  Vec3 camera_offset{0.15, 0.0, 0.25};  // m: the gimbal hangs under the nose
   Vec3 start;
   double start_yaw = 0;
 };
