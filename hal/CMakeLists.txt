@@ -21,6 +21,13 @@ flyco_hal_backend(socketcan
   INCLUDE socketcan/include
   DEPS flyco::hal)
 
+# Camera through OpenCV's videoio (V4L2, GStreamer, files). Host only until the Jetson sysroot
+# provides OpenCV.
+if(TARGET flyco::opencv_videoio AND TARGET flyco::opencv_imgproc)
+  flyco_hal_backend(opencv_camera SOURCES opencv_camera/src/opencv_camera.cpp INCLUDE opencv_camera/include
+                    DEPS flyco::hal PRIVATE_DEPS flyco::opencv_core flyco::opencv_imgproc flyco::opencv_videoio)
+endif()
+
 # DJI Payload SDK flight control: a prebuilt vendor library, never committed. Give its path:
 #   -DFLYCO_WITH_DJI_PSDK=ON -DFLYCO_DJI_PSDK_DIR=/opt/Payload-SDK/psdk_lib
 # (headers in include/, libpayloadsdk.a in lib/<triplet>-gcc/). Tests build the same adapter

@@ -17,6 +17,7 @@ library_packages=(
   libboost-dev          # Boost.CRC for the Livox and DJI R SDK checksums (hal/), header-only
   libembree-dev         # ray casting in the simulator (hal/sim/src/world.cpp)
   libassimp-dev         # OBJ/PLY/STL/OFF mesh loading in the simulator
+  libopencv-videoio-dev libopencv-imgproc-dev libopencv-imgcodecs-dev  # camera back end
 )
 # Cross toolchain for the Jetson Orin NX and the emulator that runs its tests here.
 cross_packages=(

@@ -27,6 +27,28 @@ target_compile_definitions(flyco_tomlpp INTERFACE TOML_HEADER_ONLY=1 TOML_EXCEPT
 # Boost.CRC (wire checksums): hal/src/checksums.cpp.
 flyco_header_only_library(flyco_boost_headers boost crc.hpp)
 
+# OpenCV, module by module: Debian's per-module -dev packages carry the headers and libraries
+# but not OpenCVConfig.cmake (only the libopencv-dev metapackage, which pulls every module, has
+# it). Defines flyco::opencv_<module> for each module found.
+function(flyco_find_opencv_modules)
+  find_path(FLYCO_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4)
+  if(NOT FLYCO_OPENCV_INCLUDE_DIR)
+    return()
+  endif()
+  foreach(module IN LISTS ARGN)
+    find_library(FLYCO_OPENCV_${module}_LIBRARY opencv_${module})
+    if(FLYCO_OPENCV_${module}_LIBRARY AND NOT TARGET flyco::opencv_${module})
+      add_library(flyco::opencv_${module} UNKNOWN IMPORTED GLOBAL)
+      set_target_properties(flyco::opencv_${module} PROPERTIES
+        IMPORTED_LOCATION "${FLYCO_OPENCV_${module}_LIBRARY}"
+        INTERFACE_INCLUDE_DIRECTORIES "${FLYCO_OPENCV_INCLUDE_DIR}")
+    endif()
+  endforeach()
+endfunction()
+if(NOT CMAKE_CROSSCOMPILING)
+  flyco_find_opencv_modules(core imgproc imgcodecs videoio)
+endif()
+
 if(FLYCO_BUILD_TESTS)
   if(CMAKE_CROSSCOMPILING)
     # Debian ships GoogleTest's sources; build them with the cross compiler.

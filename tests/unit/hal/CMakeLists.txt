@@ -15,3 +15,8 @@ if(TARGET psdk_adapter_tests)
   target_include_directories(psdk_adapter_tests PRIVATE ${FLYCO_PSDK_ADAPTER_INCLUDE}
                              ${PROJECT_SOURCE_DIR}/tests/fakes/dji_psdk/include)
 endif()
+
+if(TARGET flyco_hal_opencv_camera)
+  flyco_test(opencv_camera_tests SOURCES test_opencv_camera.cpp DEPS flyco::hal_opencv_camera flyco::opencv_imgcodecs flyco::opencv_core
+             LABELS hal)
+endif()
