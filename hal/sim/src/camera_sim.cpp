@@ -7,7 +7,8 @@
 namespace flyco::hal::sim {
 namespace {
 
-constexpr std::array<float, 3> kSun{0.36F, 0.48F, 0.80F};  // unit vector toward the sun
+// Unit vector toward the sun: high in the south-west, so faces seen from the west are lit.
+constexpr std::array<float, 3> kSun{-0.4730F, -0.3679F, 0.8005F};
 constexpr std::array<std::uint8_t, 3> kSkyBgr{235, 206, 160};
 
 }  // namespace
@@ -71,7 +72,7 @@ void CameraSim::render(const World& world, const SensorPose& pose, const RenderR
       nz = -nz;
     }
     const float lambert = std::max(0.0F, nx * kSun[0] + ny * kSun[1] + nz * kSun[2]);
-    const float shade = 0.35F + 0.65F * lambert;
+    const float shade = 0.45F + 0.55F * lambert;  // sky light plus sun
     const Rgb& c = obj->mesh.colours[hit.triangle];
     px[0] = static_cast<std::uint8_t>(std::min(255.0F, c[2] * shade));
     px[1] = static_cast<std::uint8_t>(std::min(255.0F, c[1] * shade));
