@@ -1,2 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
 add_subdirectory(flyco-onboard)
+if(FLYCO_BUILD_SIM AND TARGET flyco::opencv_imgcodecs)
+  add_subdirectory(flyco-sim)
+endif()

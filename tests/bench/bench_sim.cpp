@@ -8,7 +8,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "sim_rig.hpp"
+#include "lockstep_stack.hpp"
 
 namespace {
 
@@ -18,7 +18,7 @@ using namespace flyco;
 const hal::sim::World& scene() {
   static hal::sim::World world;
   static const bool built = [] {
-    const platform::Status s = test::build_test_world(world);
+    const platform::Status s = sim_app::build_test_world(world, std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/default");
     if (!s) std::fprintf(stderr, "bench_sim: %s\n", s.message().c_str());
     return s.is_ok();
   }();
@@ -70,7 +70,7 @@ void BM_LockstepFlight(benchmark::State& state) {
   const auto& world = scene();
   double sim_s = 0, wall_s = 0;
   for (auto _ : state) {
-    test::SimRig rig(world);
+    sim_app::LockstepStack rig(world);
     enum class Phase { kStart, kClimb, kCircle, kLand } phase = Phase::kStart;
     platform::Nanos circle_start{0};
     auto control = [&](platform::Nanos now) {

@@ -6,10 +6,13 @@
 
 #include <gtest/gtest.h>
 
-#include "sim_rig.hpp"
+#include "lockstep_stack.hpp"
 
 namespace flyco::test {
 namespace {
+
+using namespace std::chrono_literals;
+const std::string kSceneDir = std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/default";
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -67,8 +70,8 @@ struct SquareMission {
 
 TEST(SimFlight, TakeOffFlySquareAndLand) {
   hal::sim::World world;
-  ASSERT_TRUE(build_test_world(world));
-  SimRig rig(world);
+  ASSERT_TRUE(sim_app::build_test_world(world, kSceneDir));
+  sim_app::LockstepStack rig(world);
   SquareMission mission;
   mission.fc = &rig.fc();
   mission.gimbal = &rig.gimbal();
@@ -101,8 +104,8 @@ TEST(SimFlight, TakeOffFlySquareAndLand) {
 
 TEST(SimFlightFaults, AuthorityRefusedKeepsTheAircraftOnTheGround) {
   hal::sim::World world;
-  ASSERT_TRUE(build_test_world(world));
-  SimRig rig(world);
+  ASSERT_TRUE(sim_app::build_test_world(world, kSceneDir));
+  sim_app::LockstepStack rig(world);
   rig.sim().flight_controller().refuse_authority(true);
   SquareMission mission;
   mission.fc = &rig.fc();
@@ -118,8 +121,8 @@ TEST(SimFlightFaults, AuthorityRefusedKeepsTheAircraftOnTheGround) {
 
 TEST(SimFlightFaults, LidarSilenceAndMalformedBurstAreSurvivedAndCounted) {
   hal::sim::World world;
-  ASSERT_TRUE(build_test_world(world));
-  SimRig rig(world);
+  ASSERT_TRUE(sim_app::build_test_world(world, kSceneDir));
+  sim_app::LockstepStack rig(world);
   ASSERT_TRUE(rig.start([](platform::Nanos) {}));
   rig.run_until([] { return false; }, 1s);
   const std::uint64_t before = rig.lidar().counters().packets;
@@ -141,8 +144,8 @@ TEST(SimFlightFaults, LidarSilenceAndMalformedBurstAreSurvivedAndCounted) {
 
 TEST(SimFlightFaults, CanBusOffLeavesTheGimbalUnavailableAndTheFlightUnaffected) {
   hal::sim::World world;
-  ASSERT_TRUE(build_test_world(world));
-  SimRig rig(world);
+  ASSERT_TRUE(sim_app::build_test_world(world, kSceneDir));
+  sim_app::LockstepStack rig(world);
   SquareMission mission;
   mission.fc = &rig.fc();
   mission.gimbal = &rig.gimbal();

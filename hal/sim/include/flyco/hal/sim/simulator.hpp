@@ -62,6 +62,7 @@ class Simulator {
   // Camera pose (optical frame -> world) from the vehicle and gimbal state, and a render.
   SensorPose camera_pose() const;
   void render(const RenderRequest& what, RenderedImage& out) { camera_.render(world_, camera_pose(), what, out); }
+  CameraIntrinsics camera_intrinsics() const { return camera_.intrinsics(); }
 
   // Fault scripting.
   void set_lidar_silent(bool silent) { lidar_silent_ = silent; }

@@ -2,8 +2,8 @@
 #pragma once
 // The onboard drivers (real Mid-360 driver over UDP, real R SDK gimbal driver over the CAN test
 // transport, the simulated flight controller) running on lockstep threads against the
-// simulator, with the caller's thread as the simulation driver. Used by the HIL tests and the
-// simulator benchmark.
+// simulator, with the caller's thread as the simulation driver: the composition flyco-sim runs,
+// and the one the HIL tests and the simulator benchmark use.
 #include <unistd.h>
 
 #include <atomic>
@@ -17,7 +17,7 @@
 #include "flyco/platform/sim_clock.hpp"
 #include "flyco/platform/thread_group.hpp"
 
-namespace flyco::test {
+namespace flyco::sim_app {
 
 using namespace std::chrono_literals;
 
@@ -36,35 +36,35 @@ inline hal::livox::Ports unique_livox_ports() {
   return p;
 }
 
-inline std::string default_scene_dir() { return std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/default"; }
-
-// A world with the ground, the fire station 25 m east and a pine tree 12 m north.
-inline platform::Status build_test_world(hal::sim::World& world) {
+// A small test world with the ground, the fire station 25 m east and a pine tree 12 m north,
+// built from the meshes in `scene_dir` (hal/sim/scenes/default).
+inline platform::Status build_test_world(hal::sim::World& world, const std::string& scene_dir) {
   world.add_ground(200);
   std::uint32_t id = 0;
   const hal::sim::Rgb brick{150, 62, 45};
-  if (auto s = world.load_mesh(default_scene_dir() + "/fire_station.obj", "fire_station",
+  if (auto s = world.load_mesh(scene_dir + "/fire_station.obj", "fire_station",
                                hal::sim::ObjectRole::kTarget, {{25, 0, 0}, 0, 1}, id, &brick);
       !s)
     return s;
-  if (auto s = world.load_mesh(default_scene_dir() + "/pine_tree.obj", "pine", hal::sim::ObjectRole::kClutter,
+  if (auto s = world.load_mesh(scene_dir + "/pine_tree.obj", "pine", hal::sim::ObjectRole::kClutter,
                                {{0, 12, 0}, 0, 1}, id);
       !s)
     return s;
   return world.commit();
 }
 
-class SimRig {
+class LockstepStack {
  public:
-  // `control(now)` runs at 50 Hz on the control thread.
-  explicit SimRig(const hal::sim::World& world)
+  // `control(now)` runs at 50 Hz on the control thread. `config` describes the simulated world's
+  // devices; its LiDAR ports are replaced by a block unique to this process.
+  explicit LockstepStack(const hal::sim::World& world, hal::sim::SimulatorConfig config = {})
       : clock_({.start = 0ns, .charge = platform::ComputeCharge::kFixed, .fixed_charge = 50us}),
-        sim_(world, sim_config(), clock_),
+        sim_(world, with_unique_ports(config), clock_),
         lidar_(clock_, lidar_config()),
         gimbal_(clock_, sim_.onboard_can(), {}),
         threads_({.realtime = false, .fold_cpus = false, .lockstep = &clock_}) {}
 
-  ~SimRig() { stop(); }
+  ~LockstepStack() { stop(); }
 
   platform::Status start(std::function<void(platform::Nanos)> control) {
     control_ = std::move(control);
@@ -135,8 +135,7 @@ class SimRig {
   std::uint64_t imu_samples() const { return imu_samples_.load(); }
 
  private:
-  static hal::sim::SimulatorConfig sim_config() {
-    hal::sim::SimulatorConfig c;
+  static hal::sim::SimulatorConfig with_unique_ports(hal::sim::SimulatorConfig c) {
     c.livox.ports = unique_livox_ports();
     return c;
   }
@@ -163,4 +162,4 @@ class SimRig {
   bool started_ = false;
 };
 
-}  // namespace flyco::test
+}  // namespace flyco::sim_app

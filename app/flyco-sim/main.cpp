@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: Apache-2.0
+// flyco-sim: the onboard drivers against a simulated scene in lockstep. Until the flight stages
+// exist it flies a systems check (check_flight.hpp) and writes a delivery folder with the first
+// camera frame (prompt box drawn), the ground-truth camera coverage of the target, and a report.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "check_flight.hpp"
+#include "flyco/hal/sim/coverage_evaluator.hpp"
+#include "flyco/hal/sim/scene.hpp"
+#include "lockstep_stack.hpp"
+
+namespace {
+
+using namespace flyco;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+struct Options {
+  std::string scene = FLYCO_DEFAULT_SCENE;
+  double hover_seconds = 20;
+  std::string out = "flyco-sim-out";
+};
+
+const char* kUsage =
+    "usage: flyco-sim [--scene FILE] [--hover SECONDS] [--out DIR]\n"
+    "  --scene FILE     scene file (default: the bundled fire-station scene)\n"
+    "  --hover SECONDS  hover time of the systems-check flight (default 20)\n"
+    "  --out DIR        delivery folder (default ./flyco-sim-out)\n";
+
+bool parse(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if ((a == "--scene" || a == "--hover" || a == "--out") && i + 1 < argc) {
+      const std::string v = argv[++i];
+      if (a == "--scene") o.scene = v;
+      if (a == "--out") o.out = v;
+      if (a == "--hover") {
+        char* end = nullptr;
+        o.hover_seconds = std::strtod(v.c_str(), &end);
+        if (end == v.c_str() || *end != '\0' || !(o.hover_seconds > 0 && o.hover_seconds < 3600)) {
+          std::fprintf(stderr, "flyco-sim: --hover: expected seconds in (0, 3600), got '%s'\n", v.c_str());
+          return false;
+        }
+      }
+    } else {
+      std::fprintf(stderr, "flyco-sim: unknown or incomplete option '%s'\n%s", a.c_str(), kUsage);
+      return false;
+    }
+  }
+  return true;
+}
+
+void write_first_frame(const hal::sim::RenderedImage& img, const hal::sim::Scene& scene, const fs::path& path) {
+  cv::Mat m(img.intrinsics.height, img.intrinsics.width, CV_8UC3, const_cast<std::uint8_t*>(img.bgr.data()));
+  cv::Mat out = m.clone();
+  if (scene.prompt.box) {
+    const auto& b = *scene.prompt.box;
+    cv::rectangle(out, {b[0], b[1]}, {b[2], b[3]}, {0, 255, 0}, 2);
+  }
+  for (const auto& c : scene.prompt.clicks) cv::circle(out, {c[0], c[1]}, 4, {0, 255, 0}, -1);
+  cv::imwrite(path.string(), out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  if (!parse(argc, argv, opt)) return 2;
+  hal::sim::Scene scene;
+  if (auto s = hal::sim::load_scene(opt.scene, scene); !s) {
+    std::fprintf(stderr, "flyco-sim: %s\n", s.message().c_str());
+    return 2;
+  }
+  hal::sim::World world;
+  std::uint32_t target = 0;
+  if (auto s = hal::sim::build_world(scene, world, target); !s) {
+    std::fprintf(stderr, "flyco-sim: %s\n", s.message().c_str());
+    return 2;
+  }
+  std::error_code ec;
+  fs::create_directories(opt.out, ec);
+  if (ec) {
+    std::fprintf(stderr, "flyco-sim: cannot create %s: %s\n", opt.out.c_str(), ec.message().c_str());
+    return 2;
+  }
+
+  hal::sim::SimulatorConfig config;
+  config.lidar = scene.lidar;
+  config.camera = scene.camera;
+  config.vehicle = scene.vehicle;
+  config.start = scene.takeoff_position;
+  config.start_yaw = scene.takeoff_yaw;
+  sim_app::LockstepStack stack(world, config);
+  sim_app::CheckFlight flight(stack.fc(), stack.gimbal(), std::chrono::duration_cast<platform::Nanos>(
+                                                              std::chrono::duration<double>(opt.hover_seconds)));
+  hal::sim::CoverageEvaluator coverage(world, target);
+
+  std::printf("flyco-sim: scene '%s' (%zu objects), prompt \"%s\"\n", scene.name.c_str(), scene.objects.size(),
+              scene.prompt.text.c_str());
+  std::printf("flyco-sim: systems-check flight (take-off, hover with gimbal sweep, landing); the flight stages "
+              "that scan the target are not built yet\n");
+  hal::sim::RenderedImage image;
+  stack.sim().render({.colour = true}, image);
+  write_first_frame(image, scene, fs::path(opt.out) / "first_frame.png");
+
+  if (auto s = stack.start([&](platform::Nanos now) { flight.step(now); }); !s) {
+    std::fprintf(stderr, "flyco-sim: %s\n", s.message().c_str());
+    return 1;
+  }
+  const auto wall_start = std::chrono::steady_clock::now();
+  platform::Nanos next_view{0}, next_line{0};
+  std::ofstream timeline(fs::path(opt.out) / "coverage.csv");
+  timeline << "t_s,state,coverage\n";
+  const auto end = stack.run_until(
+      [&] {
+        const platform::Nanos now = stack.clock().now();
+        if (now >= next_view) {  // ground-truth coverage at 2 Hz
+          coverage.observe(stack.sim().camera_pose(), stack.sim().camera_intrinsics());
+          timeline << double(now.count()) / 1e9 << "," << flight.phase_name() << "," << coverage.completeness() << "\n";
+          next_view = now + 500ms;
+        }
+        if (now >= next_line) {
+          const hal::LidarCounters c = stack.lidar().counters();
+          std::printf("\r  t=%6.1f s  %-9s  height %5.2f m  coverage %5.1f %%  lidar %7llu packets, %llu lost   ",
+                      double(now.count()) / 1e9, flight.phase_name(), stack.sim().vehicle().position.z,
+                      100 * coverage.completeness(), static_cast<unsigned long long>(c.packets),
+                      static_cast<unsigned long long>(c.lost));
+          std::fflush(stdout);
+          next_line = now + 1s;
+        }
+        const auto p = flight.phase();
+        return p == sim_app::CheckFlight::Phase::kDone || p == sim_app::CheckFlight::Phase::kFailed ||
+               stack.sim().vehicle().collided;
+      },
+      std::chrono::duration_cast<platform::Nanos>(std::chrono::duration<double>(opt.hover_seconds + 120)));
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  stack.stop();
+  std::printf("\n");
+
+  const hal::LidarCounters c = stack.lidar().counters();
+  const hal::GimbalCounters g = stack.gimbal().counters();
+  const auto& v = stack.sim().vehicle();
+  const bool ok = flight.phase() == sim_app::CheckFlight::Phase::kDone && !v.collided;
+  const double sim_s = double(end.count()) / 1e9;
+  std::ofstream report(fs::path(opt.out) / "report.json");
+  report << "{\n  \"scene\": \"" << scene.name << "\",\n  \"flight\": \"systems check\",\n"
+         << "  \"result\": \"" << (ok ? "landed" : v.collided ? "collision" : "failed") << "\",\n"
+         << "  \"failure\": \"" << flight.failure() << "\",\n"
+         << "  \"simulated_s\": " << sim_s << ",\n  \"wall_s\": " << wall_s << ",\n"
+         << "  \"x_real_time\": " << (wall_s > 0 ? sim_s / wall_s : 0) << ",\n"
+         << "  \"target_coverage\": " << coverage.completeness() << ",\n"
+         << "  \"target_surface_m2\": " << coverage.surface_area() << ",\n"
+         << "  \"battery_left\": " << v.battery << ",\n"
+         << "  \"lidar\": {\"packets\": " << c.packets << ", \"points\": " << c.points << ", \"lost\": " << c.lost
+         << ", \"crc_errors\": " << c.crc_errors << ", \"malformed\": " << c.malformed << "},\n"
+         << "  \"gimbal\": {\"commands\": " << g.commands_sent << ", \"replies\": " << g.replies
+         << ", \"errors\": " << g.errors << ", \"timeouts\": " << g.timeouts << "}\n}\n";
+  std::printf("flyco-sim: %s after %.1f s simulated in %.1f s (%.1fx real time); target coverage from the "
+              "check flight %.1f %%; LiDAR %llu packets, %llu lost\n",
+              ok ? "landed" : "FAILED", sim_s, wall_s, wall_s > 0 ? sim_s / wall_s : 0.0, 100 * coverage.completeness(),
+              static_cast<unsigned long long>(c.packets), static_cast<unsigned long long>(c.lost));
+  std::printf("flyco-sim: wrote %s/{first_frame.png,coverage.csv,report.json}\n", opt.out.c_str());
+  if (!flight.failure().empty()) std::fprintf(stderr, "flyco-sim: %s\n", flight.failure().c_str());
+  return ok ? 0 : 1;
+}
