@@ -10,3 +10,9 @@ target_compile_definitions(onboard_app_tests PRIVATE
   FLYCO_ONBOARD_BINARY="$<TARGET_FILE:flyco-onboard>"
   FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(onboard_app_tests flyco-onboard)
+
+if(TARGET flyco-sim)
+  flyco_test(sim_app_tests SOURCES test_flyco_sim.cpp LABELS app scenario TIMEOUT 180)
+  target_compile_definitions(sim_app_tests PRIVATE FLYCO_SIM_BINARY="$<TARGET_FILE:flyco-sim>")
+  add_dependencies(sim_app_tests flyco-sim)
+endif()
