@@ -21,19 +21,9 @@ namespace flyco::sim_app {
 
 using namespace std::chrono_literals;
 
+// Each process its own block of loopback ports, so parallel runs (ctest -j) do not collide.
 inline hal::livox::Ports unique_livox_ports() {
-  const auto base = static_cast<std::uint16_t>(40000 + (getpid() % 1500) * 16);
-  hal::livox::Ports p;
-  p.lidar_discovery = base;
-  p.lidar_command = base + 1;
-  p.lidar_push = base + 2;
-  p.lidar_point = base + 3;
-  p.lidar_imu = base + 4;
-  p.host_command = base + 5;
-  p.host_push = base + 6;
-  p.host_point = base + 7;
-  p.host_imu = base + 8;
-  return p;
+  return hal::livox::consecutive_ports(static_cast<std::uint16_t>(40000 + (getpid() % 1500) * 16));
 }
 
 // A small test world with the ground, the fire station 25 m east and a pine tree 12 m north,
@@ -144,7 +134,7 @@ class LockstepStack {
     c.lidar_ip = {127, 0, 0, 1};
     c.host_ip = {127, 0, 0, 1};
     c.ports = unique_livox_ports();
-    c.host_discovery_port = static_cast<std::uint16_t>(c.ports.lidar_discovery + 9);
+    c.host_discovery_port = static_cast<std::uint16_t>(c.ports.lidar_discovery + 9);  // see consecutive_ports
     return c;
   }
 

@@ -24,18 +24,7 @@ using hal::LidarPoint;
 
 // ctest runs test cases as parallel processes: give each its own block of ports.
 hal::livox::Ports test_ports() {
-  const auto base = static_cast<std::uint16_t>(20000 + (getpid() % 2000) * 16);
-  hal::livox::Ports p;
-  p.lidar_discovery = base;
-  p.lidar_command = base + 1;
-  p.lidar_push = base + 2;
-  p.lidar_point = base + 3;
-  p.lidar_imu = base + 4;
-  p.host_command = base + 5;
-  p.host_push = base + 6;
-  p.host_point = base + 7;
-  p.host_imu = base + 8;
-  return p;
+  return hal::livox::consecutive_ports(static_cast<std::uint16_t>(20000 + (getpid() % 2000) * 16));
 }
 
 class LivoxUdp : public ::testing::Test {

@@ -26,6 +26,22 @@ struct Ports {
   std::uint16_t host_imu = 56401;
 };
 
+// All ports in one block of ten from `base`, for simulated sensors on loopback (several runs on
+// one machine each take their own block). The host's discovery port is base + 9.
+constexpr Ports consecutive_ports(std::uint16_t base) {
+  Ports p;
+  p.lidar_discovery = base;
+  p.lidar_command = static_cast<std::uint16_t>(base + 1);
+  p.lidar_push = static_cast<std::uint16_t>(base + 2);
+  p.lidar_point = static_cast<std::uint16_t>(base + 3);
+  p.lidar_imu = static_cast<std::uint16_t>(base + 4);
+  p.host_command = static_cast<std::uint16_t>(base + 5);
+  p.host_push = static_cast<std::uint16_t>(base + 6);
+  p.host_point = static_cast<std::uint16_t>(base + 7);
+  p.host_imu = static_cast<std::uint16_t>(base + 8);
+  return p;
+}
+
 inline constexpr std::size_t kCommandHeaderSize = 24;
 inline constexpr std::size_t kMaxCommandFrame = 1400;
 inline constexpr std::size_t kPacketHeaderSize = 36;
