@@ -22,11 +22,15 @@ OpenCvCamera::OpenCvCamera(platform::Clock& clock, OpenCvCameraConfig config)
 OpenCvCamera::~OpenCvCamera() { close(); }
 
 platform::Status OpenCvCamera::open() {
-  int api = cv::CAP_ANY;
+  // Name the back end rather than let OpenCV probe them all: probing is slow, and some probes
+  // (USB cameras through libusb, GStreamer plugins) leave allocations behind.
+  int api = cv::CAP_FFMPEG;  // a video file
   if (config_.source.find(" ! ") != std::string::npos) {
     api = cv::CAP_GSTREAMER;
   } else if (config_.source.rfind("/dev/video", 0) == 0) {
     api = cv::CAP_V4L2;
+  } else if (config_.source.find('%') != std::string::npos) {
+    api = cv::CAP_IMAGES;  // an image sequence such as frames/%04d.png
   }
   bool opened = false;
   try {
@@ -41,7 +45,8 @@ platform::Status OpenCvCamera::open() {
     return platform::Status::error("camera '" + config_.source + "': cannot open (" +
                                    (api == cv::CAP_GSTREAMER ? "GStreamer pipeline"
                                     : api == cv::CAP_V4L2    ? "V4L2 device"
-                                                             : "file or image sequence") +
+                                    : api == cv::CAP_IMAGES  ? "image sequence"
+                                                             : "video file") +
                                    ")");
   }
   intrinsics_ = config_.intrinsics;

@@ -2,8 +2,8 @@
 #pragma once
 // Camera through OpenCV's VideoCapture: a V4L2 device ("/dev/video0"), a GStreamer pipeline
 // (any source containing " ! ", e.g. "nvarguscamerasrc ! nvvidconv ! video/x-raw,format=BGRx !
-// videoconvert ! appsink" on the Jetson), or a file / image sequence ("frames/%04d.jpg") for
-// replay. Frames are stamped on the stack clock the moment capture returns them. Intrinsics come
+// videoconvert ! appsink" on the Jetson), an image sequence ("frames/%04d.jpg") or a video file
+// (through FFmpeg) for replay. Frames are stamped on the stack clock the moment capture returns them. Intrinsics come
 // from configuration (the camera's calibration), not from the device.
 #include <memory>
 #include <string>
