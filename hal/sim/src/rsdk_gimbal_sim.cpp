@@ -13,10 +13,11 @@ using namespace dji_rsdk;
 void SimRsdkGimbal::step(platform::Nanos now) {
   CanFrame f;
   while (bus_.receive(f, platform::Nanos{0})) {
-    if (f.id != kCanIdToGimbal || silent_) continue;
+    if (f.id != kCanIdToGimbal || silent_.load()) continue;
     reassembler_.push({f.data.data(), f.length}, [&](const Frame& frame) { execute(frame, now); });
   }
   move_to(now);
+  published_.publish(state_);
 }
 
 void SimRsdkGimbal::move_to(platform::Nanos now) {

@@ -6,9 +6,12 @@
 // in either reply layout. Its mechanics are a rate-limited two-axis joint.
 #include <array>
 
+#include <atomic>
+
 #include "flyco/hal/can_bus.hpp"
 #include "flyco/hal/dji_rsdk/protocol.hpp"
 #include "flyco/platform/clock.hpp"
+#include "flyco/platform/latest_value.hpp"
 
 namespace flyco::hal::sim {
 
@@ -33,11 +36,17 @@ class SimRsdkGimbal {
  public:
   SimRsdkGimbal(CanBus& bus, SimGimbalConfig config) : bus_(bus), config_(config) {}
 
-  // Handles every frame waiting on the bus and moves the joints to simulated time `now`.
+  // Handles every frame waiting on the bus and moves the joints to simulated time `now`. One
+  // thread (the simulator's) calls it.
   void step(platform::Nanos now);
-  const SimGimbalState& state() const { return state_; }
-  // Stops answering (a gimbal that has lost power or its CAN link).
-  void set_silent(bool silent) { silent_ = silent; }
+  // Any thread: the state as of the last step.
+  SimGimbalState state() const {
+    SimGimbalState s;
+    published_.read(s);
+    return s;
+  }
+  // Any thread: stop answering (a gimbal that has lost power or its CAN link).
+  void set_silent(bool silent) { silent_.store(silent); }
 
  private:
   void execute(const dji_rsdk::Frame& f, platform::Nanos now);
@@ -47,8 +56,9 @@ class SimRsdkGimbal {
   CanBus& bus_;
   SimGimbalConfig config_;
   SimGimbalState state_;
+  platform::LatestValue<SimGimbalState> published_;
   dji_rsdk::Reassembler reassembler_;
-  bool silent_ = false;
+  std::atomic<bool> silent_{false};
   bool started_ = false;
   platform::Nanos last_step_{0};
   platform::Nanos speed_expires_{0};

@@ -55,7 +55,7 @@ class Simulator {
   SimFlightController& flight_controller() { return fc_; }
 
   const VehicleState& vehicle() const { return vehicle_.state(); }
-  const SimGimbalState& gimbal() const { return gimbal_.state(); }
+  SimGimbalState gimbal() const { return gimbal_.state(); }
   const SimulatorStats& stats() const { return stats_; }
   const World& world() const { return world_; }
 
