@@ -3,6 +3,7 @@
 // through the FlightController with the gimbal following commands over CAN, land, shut down
 // cleanly. Then the scripted faults.
 #include <cmath>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -158,6 +159,35 @@ TEST(SimFlightFaults, CanBusOffLeavesTheGimbalUnavailableAndTheFlightUnaffected)
   EXPECT_EQ(rig.sim().vehicle().flight, hal::FlightState::kOnGround);
   EXPECT_FALSE(rig.sim().vehicle().collided);
   EXPECT_FALSE(rig.gimbal().command_angles(0, 0, std::chrono::milliseconds(100)));
+}
+
+}  // namespace
+}  // namespace flyco::test
+
+namespace flyco::test {
+namespace {
+
+// Same scene, same seed: the same flight, bit for bit, however the host schedules the threads.
+TEST(SimFlight, SameSceneAndSeedFlyTheSameFlight) {
+  auto fly = [] {
+    hal::sim::World world;
+    EXPECT_TRUE(sim_app::build_test_world(world, kSceneDir));
+    hal::sim::SimulatorConfig config;
+    config.vehicle.gust_sigma = 0.5;  // randomness that must repeat
+    sim_app::LockstepStack rig(world, config);
+    SquareMission mission;
+    mission.fc = &rig.fc();
+    mission.gimbal = &rig.gimbal();
+    EXPECT_TRUE(rig.start([&](platform::Nanos now) { mission.step(now); }));
+    rig.run_until([&] { return mission.leg >= 2; }, 60s);
+    rig.stop();
+    const auto v = rig.sim().vehicle();
+    return std::make_tuple(v.position.x, v.position.y, v.position.z, rig.clock().now().count(),
+                           rig.lidar().counters().packets, rig.sim().gimbal().pitch_deg);
+  };
+  const auto a = fly();
+  const auto b = fly();
+  EXPECT_EQ(a, b);
 }
 
 }  // namespace

@@ -72,8 +72,16 @@ void Simulator::step_to(platform::Nanos t) {
                   if (sampling && livox_.send_points(pts, t_first, span)) ++stats_.lidar_packets;
                 });
     while (next_imu_ < next) {
+      // The Mid-360's IMU, level with the body (the small tilt of a multirotor is ignored):
+      // specific force = acceleration + gravity, rotated into the body frame, in g.
+      const VehicleState& v = vehicle_.state();
+      const double c = std::cos(v.yaw), s = std::sin(v.yaw);
+      constexpr double kG = 9.80665;
       livox::ImuRecord imu;
-      imu.accel[2] = 1.0F;  // level flight: gravity only, in g
+      imu.gyro[2] = static_cast<float>(v.yaw_rate);
+      imu.accel[0] = static_cast<float>((c * v.acceleration.x + s * v.acceleration.y) / kG);
+      imu.accel[1] = static_cast<float>((-s * v.acceleration.x + c * v.acceleration.y) / kG);
+      imu.accel[2] = static_cast<float>((v.acceleration.z + kG) / kG);
       if (sampling && livox_.send_imu(imu, static_cast<std::uint64_t>(next_imu_.count()))) ++stats_.imu_packets;
       next_imu_ += config_.imu_period;
     }

@@ -44,6 +44,8 @@ void VehicleSim::step(double dt, const World* world) {
       break;
     default:
       s.velocity = {0, 0, 0};
+      s.acceleration = {0, 0, 0};
+      s.yaw_rate = 0;
       return;  // on the ground: nothing moves
   }
   const double speed = std::sqrt(want.x * want.x + want.y * want.y + want.z * want.z);
@@ -71,6 +73,8 @@ void VehicleSim::step(double dt, const World* world) {
     acc = {acc.x * k, acc.y * k, acc.z * k};
   }
   s.velocity = {s.velocity.x + acc.x * dt, s.velocity.y + acc.y * dt, s.velocity.z + acc.z * dt};
+  s.acceleration = acc;
+  s.yaw_rate = yaw_rate;
   s.position = {s.position.x + s.velocity.x * dt, s.position.y + s.velocity.y * dt, s.position.z + s.velocity.z * dt};
   s.yaw = std::remainder(s.yaw + yaw_rate * dt, 2 * M_PI);
   s.battery = std::max(0.0, s.battery - dt / config_.endurance_s);

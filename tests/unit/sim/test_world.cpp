@@ -100,3 +100,41 @@ TEST(World, BadMeshFilesAreClearErrors) {
 
 }  // namespace
 }  // namespace flyco::hal::sim
+
+namespace flyco::hal::sim {
+namespace {
+
+// The same unit square (two triangles) in every mesh format the simulator accepts.
+TEST(World, LoadsObjPlyStlAndOff) {
+  const std::string base = "/tmp/flyco-mesh-" + std::to_string(::getpid());
+  const std::pair<std::string, std::string> files[] = {
+      {".obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n"},
+      {".off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n"},
+      {".ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+               "element face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n"
+               "3 0 1 2\n3 0 2 3\n"},
+      {".stl", "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n"
+               "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid s\n"},
+  };
+  for (const auto& [ext, text] : files) {
+    const std::string path = base + ext;
+    {
+      std::ofstream f(path);
+      f << text;
+    }
+    World w;
+    std::uint32_t id = 0;
+    const platform::Status s = w.load_mesh(path, "square", ObjectRole::kTarget, {{0, 0, 2}, 0, 3}, id);
+    std::remove(path.c_str());
+    ASSERT_TRUE(s) << ext << ": " << s.message();
+    ASSERT_TRUE(w.commit());
+    EXPECT_EQ(w.object(id)->mesh.triangles.size(), 2U) << ext;
+    // Scaled by 3 and lifted to z = 2: a ray up from (1.5, 1.5, 0) hits it at 2 m.
+    const RayHit h = w.cast({{1.5F, 1.5F, 0}, {0, 0, 1}, 10});
+    EXPECT_EQ(h.object_id, id) << ext;
+    EXPECT_NEAR(h.distance, 2.0, 1e-4) << ext;
+  }
+}
+
+}  // namespace
+}  // namespace flyco::hal::sim

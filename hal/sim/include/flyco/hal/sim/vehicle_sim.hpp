@@ -31,7 +31,9 @@ struct VehicleConfig {
 struct VehicleState {
   Vec3 position;  // m, world ENU
   Vec3 velocity;  // m/s
+  Vec3 acceleration;  // m/s^2, world ENU, over the last step
   double yaw = 0;  // rad, counter-clockwise from +x (east)
+  double yaw_rate = 0;  // rad/s
   double battery = 1.0;
   FlightState flight = FlightState::kOnGround;
   bool collided = false;
