@@ -21,13 +21,22 @@ void SimClock::set_compute_charge(ComputeCharge charge, double compute_scale, Na
 }
 
 void SimClock::attach(std::string name, int priority) {
+  std::uint64_t order = 0;
+  {
+    std::lock_guard lock(mutex_);
+    order = next_order_++;
+  }
+  attach(std::move(name), priority, order);
+}
+
+void SimClock::attach(std::string name, int priority, std::uint64_t order) {
   std::lock_guard lock(mutex_);
   assert(find_caller() == nullptr && "thread attached twice");
   Participant p;
   p.thread = std::this_thread::get_id();
   p.name = std::move(name);
   p.priority = priority;
-  p.order = next_order_++;
+  p.order = order;
   participants_.push_back(std::move(p));
 }
 

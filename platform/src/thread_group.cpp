@@ -35,7 +35,9 @@ void ThreadGroup::run_entry(Entry& e) {
   }
   info.applied = read_scheduling();
   const bool lockstep = options_.lockstep != nullptr && e.spec.periodic();
-  if (lockstep) options_.lockstep->attach(std::string(e.spec.name), e.spec.priority);
+  // Table order breaks ties between equal priorities, so runs repeat whichever thread the OS
+  // happened to start first.
+  if (lockstep) options_.lockstep->attach(std::string(e.spec.name), e.spec.priority, e.index);
 
   barrier_->arrive_and_wait();  // 1: every thread has applied its scheduling
   barrier_->arrive_and_wait();  // 2: start() has decided

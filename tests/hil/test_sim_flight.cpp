@@ -187,7 +187,12 @@ TEST(SimFlight, SameSceneAndSeedFlyTheSameFlight) {
   };
   const auto a = fly();
   const auto b = fly();
-  EXPECT_EQ(a, b);
+  EXPECT_EQ(std::get<0>(a), std::get<0>(b));
+  EXPECT_EQ(std::get<1>(a), std::get<1>(b));
+  EXPECT_EQ(std::get<2>(a), std::get<2>(b));
+  EXPECT_EQ(std::get<3>(a), std::get<3>(b));
+  EXPECT_EQ(std::get<4>(a), std::get<4>(b));
+  EXPECT_EQ(std::get<5>(a), std::get<5>(b));
 }
 
 }  // namespace

@@ -91,3 +91,34 @@ TEST(ThreadGroup, PeriodicThreadsJoinTheLockstepClockBeforeTimeMoves) {
 
 }  // namespace
 }  // namespace flyco::platform
+
+namespace flyco::platform {
+namespace {
+
+// Equal priorities and equal periods: the table's order decides who runs first, every time,
+// whichever thread the OS starts first.
+TEST(ThreadGroup, LockstepTiesFollowTheTableOrder) {
+  for (int repeat = 0; repeat < 10; ++repeat) {
+    SimClock clock({.start = 0ns, .charge = ComputeCharge::kNone});
+    ThreadGroup group({.realtime = false, .fold_cpus = false, .lockstep = &clock});
+    std::vector<int> order;  // participants never run at the same time
+    std::vector<std::unique_ptr<RateLoop>> loops;
+    for (int i = 0; i < 3; ++i) {
+      loops.push_back(std::make_unique<RateLoop>(clock, 10ms, 1ms));
+      static constexpr std::string_view kNames[] = {"tie-a", "tie-b", "tie-c"};
+      const ThreadSpec spec{kNames[i], SchedPolicy::kOther, 0, CpuSet::of({0}), 10ms, "", 64 * 1024, 1ms};
+      group.add(spec, [&, i](const std::atomic<bool>& stop) {
+        loops[static_cast<std::size_t>(i)]->run([&, i](LoopContext&) { order.push_back(i); }, stop);
+      });
+    }
+    ASSERT_TRUE(group.start());
+    clock.advance_to(30ms);
+    group.request_stop();
+    clock.shutdown();
+    group.join();
+    ASSERT_EQ(order, (std::vector<int>{0, 1, 2, 0, 1, 2, 0, 1, 2})) << "repeat " << repeat;
+  }
+}
+
+}  // namespace
+}  // namespace flyco::platform

@@ -51,8 +51,11 @@ class SimClock final : public Clock {
   void set_compute_charge(ComputeCharge charge, double compute_scale, Nanos fixed_charge);
 
   // Makes the calling thread a participant. Call before the driver first advances time (the
-  // thread start barrier guarantees that for the app's threads).
+  // thread start barrier guarantees that for the app's threads). Participants due at the same
+  // time run by priority, then by `order`; without one, the order of attaching counts, which
+  // is only repeatable when threads attach one after another.
   void attach(std::string name, int priority);
+  void attach(std::string name, int priority, std::uint64_t order);
   // Removes the calling thread; time may move on without it.
   void detach();
 
