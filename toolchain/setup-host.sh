@@ -14,6 +14,7 @@ build_packages=(
 # Libraries the onboard code links (header-only ones cross-build for free).
 library_packages=(
   libtomlplusplus-dev   # parameter override files (platform/params)
+  libeigen3-dev         # linear algebra in modules/
   libboost-dev          # Boost.CRC for the Livox and DJI R SDK checksums (hal/), header-only
   libembree-dev         # ray casting in the simulator (hal/sim/src/world.cpp)
   libassimp-dev         # OBJ/PLY/STL/OFF mesh loading in the simulator

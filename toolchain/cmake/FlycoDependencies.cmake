@@ -27,6 +27,17 @@ target_compile_definitions(flyco_tomlpp INTERFACE TOML_HEADER_ONLY=1 TOML_EXCEPT
 # Boost.CRC (wire checksums): hal/src/checksums.cpp.
 flyco_header_only_library(flyco_boost_headers boost crc.hpp)
 
+# Eigen (header-only) for the modules' maths. A cross build needs it in the sysroot or, without
+# one, the host's copy through the same isolated link as the other header-only libraries.
+find_package(Eigen3 3.3 QUIET NO_MODULE)
+if(NOT TARGET Eigen3::Eigen OR CMAKE_CROSSCOMPILING)
+  flyco_header_only_library(flyco_eigen eigen3 Eigen/Core)
+  target_include_directories(flyco_eigen SYSTEM INTERFACE "${_flyco_dir_flyco_eigen}/eigen3")
+  if(NOT TARGET Eigen3::Eigen)
+    add_library(Eigen3::Eigen ALIAS flyco_eigen)
+  endif()
+endif()
+
 # OpenCV, module by module: Debian's per-module -dev packages carry the headers and libraries
 # but not OpenCVConfig.cmake (only the libopencv-dev metapackage, which pulls every module, has
 # it). Defines flyco::opencv_<module> for each module found.
