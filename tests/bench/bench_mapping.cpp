@@ -2,8 +2,8 @@
 // Integrating one 20,000-point LiDAR scan with labels into the local map, on one core: FlyCo's
 // OccupancyMap against OctoMap's insertPointCloud on the same points, for a simulated Mid-360
 // scan of the default scene and for a real Livox scan (../shared/data/pointclouds/livox_mlcc,
-// read at run time, not shipped: it is GPL-licensed). Goal (issue 4): <= 10 ms median including
-// the incremental ESDF, which is not built yet, so these rows are occupancy and labels only.
+// read at run time, not shipped: it is GPL-licensed). Goal (issue 4): <= 10 ms median for
+// occupancy, labels and the incremental distance field (1.5 m) together.
 // OctoMap clears along each ray up to 20 m (its maxrange); compare it with the 20 m rows.
 #include <benchmark/benchmark.h>
 
@@ -11,6 +11,7 @@
 
 #include "flyco/hal/sim/lidar_sim.hpp"
 #include "flyco/hal/sim/scene.hpp"
+#include "flyco/mapping/distance_field.hpp"
 #include "flyco/mapping/occupancy_map.hpp"
 #include "pcd_points.hpp"
 
@@ -93,7 +94,7 @@ const std::vector<Scan>& scans_for(const benchmark::State& state) {
 // range(1) == 0: steady state, scans keep arriving from the same place; 1: every scan meets a
 // map that has never seen this space (first scan, cold). range(2): free-space carving range in
 // metres (8 is FlyCo's default; 20 is what the OctoMap rows carve).
-void BM_FlycoOccupancy(benchmark::State& state) {
+void BM_FlycoMapAndEsdf(benchmark::State& state) {
   const auto& scans = scans_for(state);
   if (scans.empty()) {
     state.SkipWithError("no scan data");
@@ -104,21 +105,27 @@ void BM_FlycoOccupancy(benchmark::State& state) {
   config.max_clear_range = float(state.range(2));
   auto map = std::make_unique<mapping::OccupancyMap>(config);
   map->recenter(scans.front().origin);
+  auto field = std::make_unique<mapping::DistanceField>(*map);
   std::size_t k = 0;
+  bool overflow = false;
   for (auto _ : state) {
     if (cold) {
       state.PauseTiming();
+      field.reset();
       map = std::make_unique<mapping::OccupancyMap>(config);
       map->recenter(scans.front().origin);
+      field = std::make_unique<mapping::DistanceField>(*map);
       state.ResumeTiming();
     }
     const Scan& scan = scans[k++ % scans.size()];
     benchmark::DoNotOptimize(map->integrate(scan.points, scan.origin));
+    overflow |= field->update().queue_overflow;
   }
+  if (overflow) state.SkipWithError("distance-field queue overflowed");
   state.SetLabel(std::string(state.range(0) == 0 ? "simulated Mid-360, default scene" : "real Livox scan (mlcc)") +
                  (cold ? ", first scan" : ", steady state") + ", carving " + std::to_string(state.range(2)) + " m");
 }
-BENCHMARK(BM_FlycoOccupancy)->ArgsProduct({{0, 1}, {0, 1}, {8, 20}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FlycoMapAndEsdf)->ArgsProduct({{0, 1}, {0, 1}, {8, 20}})->Unit(benchmark::kMillisecond);
 
 void BM_OctomapInsert(benchmark::State& state) {
   const auto& scans = scans_for(state);

@@ -207,6 +207,12 @@ VoxelState OccupancyMap::state(const Eigen::Vector3f& p) const {
   return lo > threshold_ ? VoxelState::kOccupied : VoxelState::kFree;
 }
 
+bool OccupancyMap::occupied(const Eigen::Vector3i& v) const {
+  if (!in_window(v)) return false;
+  const std::int8_t lo = log_odds_[index(v)];
+  return lo != kNeverSeen && lo > threshold_;
+}
+
 float OccupancyMap::target_share(const Eigen::Vector3f& p) const {
   const Eigen::Vector3i v = to_voxel(p);
   if (!in_window(v)) return -1.0F;

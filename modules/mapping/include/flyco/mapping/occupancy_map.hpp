@@ -64,6 +64,28 @@ class OccupancyMap {
   IntegrationStats integrate(std::span<const LabeledPoint> points, const Eigen::Vector3f& sensor_origin);
 
   VoxelState state(const Eigen::Vector3f& p) const;
+  // By global voxel coordinates; false outside the window.
+  bool occupied(const Eigen::Vector3i& voxel) const;
+  Eigen::Vector3i voxel_of(const Eigen::Vector3f& p) const { return to_voxel(p); }
+  bool contains(const Eigen::Vector3i& voxel) const { return in_window(voxel); }
+  // Ring-buffer slot of a voxel in the window; maps sharing this window's size can use it.
+  std::size_t slot(const Eigen::Vector3i& voxel) const { return index(voxel); }
+  // The same on plain coordinates, for inner loops (cheap even in unoptimised builds).
+  bool contains(int x, int y, int z) const {
+    const unsigned dx = unsigned(x - origin_.x()), dy = unsigned(y - origin_.y()), dz = unsigned(z - origin_.z());
+    return dx < unsigned(config_.size_voxels.x()) && dy < unsigned(config_.size_voxels.y()) &&
+           dz < unsigned(config_.size_voxels.z());
+  }
+  std::size_t slot(int x, int y, int z) const {
+    return index_of_ring({wrap(x, config_.size_voxels.x()), wrap(y, config_.size_voxels.y()),
+                          wrap(z, config_.size_voxels.z())});
+  }
+  bool occupied(int x, int y, int z) const {
+    if (!contains(x, y, z)) return false;
+    const std::int8_t lo = log_odds_[slot(x, y, z)];
+    return lo != -128 && lo > threshold_;
+  }
+  std::size_t slot_count() const { return log_odds_.size(); }
   // Target evidence share of an occupied voxel (0 = only non-target labels, 1 = only target);
   // negative when it never had a label.
   float target_share(const Eigen::Vector3f& p) const;
@@ -78,6 +100,10 @@ class OccupancyMap {
   const OccupancyMapConfig& config() const { return config_; }
 
  private:
+  static int wrap(int a, int n) {
+    const int r = a % n;
+    return r < 0 ? r + n : r;
+  }
   static constexpr int kBrickBits = 3;  // 8 voxels a side
   static constexpr int kBrickMask = (1 << kBrickBits) - 1;
 

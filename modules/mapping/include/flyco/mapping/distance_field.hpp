@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// Incremental Euclidean distance field over the occupancy map's window (paper: ESDF from the
+// OGM, after FIESTA). Each voxel keeps the offset to its closest obstacle voxel; changes of
+// occupancy start two waves through the 26-neighbourhood (the dynamic brushfire of Lau et al.,
+// as DynamicEDT3D uses): a lowering wave from new obstacles and a raising wave that resets
+// voxels whose obstacle disappeared, after which lowering refills them. Only voxels within
+// `max_distance` of an obstacle are touched, so an update costs what changed, not the window.
+//
+// Distances are unsigned (occupied voxels read 0); unknown space counts as free here, and the
+// planner decides what unknown means. Offsets are int8, so max_distance is at most 12.7 m at
+// 0.1 m. Storage is allocated at construction; update() does not allocate.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "flyco/mapping/occupancy_map.hpp"
+
+namespace flyco::mapping {
+
+struct DistanceFieldConfig {
+  float max_distance = 1.5F;  // m; beyond this every query reads max_distance (radius 0.55 m + margin)
+  std::size_t queue_capacity = 1 << 20;
+};
+
+struct DistanceUpdateStats {
+  std::uint32_t lowered = 0;
+  std::uint32_t raised = 0;
+  bool queue_overflow = false;  // the update was cut short; distances may be too large
+};
+
+class DistanceField {
+ public:
+  DistanceField(const OccupancyMap& map, DistanceFieldConfig config = {});
+
+  // Applies the map's last changed_voxels(). Call after every OccupancyMap::integrate().
+  DistanceUpdateStats update();
+
+  // Distance (m) from `p` to the nearest occupied voxel centre, capped at max_distance.
+  float distance(const Eigen::Vector3f& p) const;
+  // Distance and its gradient by central differences (unit-free direction of increase).
+  float distance_and_gradient(const Eigen::Vector3f& p, Eigen::Vector3f& gradient) const;
+
+  float max_distance() const { return config_.max_distance; }
+
+ private:
+  static constexpr std::int8_t kNone = -128;
+  struct Offset {
+    std::int8_t x = kNone, y = 0, z = 0;
+    std::uint8_t raise = 0;
+  };
+  struct Voxel {
+    int x, y, z;
+  };
+  float voxel_distance(const Eigen::Vector3i& v) const;
+  bool has_obstacle(const Offset& o) const { return o.x != kNone; }
+  void push(int x, int y, int z, DistanceUpdateStats& stats);
+  void raise_around(const Voxel& v, DistanceUpdateStats& stats);
+  void lower_around(const Voxel& v, const Voxel& obstacle, DistanceUpdateStats& stats);
+
+  const OccupancyMap& map_;
+  DistanceFieldConfig config_;
+  float max_voxels_;  // max_distance in voxels
+  std::vector<Offset> offsets_;
+  std::vector<Voxel> queue_;  // ring
+  std::size_t head_ = 0, size_ = 0;
+};
+
+}  // namespace flyco::mapping
