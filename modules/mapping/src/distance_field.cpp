@@ -5,6 +5,21 @@
 #include <cmath>
 
 namespace flyco::mapping {
+namespace {
+
+// Calls visit(x, y, z) for the 26 neighbours of (x, y, z) that lie in the map's window.
+template <class Visit>
+void for_each_neighbour(const OccupancyMap& map, int x, int y, int z, Visit&& visit) {
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx | dy | dz) == 0) continue;
+        const int nx = x + dx, ny = y + dy, nz = z + dz;
+        if (map.contains(nx, ny, nz)) visit(nx, ny, nz);
+      }
+}
+
+}  // namespace
 
 DistanceField::DistanceField(const OccupancyMap& map, DistanceFieldConfig config)
     : map_(map), config_(config) {
@@ -29,44 +44,34 @@ void DistanceField::push(int x, int y, int z, DistanceUpdateStats& stats) {
 // valid obstacle are queued so that they lower the reset region again.
 void DistanceField::raise_around(const Voxel& v, DistanceUpdateStats& stats) {
   ++stats.raised;
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (!dx && !dy && !dz) continue;
-        const int nx = v.x + dx, ny = v.y + dy, nz = v.z + dz;
-        if (!map_.contains(nx, ny, nz)) continue;
-        Offset& on = offsets_[map_.slot(nx, ny, nz)];
-        if (!has_obstacle(on) || on.raise) continue;
-        if (!map_.occupied(nx + on.x, ny + on.y, nz + on.z)) {
-          on = Offset{};
-          on.raise = 1;
-        }
-        push(nx, ny, nz, stats);
-      }
+  for_each_neighbour(map_, v.x, v.y, v.z, [&](int nx, int ny, int nz) {
+    Offset& on = offsets_[map_.slot(nx, ny, nz)];
+    if (!has_obstacle(on) || on.raise) return;
+    if (!map_.occupied(nx + on.x, ny + on.y, nz + on.z)) {
+      on = Offset{};
+      on.raise = 1;
+    }
+    push(nx, ny, nz, stats);
+  });
 }
 
 // Lowering: offer this voxel's obstacle to every neighbour that has none nearer.
 void DistanceField::lower_around(const Voxel& v, const Voxel& obstacle, DistanceUpdateStats& stats) {
   ++stats.lowered;
   const int limit = int(max_voxels_ * max_voxels_);
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (!dx && !dy && !dz) continue;
-        const int nx = v.x + dx, ny = v.y + dy, nz = v.z + dz;
-        if (!map_.contains(nx, ny, nz)) continue;
-        const int ox = obstacle.x - nx, oy = obstacle.y - ny, oz = obstacle.z - nz;
-        const int d2 = ox * ox + oy * oy + oz * oz;
-        if (d2 > limit) continue;
-        Offset& on = offsets_[map_.slot(nx, ny, nz)];
-        if (on.raise) continue;
-        if (has_obstacle(on)) {
-          const int c2 = on.x * on.x + on.y * on.y + on.z * on.z;
-          if (c2 <= d2 && map_.occupied(nx + on.x, ny + on.y, nz + on.z)) continue;
-        }
-        on = {static_cast<std::int8_t>(ox), static_cast<std::int8_t>(oy), static_cast<std::int8_t>(oz), 0};
-        push(nx, ny, nz, stats);
-      }
+  for_each_neighbour(map_, v.x, v.y, v.z, [&](int nx, int ny, int nz) {
+    const int ox = obstacle.x - nx, oy = obstacle.y - ny, oz = obstacle.z - nz;
+    const int d2 = ox * ox + oy * oy + oz * oz;
+    if (d2 > limit) return;
+    Offset& on = offsets_[map_.slot(nx, ny, nz)];
+    if (on.raise) return;
+    if (has_obstacle(on)) {
+      const int c2 = on.x * on.x + on.y * on.y + on.z * on.z;
+      if (c2 <= d2 && map_.occupied(nx + on.x, ny + on.y, nz + on.z)) return;
+    }
+    on = {static_cast<std::int8_t>(ox), static_cast<std::int8_t>(oy), static_cast<std::int8_t>(oz), 0};
+    push(nx, ny, nz, stats);
+  });
 }
 
 DistanceUpdateStats DistanceField::update() {
