@@ -120,15 +120,11 @@ platform::Status PsdkFlightController::brake() {
 }
 
 FcTelemetry PsdkFlightController::telemetry() const {
-  FcTelemetry t;
-  telemetry_.read(t);
-  return t;
+  return telemetry_.latest();
 }
 
 PsdkCounters PsdkFlightController::counters() const {
-  PsdkCounters c;
-  published_counters_.read(c);
-  return c;
+  return published_counters_.latest();
 }
 
 void PsdkFlightController::read_telemetry() {

@@ -27,7 +27,8 @@ platform::Status RsdkGimbal::command_angles(double pitch, double yaw, platform::
   sp.pitch = std::clamp(pitch, config_.limits.pitch_min, config_.limits.pitch_max);
   sp.yaw = yaw;
   // The move may not be faster than the rate limit allows.
-  const double travel = std::max(std::abs(sp.pitch - attitude().pitch), std::abs(sp.yaw - attitude().yaw));
+  const GimbalAttitude now = attitude();
+  const double travel = std::max(std::abs(sp.pitch - now.pitch), std::abs(sp.yaw - now.yaw));
   const double min_s = travel / config_.limits.max_rate;
   sp.duration_ns = std::max<std::int64_t>(duration.count(), std::llround(min_s * 1e9));
   sp.t_set_ns = clock_.now().count();
@@ -188,15 +189,11 @@ bool RsdkGimbal::service(platform::Nanos timeout) {
 }
 
 GimbalAttitude RsdkGimbal::attitude() const {
-  GimbalAttitude a;
-  attitude_.read(a);
-  return a;
+  return attitude_.latest();
 }
 
 GimbalCounters RsdkGimbal::counters() const {
-  GimbalCounters c;
-  published_counters_.read(c);
-  return c;
+  return published_counters_.latest();
 }
 
 }  // namespace flyco::hal::dji_rsdk

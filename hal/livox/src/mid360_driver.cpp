@@ -192,15 +192,11 @@ bool Mid360Driver::read_packet(LidarPacket& out) { return packets_->try_pop(out)
 bool Mid360Driver::read_imu(ImuSample& out) { return imu_->try_pop(out); }
 
 LidarCounters Mid360Driver::counters() const {
-  LidarCounters c;
-  published_counters_.read(c);
-  return c;
+  return published_counters_.latest();
 }
 
 ImuCounters Mid360Driver::imu_counters() const {
-  ImuCounters c;
-  published_imu_counters_.read(c);
-  return c;
+  return published_imu_counters_.latest();
 }
 
 }  // namespace flyco::hal::livox

@@ -14,7 +14,8 @@ platform::Status SimFlightController::request_authority() {
 
 platform::Status SimFlightController::take_off() {
   if (!authority_.load()) return platform::Status::error("take-off refused: no control authority");
-  if (telemetry().state != FlightState::kOnGround && telemetry().state != FlightState::kStopped)
+  const FlightState state = telemetry().state;
+  if (state != FlightState::kOnGround && state != FlightState::kStopped)
     return platform::Status::error("take-off refused: not on the ground");
   takeoff_requested_.store(true);
   return platform::Status::ok();
@@ -41,9 +42,7 @@ platform::Status SimFlightController::brake() {
 }
 
 FcTelemetry SimFlightController::telemetry() const {
-  FcTelemetry t;
-  telemetry_.read(t);
-  return t;
+  return telemetry_.latest();
 }
 
 void SimFlightController::apply(VehicleSim& vehicle, platform::Nanos now) {

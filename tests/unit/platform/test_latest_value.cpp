@@ -43,6 +43,15 @@ TEST(LatestValue, EmptyUntilFirstPublish) {
   EXPECT_EQ(channel.version(), 0U);
 }
 
+TEST(LatestValue, LatestIsDefaultUntilPublishedThenNewest) {
+  LatestValue<Pose> channel;
+  EXPECT_EQ(channel.latest().seq, 0U);
+  channel.publish(make_pose(5));
+  const Pose p = channel.latest();
+  EXPECT_EQ(p.seq, 5U);
+  expect_consistent(p);
+}
+
 TEST(LatestValue, ReadGivesTheNewestValueAndVersion) {
   LatestValue<Pose> channel;
   channel.publish(make_pose(1));

@@ -58,6 +58,14 @@ class LatestValue {
     return true;
   }
 
+  // The newest value, or a default-constructed T if nothing was published yet: what an
+  // accessor like "latest telemetry" or "counters so far" returns.
+  T latest() const noexcept {
+    T value{};
+    read(value);
+    return value;
+  }
+
   std::uint64_t version() const noexcept { return seq_.load(std::memory_order_acquire) / 2; }
 
  private:

@@ -93,11 +93,7 @@ class RateLoop {
   }
 
   // Any thread, lock-free.
-  LoopStats stats() const {
-    LoopStats s;
-    stats_.read(s);
-    return s;
-  }
+  LoopStats stats() const { return stats_.latest(); }
   Nanos period() const { return period_; }
   Nanos budget() const { return budget_; }
 

@@ -40,11 +40,7 @@ class SimRsdkGimbal {
   // thread (the simulator's) calls it.
   void step(platform::Nanos now);
   // Any thread: the state as of the last step.
-  SimGimbalState state() const {
-    SimGimbalState s;
-    published_.read(s);
-    return s;
-  }
+  SimGimbalState state() const { return published_.latest(); }
   // Any thread: stop answering (a gimbal that has lost power or its CAN link).
   void set_silent(bool silent) { silent_.store(silent); }
 
