@@ -1,12 +1,17 @@
 // SPDX-License-Identifier: Apache-2.0
 // Integrating one 20,000-point LiDAR scan with labels into the local map, on one core: FlyCo's
-// OccupancyMap against OctoMap's insertPointCloud on the same points, for a simulated Mid-360
-// scan of the default scene and for a real Livox scan (../shared/data/pointclouds/livox_mlcc,
-// read at run time, not shipped: it is GPL-licensed). Goal (issue 4): <= 10 ms median for
-// occupancy, labels and the incremental distance field (1.5 m) together.
+// OccupancyMap against OctoMap's insertPointCloud on the same points, and FlyCo's distance
+// field against DynamicEDT3D fed the same occupancy changes, for a simulated Mid-360 scan of
+// the default scene and for a real Livox scan (../shared/data/pointclouds/livox_mlcc, read at
+// run time, not shipped: it is GPL-licensed). Goal (issue 4): <= 10 ms median for occupancy,
+// labels and the incremental distance field (1.5 m) together.
 // OctoMap clears along each ray up to 20 m (its maxrange); compare it with the 20 m rows.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <functional>
+
+#include <dynamicEDT3D/dynamicEDT3D.h>
 #include <octomap/octomap.h>
 
 #include "flyco/hal/sim/lidar_sim.hpp"
@@ -106,8 +111,15 @@ void BM_FlycoMapAndEsdf(benchmark::State& state) {
   auto map = std::make_unique<mapping::OccupancyMap>(config);
   map->recenter(scans.front().origin);
   auto field = std::make_unique<mapping::DistanceField>(*map);
+  if (!cold) {  // steady state: the map has seen every scan of the set once already
+    for (const Scan& scan : scans) {
+      map->integrate(scan.points, scan.origin);
+      field->update();
+    }
+  }
   std::size_t k = 0;
   bool overflow = false;
+  double changed = 0, raised = 0, lowered = 0, visits = 0, walked = 0;
   for (auto _ : state) {
     if (cold) {
       state.PauseTiming();
@@ -118,14 +130,123 @@ void BM_FlycoMapAndEsdf(benchmark::State& state) {
       state.ResumeTiming();
     }
     const Scan& scan = scans[k++ % scans.size()];
-    benchmark::DoNotOptimize(map->integrate(scan.points, scan.origin));
-    overflow |= field->update().queue_overflow;
+    const mapping::IntegrationStats integrated = map->integrate(scan.points, scan.origin);
+    const mapping::DistanceUpdateStats updated = field->update();
+    overflow |= updated.queue_overflow;
+    changed += double(integrated.became_free + integrated.became_occupied);
+    visits += double(integrated.hits + integrated.misses);
+    walked += double(integrated.walked);
+    raised += updated.raised;
+    lowered += updated.lowered;
   }
+  // Per scan: voxels updated, occupancy flips handed to the distance field, and its wave sizes.
+  state.counters["voxels"] = benchmark::Counter(visits, benchmark::Counter::kAvgIterations);
+  state.counters["walked"] = benchmark::Counter(walked, benchmark::Counter::kAvgIterations);
+  state.counters["flips"] = benchmark::Counter(changed, benchmark::Counter::kAvgIterations);
+  state.counters["raised"] = benchmark::Counter(raised, benchmark::Counter::kAvgIterations);
+  state.counters["lowered"] = benchmark::Counter(lowered, benchmark::Counter::kAvgIterations);
   if (overflow) state.SkipWithError("distance-field queue overflowed");
   state.SetLabel(std::string(state.range(0) == 0 ? "simulated Mid-360, default scene" : "real Livox scan (mlcc)") +
                  (cold ? ", first scan" : ", steady state") + ", carving " + std::to_string(state.range(2)) + " m");
 }
-BENCHMARK(BM_FlycoMapAndEsdf)->ArgsProduct({{0, 1}, {0, 1}, {8, 20}})->Unit(benchmark::kMillisecond);
+// The minimum over repetitions is reported next to the median: this machine is a noisy VM and
+// the minimum shows what the code costs when nothing else competes for the caches.
+BENCHMARK(BM_FlycoMapAndEsdf)
+    ->ArgsProduct({{0, 1}, {0, 1}, {8, 20}})
+    ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); });
+
+// The distance-field update alone, on the occupancy changes of each scan: FlyCo's field, and
+// DynamicEDT3D (the dynamic brushfire of Lau et al., the Debian package) on a grid of the same
+// window, both capped at 1.5 m. range(1) as above; occupancy integration is not timed.
+template <class Field>
+void run_esdf_only(benchmark::State& state, Field& field, mapping::OccupancyMap& map, const std::vector<Scan>& scans,
+                   bool cold, const std::function<void()>& reset) {
+  if (!cold) {
+    for (const Scan& scan : scans) {
+      map.integrate(scan.points, scan.origin);
+      field.apply(map);
+    }
+  }
+  std::size_t k = 0;
+  double flips = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    if (cold) reset();
+    const Scan& scan = scans[k++ % scans.size()];
+    map.integrate(scan.points, scan.origin);
+    flips += double(map.changed_voxels().size());
+    state.ResumeTiming();
+    field.apply(map);
+  }
+  state.counters["flips"] = benchmark::Counter(flips, benchmark::Counter::kAvgIterations);
+  state.SetLabel(std::string(state.range(0) == 0 ? "simulated Mid-360, default scene" : "real Livox scan (mlcc)") +
+                 (cold ? ", first scan" : ", steady state"));
+}
+
+constexpr float kEsdfRange = 1.5F;  // m
+
+struct FlycoField {
+  std::unique_ptr<mapping::DistanceField> field;
+  void apply(const mapping::OccupancyMap&) { field->update(); }
+};
+
+struct Edt3dField {
+  std::unique_ptr<DynamicEDT3D> edt;
+  void apply(const mapping::OccupancyMap& map) {
+    const Eigen::Vector3i o = map.window_origin();
+    for (const Eigen::Vector3i& v : map.changed_voxels()) {
+      const Eigen::Vector3i r = v - o;
+      if (map.occupied(v)) {
+        edt->occupyCell(r.x(), r.y(), r.z());
+      } else {
+        edt->clearCell(r.x(), r.y(), r.z());
+      }
+    }
+    edt->update(true);
+  }
+};
+
+void BM_FlycoEsdfOnly(benchmark::State& state) {
+  const auto& scans = scans_for(state);
+  if (scans.empty()) return state.SkipWithError("no scan data");
+  auto map = std::make_unique<mapping::OccupancyMap>(mapping::OccupancyMapConfig{});
+  map->recenter(scans.front().origin);
+  FlycoField field{std::make_unique<mapping::DistanceField>(*map, mapping::DistanceFieldConfig{.max_distance = kEsdfRange})};
+  run_esdf_only(state, field, *map, scans, state.range(1) != 0, [&] {
+    field.field.reset();
+    map = std::make_unique<mapping::OccupancyMap>(mapping::OccupancyMapConfig{});
+    map->recenter(scans.front().origin);
+    field.field = std::make_unique<mapping::DistanceField>(*map, mapping::DistanceFieldConfig{.max_distance = kEsdfRange});
+  });
+}
+// Fixed iteration counts: each timed update sits between untimed integrations, so the library's
+// default of running until 0.5 s were timed would integrate thousands of scans.
+BENCHMARK(BM_FlycoEsdfOnly)->Args({0, 0})->Args({1, 0})->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK(BM_FlycoEsdfOnly)->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond)->Iterations(8);
+
+void BM_DynamicEdt3dOnly(benchmark::State& state) {
+  const auto& scans = scans_for(state);
+  if (scans.empty()) return state.SkipWithError("no scan data");
+  auto map = std::make_unique<mapping::OccupancyMap>(mapping::OccupancyMapConfig{});
+  map->recenter(scans.front().origin);
+  const Eigen::Vector3i size = map->config().size_voxels;
+  const int cap = int(kEsdfRange / map->resolution());
+  auto fresh = [&] {
+    auto edt = std::make_unique<DynamicEDT3D>(cap * cap);
+    edt->initializeEmpty(size.x(), size.y(), size.z(), true);
+    return edt;
+  };
+  Edt3dField field{fresh()};
+  run_esdf_only(state, field, *map, scans, state.range(1) != 0, [&] {
+    map = std::make_unique<mapping::OccupancyMap>(mapping::OccupancyMapConfig{});
+    map->recenter(scans.front().origin);
+    field.edt = fresh();
+  });
+}
+// Re-creating DynamicEDT3D's 256 x 256 x 128 grid for every cold iteration takes seconds.
+BENCHMARK(BM_DynamicEdt3dOnly)->Args({0, 0})->Args({1, 0})->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK(BM_DynamicEdt3dOnly)->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond)->Iterations(4);
 
 void BM_OctomapInsert(benchmark::State& state) {
   const auto& scans = scans_for(state);

@@ -7,100 +7,116 @@
 namespace flyco::mapping {
 namespace {
 
-// Calls visit(x, y, z) for the 26 neighbours of (x, y, z) that lie in the map's window.
-template <class Visit>
-void for_each_neighbour(const OccupancyMap& map, int x, int y, int z, Visit&& visit) {
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        if ((dx | dy | dz) == 0) continue;
-        const int nx = x + dx, ny = y + dy, nz = z + dz;
-        if (map.contains(nx, ny, nz)) visit(nx, ny, nz);
-      }
-}
+constexpr int kNeighbours[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
 
 }  // namespace
 
+bool DistanceField::VoxelQueue::push(const Voxel& v) {
+  if (size_ == items_.size()) return false;
+  std::size_t tail = head_ + size_;
+  if (tail >= items_.size()) tail -= items_.size();
+  items_[tail] = v;
+  ++size_;
+  return true;
+}
+
+bool DistanceField::VoxelQueue::pop(Voxel& v) {
+  if (size_ == 0) return false;
+  v = items_[head_];
+  if (++head_ == items_.size()) head_ = 0;
+  --size_;
+  return true;
+}
+
 DistanceField::DistanceField(const OccupancyMap& map, DistanceFieldConfig config)
-    : map_(map), config_(config) {
+    : map_(map),
+      config_(config),
+      raise_queue_(config.queue_capacity),
+      lower_queue_(config.queue_capacity),
+      window_origin_(map.window_origin()) {
   max_voxels_ = std::min(config.max_distance / float(map.resolution()), 127.0F);
   config_.max_distance = max_voxels_ * float(map.resolution());
   offsets_.assign(map.slot_count(), Offset{});
-  queue_.resize(config.queue_capacity);
 }
 
-void DistanceField::push(int x, int y, int z, DistanceUpdateStats& stats) {
-  if (size_ == queue_.size()) {
-    stats.queue_overflow = true;
-    return;
+// The map's window moved: the ring slots that now hold new space still carry the old space's
+// offsets. They are exactly the slots of the voxels that left, as in OccupancyMap::recenter.
+void DistanceField::follow_window() {
+  const Eigen::Vector3i wanted = map_.window_origin();
+  const Eigen::Vector3i& s = map_.config().size_voxels;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int shift = wanted[axis] - window_origin_[axis];
+    const int count = std::min(std::abs(shift), s[axis]);
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    for (int k = 0; k < count; ++k) {
+      for (int a = 0; a < s[a1]; ++a) {
+        for (int b = 0; b < s[a2]; ++b) {
+          Eigen::Vector3i v;
+          v[axis] = window_origin_[axis] + k;
+          v[a1] = a;
+          v[a2] = b;
+          offsets_[map_.slot(v)] = Offset{};
+        }
+      }
+    }
   }
-  std::size_t tail = head_ + size_;
-  if (tail >= queue_.size()) tail -= queue_.size();
-  queue_[tail] = {x, y, z};
-  ++size_;
+  window_origin_ = wanted;
 }
 
-// Raising: neighbours whose obstacle is gone are reset and raise in turn; neighbours with a
-// valid obstacle are queued so that they lower the reset region again.
+// Raising: a neighbour whose obstacle is gone is reset and raises in turn; a neighbour with a
+// valid obstacle is on the rim of the reset region and will lower it again.
 void DistanceField::raise_around(const Voxel& v, DistanceUpdateStats& stats) {
   ++stats.raised;
-  for_each_neighbour(map_, v.x, v.y, v.z, [&](int nx, int ny, int nz) {
+  for (const auto& n : kNeighbours) {
+    const int nx = v.x + n[0], ny = v.y + n[1], nz = v.z + n[2];
+    if (!map_.contains(nx, ny, nz)) continue;
     Offset& on = offsets_[map_.slot(nx, ny, nz)];
-    if (!has_obstacle(on) || on.raise) return;
-    if (!map_.occupied(nx + on.x, ny + on.y, nz + on.z)) {
+    if (!has_obstacle(on)) continue;
+    if (map_.occupied(nx + on.x, ny + on.y, nz + on.z)) {
+      if (!lower_queue_.push({nx, ny, nz})) stats.queue_overflow = true;
+    } else {
       on = Offset{};
-      on.raise = 1;
+      if (!raise_queue_.push({nx, ny, nz})) stats.queue_overflow = true;
     }
-    push(nx, ny, nz, stats);
-  });
+  }
 }
 
 // Lowering: offer this voxel's obstacle to every neighbour that has none nearer.
 void DistanceField::lower_around(const Voxel& v, const Voxel& obstacle, DistanceUpdateStats& stats) {
   ++stats.lowered;
   const int limit = int(max_voxels_ * max_voxels_);
-  for_each_neighbour(map_, v.x, v.y, v.z, [&](int nx, int ny, int nz) {
+  for (const auto& n : kNeighbours) {
+    const int nx = v.x + n[0], ny = v.y + n[1], nz = v.z + n[2];
     const int ox = obstacle.x - nx, oy = obstacle.y - ny, oz = obstacle.z - nz;
     const int d2 = ox * ox + oy * oy + oz * oz;
-    if (d2 > limit) return;
+    if (d2 > limit || !map_.contains(nx, ny, nz)) continue;
     Offset& on = offsets_[map_.slot(nx, ny, nz)];
-    if (on.raise) return;
-    if (has_obstacle(on)) {
-      const int c2 = on.x * on.x + on.y * on.y + on.z * on.z;
-      if (c2 <= d2 && map_.occupied(nx + on.x, ny + on.y, nz + on.z)) return;
-    }
+    // After the raising wave every offset in the window points at a real obstacle, except
+    // ones that scrolled out of the window, which count as none.
+    if (has_obstacle(on) && on.x * on.x + on.y * on.y + on.z * on.z <= d2 &&
+        map_.contains(nx + on.x, ny + on.y, nz + on.z))
+      continue;
     on = {static_cast<std::int8_t>(ox), static_cast<std::int8_t>(oy), static_cast<std::int8_t>(oz), 0};
-    push(nx, ny, nz, stats);
-  });
+    if (!lower_queue_.push({nx, ny, nz})) stats.queue_overflow = true;
+  }
 }
 
 DistanceUpdateStats DistanceField::update() {
   DistanceUpdateStats stats;
+  if (map_.window_origin() != window_origin_) follow_window();
   for (const Eigen::Vector3i& v : map_.changed_voxels()) {
-    if (!map_.contains(v.x(), v.y(), v.z())) continue;
-    Offset& o = offsets_[map_.slot(v.x(), v.y(), v.z())];
-    if (map_.occupied(v.x(), v.y(), v.z())) {
-      o = {0, 0, 0, 0};  // an obstacle is its own closest obstacle
-    } else {
-      o = Offset{};  // it was an obstacle: everything that pointed at it must be raised
-      o.raise = 1;
-    }
-    push(v.x(), v.y(), v.z(), stats);
+    if (!map_.contains(v)) continue;
+    Offset& o = offsets_[map_.slot(v)];
+    const bool pushed = map_.occupied(v) ? (o = {0, 0, 0, 0}, lower_queue_.push({v.x(), v.y(), v.z()}))
+                                         : (o = Offset{}, raise_queue_.push({v.x(), v.y(), v.z()}));
+    if (!pushed) stats.queue_overflow = true;
   }
-  while (size_ > 0) {
-    const Voxel v = queue_[head_];
-    if (++head_ == queue_.size()) head_ = 0;
-    --size_;
-    Offset& here = offsets_[map_.slot(v.x, v.y, v.z)];
-    if (here.raise) {
-      here.raise = 0;
-      raise_around(v, stats);
-      continue;
-    }
+  Voxel v;
+  while (raise_queue_.pop(v)) raise_around(v, stats);
+  while (lower_queue_.pop(v)) {
+    const Offset& here = offsets_[map_.slot(v.x, v.y, v.z)];
     if (!has_obstacle(here)) continue;
-    const Voxel obstacle{v.x + here.x, v.y + here.y, v.z + here.z};
-    if (!map_.occupied(obstacle.x, obstacle.y, obstacle.z)) continue;  // stale; a raise will come
-    lower_around(v, obstacle, stats);
+    lower_around(v, {v.x + here.x, v.y + here.y, v.z + here.z}, stats);
   }
   return stats;
 }
@@ -110,7 +126,8 @@ float DistanceField::voxel_distance(const Eigen::Vector3i& v) const {
   const Offset& o = offsets_[map_.slot(v)];
   if (!has_obstacle(o)) return config_.max_distance;
   const Eigen::Vector3i off(o.x, o.y, o.z);
-  // Checked lazily: an obstacle that scrolled out of the window or vanished reads as none.
+  // Checked lazily: an obstacle that scrolled out of the window, or was cleared by a scan whose
+  // update() has not run yet, reads as none.
   if (!map_.occupied(v + off)) return config_.max_distance;
   return std::min(config_.max_distance, std::sqrt(float(off.squaredNorm())) * float(map_.resolution()));
 }

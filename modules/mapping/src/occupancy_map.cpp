@@ -2,36 +2,58 @@
 #include "flyco/mapping/occupancy_map.hpp"
 
 #include <algorithm>
-#include <array>
+#include <bit>
+#include <cassert>
 #include <cmath>
+#include <string>
 
 namespace flyco::mapping {
 namespace {
 
-constexpr float kScale = 20.0F;          // log-odds are stored in twentieths
-constexpr std::int8_t kNeverSeen = -128;
-
-int floor_mod(int a, int n) {
-  const int r = a % n;
-  return r < 0 ? r + n : r;
-}
+bool power_of_two_at_least_8(int n) { return n >= 8 && std::has_single_bit(unsigned(n)); }
 
 }  // namespace
 
-OccupancyMap::OccupancyMap(OccupancyMapConfig config) : config_(config) {
-  // The brick layout needs whole bricks along every axis: round the window up.
+platform::Status validate(const OccupancyMapConfig& c) {
+  const char* axes[] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
-    config_.size_voxels[a] = ((std::max(config_.size_voxels[a], 8) + kBrickMask) >> kBrickBits) << kBrickBits;
-    bricks_[std::size_t(a)] = std::size_t(config_.size_voxels[a] >> kBrickBits);
+    if (!power_of_two_at_least_8(c.size_voxels[a]))
+      return platform::Status::error("occupancy map: size_voxels." + std::string(axes[a]) + " = " +
+                                     std::to_string(c.size_voxels[a]) + " must be a power of two >= 8");
   }
+  if (!(c.resolution > 0.0 && std::isfinite(c.resolution)))
+    return platform::Status::error("occupancy map: resolution must be a positive number of metres");
+  if (!(c.log_odds_hit > 0.0F) || !(c.log_odds_miss < 0.0F))
+    return platform::Status::error("occupancy map: log_odds_hit must be > 0 and log_odds_miss < 0");
+  if (!(c.log_odds_min < c.occupied_threshold && c.occupied_threshold < c.log_odds_max) ||
+      c.log_odds_min < -6.3F || c.log_odds_max > 6.3F)
+    return platform::Status::error(
+        "occupancy map: need -6.3 <= log_odds_min < occupied_threshold < log_odds_max <= 6.3");
+  if (!(c.max_hit_range > 0.0F) || !(c.max_clear_range > 0.0F) || !(c.min_ray_length >= 0.0F))
+    return platform::Status::error("occupancy map: ranges must be positive");
+  return platform::Status::ok();
+}
+
+OccupancyMap::OccupancyMap(OccupancyMapConfig config) : config_(config) {
+  assert(validate(config).is_ok());
+  int brick_bits[3];
+  for (int a = 0; a < 3; ++a) {
+    mask_[std::size_t(a)] = unsigned(config_.size_voxels[a]) - 1;
+    brick_bits[a] = std::countr_zero(unsigned(config_.size_voxels[a])) - kBrickBits;
+  }
+  brick_shift_ = {brick_bits[0], brick_bits[0] + brick_bits[1]};
+  const int outer_shift[3] = {3 * kBrickBits, 3 * kBrickBits + brick_shift_[0], 3 * kBrickBits + brick_shift_[1]};
+  for (std::size_t a = 0; a < 3; ++a)
+    axis_[a] = {mask_[a], outer_shift[a], int(a) * kBrickBits, 0, unsigned(config_.size_voxels[int(a)])};
   const std::size_t n = std::size_t(config_.size_voxels.x()) * config_.size_voxels.y() * config_.size_voxels.z();
   log_odds_.assign(n, kNeverSeen);
-  touched_.assign((n + 63) / 64, 0);
-  saturated_free_.assign((n + 63) / 64, 0);
+  bits_.assign((n + 63) / 64, VoxelBits{});
+  dirty_bricks_.assign(((n >> (3 * kBrickBits)) + 63) / 64, 0);
   target_votes_.assign(n, 0);
   other_votes_.assign(n, 0);
   changed_.reserve(1 << 16);
   origin_ = -config_.size_voxels / 2;
+  for (std::size_t a = 0; a < 3; ++a) axis_[a].origin = origin_[int(a)];
   hit_delta_ = quantise(config_.log_odds_hit);
   miss_delta_ = quantise(config_.log_odds_miss);
   min_ = quantise(config_.log_odds_min);
@@ -43,27 +65,14 @@ std::int8_t OccupancyMap::quantise(float log_odds) {
   return static_cast<std::int8_t>(std::clamp(std::lround(log_odds * kScale), -127L, 127L));
 }
 
-Eigen::Vector3i OccupancyMap::to_voxel(const Eigen::Vector3f& p) const {
+Eigen::Vector3i OccupancyMap::voxel_of(const Eigen::Vector3f& p) const {
   const float inv = float(1.0 / config_.resolution);
   return {int(std::floor(p.x() * inv)), int(std::floor(p.y() * inv)), int(std::floor(p.z() * inv))};
 }
 
-bool OccupancyMap::in_window(const Eigen::Vector3i& v) const {
-  const Eigen::Vector3i d = v - origin_;
-  return d.x() >= 0 && d.y() >= 0 && d.z() >= 0 && d.x() < config_.size_voxels.x() &&
-         d.y() < config_.size_voxels.y() && d.z() < config_.size_voxels.z();
-}
-
-bool OccupancyMap::in_window(const Eigen::Vector3f& p) const { return in_window(to_voxel(p)); }
-
-std::size_t OccupancyMap::index(const Eigen::Vector3i& v) const {
-  const auto& s = config_.size_voxels;
-  return index_of_ring({floor_mod(v.x(), s.x()), floor_mod(v.y(), s.y()), floor_mod(v.z(), s.z())});
-}
-
-void OccupancyMap::recenter(const Eigen::Vector3f& center) {
-  const Eigen::Vector3i wanted = to_voxel(center) - config_.size_voxels / 2;
-  if (wanted == origin_) return;
+bool OccupancyMap::recenter(const Eigen::Vector3f& center) {
+  const Eigen::Vector3i wanted = voxel_of(center) - config_.size_voxels / 2;
+  if (wanted == origin_) return false;
   const auto& s = config_.size_voxels;
   // Forget the voxels of the old window that the new one does not contain. A ring cell keeps
   // the same storage for every global voxel congruent to it, so a cell must be cleared when the
@@ -72,67 +81,137 @@ void OccupancyMap::recenter(const Eigen::Vector3f& center) {
     const int shift = wanted[axis] - origin_[axis];
     if (shift == 0) continue;
     const int count = std::min(std::abs(shift), s[axis]);
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
     for (int k = 0; k < count; ++k) {
       // Global coordinate along `axis` that leaves the window.
       const int leaving = shift > 0 ? origin_[axis] + k : origin_[axis] + s[axis] - 1 - k;
-      const int ring = floor_mod(leaving, s[axis]);
-      for (int a = 0; a < s[(axis + 1) % 3]; ++a) {
-        for (int b = 0; b < s[(axis + 2) % 3]; ++b) {
-          std::array<int, 3> r{};
-          r[std::size_t(axis)] = ring;
-          r[std::size_t((axis + 1) % 3)] = a;
-          r[std::size_t((axis + 2) % 3)] = b;
-          const std::size_t i = index_of_ring(r);
+      for (int a = 0; a < s[a1]; ++a) {
+        for (int b = 0; b < s[a2]; ++b) {
+          Eigen::Vector3i v;
+          v[axis] = leaving;
+          v[a1] = a;
+          v[a2] = b;
+          const std::size_t i = slot(v);
           log_odds_[i] = kNeverSeen;
-          saturated_free_[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
+          bits_[i >> 6].saturated_free &= ~(std::uint64_t{1} << (i & 63));
           target_votes_[i] = other_votes_[i] = 0;
         }
       }
     }
     origin_[axis] = wanted[axis];
+    axis_[std::size_t(axis)].origin = wanted[axis];
+  }
+  return true;
+}
+
+void OccupancyMap::record_flip(bool now_occupied, const Eigen::Vector3i& v, IntegrationStats& stats) {
+  if (now_occupied) {
+    ++stats.became_occupied;
+  } else {
+    ++stats.became_free;
+  }
+  if (changed_.size() < changed_.capacity()) {
+    changed_.push_back(v);
+  } else {
+    stats.changes_truncated = true;
   }
 }
 
-void OccupancyMap::observe(std::size_t i, const Eigen::Vector3i& v, std::int8_t delta, IntegrationStats& stats) {
-  std::uint64_t& word = touched_[i >> 6];
+void OccupancyMap::observe_hit(std::size_t i, const Eigen::Vector3i& v, IntegrationStats& stats) {
+  VoxelBits& bits = bits_[i >> 6];
   const std::uint64_t bit = std::uint64_t{1} << (i & 63);
-  if (word & bit) return;
-  word |= bit;
-  std::uint64_t& saturated = saturated_free_[i >> 6];
-  if (delta < 0 && (saturated & bit)) {
-    ++stats.misses;
-    return;
-  }
+  if (bits.touched & bit) return;
+  bits.touched |= bit;
+  bits.saturated_free &= ~bit;
+  dirty_bricks_[i >> 15] |= std::uint64_t{1} << ((i >> 9) & 63);
+  ++stats.hits;
   std::int8_t& lo = log_odds_[i];
   const bool was_occupied = lo != kNeverSeen && lo > threshold_;
-  const int base = lo == kNeverSeen ? 0 : lo;
-  lo = static_cast<std::int8_t>(std::clamp<int>(base + delta, min_, max_));
-  const bool now_occupied = lo > threshold_;
-  if (lo == min_) {
-    saturated |= bit;
-  } else {
-    saturated &= ~bit;
-  }
-  if (delta > 0) {
-    ++stats.hits;
-  } else {
-    ++stats.misses;
-  }
-  if (now_occupied != was_occupied) {  // unknown -> free is no change for the distance field
-    if (now_occupied) {
-      ++stats.became_occupied;
-    } else {
-      ++stats.became_free;
+  lo = static_cast<std::int8_t>(std::min<int>((lo == kNeverSeen ? 0 : lo) + hit_delta_, max_));
+  if (!was_occupied && lo > threshold_) record_flip(true, v, stats);
+}
+
+inline bool OccupancyMap::observe_miss(std::size_t i, IntegrationStats& stats) {
+  VoxelBits& bits = bits_[i >> 6];
+  const std::uint64_t bit = std::uint64_t{1} << (i & 63);
+  if (bits.touched & bit) return false;
+  bits.touched |= bit;
+  ++stats.misses;
+  if (bits.saturated_free & bit) return false;
+  dirty_bricks_[i >> 15] |= std::uint64_t{1} << ((i >> 9) & 63);
+  std::int8_t& lo = log_odds_[i];
+  const bool was_occupied = lo != kNeverSeen && lo > threshold_;
+  lo = static_cast<std::int8_t>(std::max<int>((lo == kNeverSeen ? 0 : lo) + miss_delta_, min_));
+  if (lo == min_) bits.saturated_free |= bit;
+  return was_occupied && lo <= threshold_;
+}
+
+// Free space along one ray, from the origin's voxel towards `end`'s: one voxel per slab of the
+// ray's major axis, the one the ray crosses at the slab's mid-plane (a 26-connected line, as
+// Bresenham's). The face-connected walk of Amanatides and Woo visits up to 1.7 times as many
+// voxels and picks its axis with a branch that cannot be predicted; this walk is two additions
+// per voxel. The voxels it leaves out are ones the ray only clips at an edge or a corner, so
+// the space it marks free is a subset of the space the ray really crossed.
+//
+// When the segment ends at the ray's return, its last slab is left alone altogether: the voxel
+// there that the line would pick can be a neighbour of the hit voxel on the same surface.
+//
+// A voxel's slot is a sum of one term per axis (see slot()), so the walk keeps the major and
+// the two minor coordinates in plain scalars and never indexes a vector by the ray's axis:
+// indexed stores reloaded on the next step chained every step through memory.
+void OccupancyMap::carve(const Eigen::Vector3f& origin, const Eigen::Vector3f& end, bool stop_before_end,
+                         IntegrationStats& stats) {
+  const double inv = 1.0 / config_.resolution;
+  const Eigen::Vector3d o = origin.cast<double>() * inv, e = end.cast<double>() * inv;  // voxel units
+  const Eigen::Vector3d d = e - o;
+  int m = 0;
+  if (std::abs(d.y()) > std::abs(d[m])) m = 1;
+  if (std::abs(d.z()) > std::abs(d[m])) m = 2;
+  const int a1 = (m + 1) % 3, a2 = (m + 2) % 3;
+  const Eigen::Vector3i start = voxel_of(origin);
+  const int last = int(std::floor(e[m]));
+  const int step = last >= start[m] ? 1 : -1;
+  const int slabs = std::abs(last - start[m]) + (stop_before_end ? 0 : 1);
+  if (slabs <= 0) return;
+  stats.walked += std::uint32_t(slabs);
+  const bool inside = contains(start) && contains(voxel_of(end));  // a box holds the whole segment
+  const AxisLayout& lm = axis_[std::size_t(m)];
+  const AxisLayout& l1 = axis_[std::size_t(a1)];
+  const AxisLayout& l2 = axis_[std::size_t(a2)];
+  // Minor coordinates at the mid-plane of each slab, in voxel units, floored by truncating
+  // after a large positive shift (exact in double for any map within ~100 km).
+  constexpr double kShift = 1 << 20;
+  const double slope1 = d[m] != 0 ? d[a1] / d[m] : 0.0, slope2 = d[m] != 0 ? d[a2] / d[m] : 0.0;
+  const double along = double(start[m] + step) + 0.5 - o[m];  // signed, from the origin along m
+  double c1 = o[a1] + along * slope1 + kShift, c2 = o[a2] + along * slope2 + kShift;
+  const double inc1 = step * slope1, inc2 = step * slope2;
+  int im = start[m], j1 = start[a1], j2 = start[a2];  // the origin's own voxel first
+  for (int k = 0; k < slabs; ++k) {
+    if (inside || (lm.contains(im) && l1.contains(j1) && l2.contains(j2))) {
+      if (observe_miss(lm.part(im) | l1.part(j1) | l2.part(j2), stats)) {
+        Eigen::Vector3i v;
+        v[m] = im;
+        v[a1] = j1;
+        v[a2] = j2;
+        record_flip(false, v, stats);
+      }
     }
-    if (changed_.size() < changed_.capacity()) changed_.push_back(v);
+    im += step;
+    j1 = int(c1) - int(kShift);
+    j2 = int(c2) - int(kShift);
+    c1 += inc1;
+    c2 += inc2;
   }
 }
 
 IntegrationStats OccupancyMap::integrate(std::span<const LabeledPoint> points, const Eigen::Vector3f& origin) {
   IntegrationStats stats;
   changed_.clear();
-  std::fill(touched_.begin(), touched_.end(), 0);  // 1.6 MB for the default window
-  const float res = float(config_.resolution);
+  for (VoxelBits& b : bits_) b.touched = 0;  // 1 MB for the default window
+  if (!origin.allFinite()) {
+    stats.points = stats.rejected = std::uint32_t(points.size());
+    return stats;
+  }
   // Pass 1: endpoints. Hits first, so a ray passing through a voxel that another point hit in
   // this scan leaves it occupied (thin structures would otherwise be erased by grazing rays).
   for (const LabeledPoint& pt : points) {
@@ -143,80 +222,44 @@ IntegrationStats OccupancyMap::integrate(std::span<const LabeledPoint> points, c
     }
     const float range = (pt.position - origin).norm();
     if (range < config_.min_ray_length || range > config_.max_hit_range) continue;
-    const Eigen::Vector3i v = to_voxel(pt.position);
-    if (!in_window(v)) continue;
-    const std::size_t i = index(v);
+    const Eigen::Vector3i v = voxel_of(pt.position);
+    if (!contains(v)) {
+      ++stats.outside;
+      continue;
+    }
+    const std::size_t i = slot(v);
     if (pt.label == PointLabel::kTarget && target_votes_[i] < 255) ++target_votes_[i];
     if (pt.label == PointLabel::kNonTarget && other_votes_[i] < 255) ++other_votes_[i];
-    observe(i, v, hit_delta_, stats);
+    observe_hit(i, v, stats);
   }
-  // Pass 2: free space along every ray (3D DDA, Amanatides and Woo), up to the voxel before
-  // the endpoint, at most max_clear_range. The walk keeps the voxel's offset in the window and
-  // its ring index up to date step by step, so the inner loop has no division or modulo.
-  const auto& size = config_.size_voxels;
+  // Pass 2: free space along every ray up to the voxel before its return, at most
+  // max_clear_range from the sensor.
   for (const LabeledPoint& pt : points) {
     if (!pt.position.allFinite()) continue;
-    Eigen::Vector3f d = pt.position - origin;
+    const Eigen::Vector3f d = pt.position - origin;
     const float range = d.norm();
     if (range < config_.min_ray_length) continue;
-    d /= range;
-    const float length = std::min(range, config_.max_clear_range);
-    Eigen::Vector3i v = to_voxel(origin);
-    const Eigen::Vector3i last = to_voxel(origin + d * length);
-    const bool endpoint_is_hit = range <= config_.max_clear_range;
-    std::array<int, 3> step{}, rel{}, ring{};
-    std::array<float, 3> t_max{}, t_delta{};
-    for (int a = 0; a < 3; ++a) {
-      step[a] = d[a] > 0 ? 1 : (d[a] < 0 ? -1 : 0);
-      const float boundary = (float(v[a]) + (step[a] > 0 ? 1.0F : 0.0F)) * res;
-      t_max[a] = step[a] != 0 ? (boundary - origin[a]) / d[a] : INFINITY;
-      t_delta[a] = step[a] != 0 ? res / std::abs(d[a]) : INFINITY;
-      rel[a] = v[a] - origin_[a];
-      ring[a] = floor_mod(v[a], size[a]);
-    }
-    while (true) {
-      if (endpoint_is_hit && v == last) break;
-      if (unsigned(rel[0]) < unsigned(size.x()) && unsigned(rel[1]) < unsigned(size.y()) &&
-          unsigned(rel[2]) < unsigned(size.z())) {
-        observe(index_of_ring(ring), v, miss_delta_, stats);
-      }
-      if (v == last) break;
-      int a = 0;
-      if (t_max[1] < t_max[a]) a = 1;
-      if (t_max[2] < t_max[a]) a = 2;
-      if (t_max[a] > length) break;  // float slack: the end voxel was stepped past
-      v[a] += step[a];
-      rel[a] += step[a];
-      t_max[a] += t_delta[a];
-      ring[a] += step[a];
-      if (ring[a] == size[a]) {
-        ring[a] = 0;
-      } else if (ring[a] < 0) {
-        ring[a] = size[a] - 1;
-      }
+    if (range <= config_.max_clear_range) {
+      carve(origin, pt.position, range <= config_.max_hit_range, stats);
+    } else {
+      carve(origin, origin + d * (config_.max_clear_range / range), false, stats);
     }
   }
   return stats;
 }
 
 VoxelState OccupancyMap::state(const Eigen::Vector3f& p) const {
-  const Eigen::Vector3i v = to_voxel(p);
-  if (!in_window(v)) return VoxelState::kUnknown;
-  const std::int8_t lo = log_odds_[index(v)];
+  const Eigen::Vector3i v = voxel_of(p);
+  if (!contains(v)) return VoxelState::kUnknown;
+  const std::int8_t lo = log_odds_[slot(v)];
   if (lo == kNeverSeen) return VoxelState::kUnknown;
   return lo > threshold_ ? VoxelState::kOccupied : VoxelState::kFree;
 }
 
-bool OccupancyMap::occupied(const Eigen::Vector3i& v) const {
-  if (!in_window(v)) return false;
-  const std::int8_t lo = log_odds_[index(v)];
-  return lo != kNeverSeen && lo > threshold_;
-}
-
 float OccupancyMap::target_share(const Eigen::Vector3f& p) const {
-  const Eigen::Vector3i v = to_voxel(p);
-  if (!in_window(v)) return -1.0F;
-  const std::size_t i = index(v);
+  const Eigen::Vector3i v = voxel_of(p);
+  if (!contains(v)) return -1.0F;
+  const std::size_t i = slot(v);
   const int total = target_votes_[i] + other_votes_[i];
   return total == 0 ? -1.0F : float(target_votes_[i]) / float(total);
 }

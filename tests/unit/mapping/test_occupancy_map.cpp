@@ -11,7 +11,7 @@ namespace {
 
 OccupancyMapConfig small() {
   OccupancyMapConfig c;
-  c.size_voxels = {100, 100, 40};  // 10 x 10 x 4 m
+  c.size_voxels = {128, 128, 64};  // 12.8 x 12.8 x 6.4 m
   return c;
 }
 
@@ -98,6 +98,59 @@ TEST(OccupancyMap, RecenteringForgetsWhatScrollsOutAndKeepsTheRest) {
   EXPECT_EQ(map.state({7.02F, 0.02F, 1.02F}), VoxelState::kUnknown);
   map.recenter({0, 0, 1});
   EXPECT_EQ(map.state({-2.98F, 0.02F, 1.02F}), VoxelState::kUnknown) << "forgotten, not restored";
+}
+
+}  // namespace
+}  // namespace flyco::mapping
+
+namespace flyco::mapping {
+namespace {
+
+TEST(OccupancyMapConfig, RejectsWhatTheRingCannotHold) {
+  OccupancyMapConfig c;
+  EXPECT_TRUE(validate(c).is_ok());
+  c.size_voxels.y() = 100;
+  const platform::Status s = validate(c);
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_NE(s.message().find("size_voxels.y"), std::string::npos) << s.message();
+  c = {};
+  c.occupied_threshold = 5.0F;
+  EXPECT_FALSE(validate(c).is_ok());
+  c = {};
+  c.resolution = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(validate(c).is_ok());
+}
+
+TEST(OccupancyMap, DrainVisitsChangedVoxelsOnce) {
+  OccupancyMapConfig c;
+  c.size_voxels = {64, 64, 32};
+  OccupancyMap map(c);
+  map.integrate(std::vector<LabeledPoint>{{{1.05F, 0.05F, 0.05F}, PointLabel::kTarget}}, {0.05F, 0.05F, 0.05F});
+  int occupied = 0, free = 0;
+  map.drain_dirty([&](const VoxelSnapshot& v) {
+    if (v.log_odds > 0) {
+      ++occupied;
+      EXPECT_EQ(v.voxel, Eigen::Vector3i(10, 0, 0));
+      EXPECT_EQ(v.target_votes, 1);
+    } else {
+      ++free;
+    }
+  });
+  EXPECT_EQ(occupied, 1);
+  EXPECT_EQ(free, 10) << "the ray's voxels from the sensor up to the hit";
+  int again = 0;
+  map.drain_dirty([&](const VoxelSnapshot&) { ++again; });
+  EXPECT_EQ(again, 0);
+}
+
+TEST(OccupancyMap, NonFiniteSensorOriginRejectsTheScan) {
+  OccupancyMapConfig c;
+  c.size_voxels = {64, 64, 32};
+  OccupancyMap map(c);
+  const IntegrationStats s = map.integrate(std::vector<LabeledPoint>{{{1, 0, 0}, PointLabel::kTarget}},
+                                           {std::numeric_limits<float>::quiet_NaN(), 0, 0});
+  EXPECT_EQ(s.rejected, 1U);
+  EXPECT_EQ(map.state({1.0F, 0.0F, 0.0F}), VoxelState::kUnknown);
 }
 
 }  // namespace

@@ -2,14 +2,20 @@
 #pragma once
 // Incremental Euclidean distance field over the occupancy map's window (paper: ESDF from the
 // OGM, after FIESTA). Each voxel keeps the offset to its closest obstacle voxel; changes of
-// occupancy start two waves through the 26-neighbourhood (the dynamic brushfire of Lau et al.,
-// as DynamicEDT3D uses): a lowering wave from new obstacles and a raising wave that resets
-// voxels whose obstacle disappeared, after which lowering refills them. Only voxels within
+// occupancy start two waves (the dynamic brushfire of Lau et al., as DynamicEDT3D uses): a
+// raising wave that resets the voxels whose obstacle disappeared, run to completion first so no
+// stale obstacle is left, then a lowering wave from new obstacles and from the raised region's
+// rim. Waves travel through the 6-neighbourhood, as FIESTA does by default: a closest-obstacle
+// offset carried that way is exact to within a small fraction of a voxel (measured in the unit
+// tests against brute force) at a quarter of the 26-neighbourhood's cost. Only voxels within
 // `max_distance` of an obstacle are touched, so an update costs what changed, not the window.
 //
-// Distances are unsigned (occupied voxels read 0); unknown space counts as free here, and the
-// planner decides what unknown means. Offsets are int8, so max_distance is at most 12.7 m at
-// 0.1 m. Storage is allocated at construction; update() does not allocate.
+// Distances are unsigned (occupied voxels read 0): LiDAR obstacles are one-voxel shells with
+// unknown interiors, so a negative inside distance would carry no information. Unknown space
+// counts as free here; the planner decides what unknown means. Offsets are int8, so
+// max_distance is at most 12.7 m at 0.1 m. When the map's window moves, the slabs that scrolled
+// in are reset at the next update(). Storage is allocated at construction; update() does not
+// allocate.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -47,14 +53,26 @@ class DistanceField {
   static constexpr std::int8_t kNone = -128;
   struct Offset {
     std::int8_t x = kNone, y = 0, z = 0;
-    std::uint8_t raise = 0;
+    std::uint8_t unused = 0;  // keeps the entry 4 bytes
   };
   struct Voxel {
     int x, y, z;
   };
   float voxel_distance(const Eigen::Vector3i& v) const;
   bool has_obstacle(const Offset& o) const { return o.x != kNone; }
-  void push(int x, int y, int z, DistanceUpdateStats& stats);
+  // A FIFO over preallocated storage; push() reports overflow instead of growing.
+  class VoxelQueue {
+   public:
+    explicit VoxelQueue(std::size_t capacity) : items_(capacity) {}
+    bool push(const Voxel& v);
+    bool pop(Voxel& v);
+    bool empty() const { return size_ == 0; }
+
+   private:
+    std::vector<Voxel> items_;
+    std::size_t head_ = 0, size_ = 0;
+  };
+  void follow_window();
   void raise_around(const Voxel& v, DistanceUpdateStats& stats);
   void lower_around(const Voxel& v, const Voxel& obstacle, DistanceUpdateStats& stats);
 
@@ -62,8 +80,8 @@ class DistanceField {
   DistanceFieldConfig config_;
   float max_voxels_;  // max_distance in voxels
   std::vector<Offset> offsets_;
-  std::vector<Voxel> queue_;  // ring
-  std::size_t head_ = 0, size_ = 0;
+  VoxelQueue raise_queue_, lower_queue_;
+  Eigen::Vector3i window_origin_;  // the map's window when offsets_ was last brought up to date
 };
 
 }  // namespace flyco::mapping
