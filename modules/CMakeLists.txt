@@ -1,4 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
 # modules: one folder per stage (perception, mapping, prediction, planning, control, mission),
-# each a pure core plus a thin runtime wrapper, declared with flyco_library(). None exists yet.
+# each a pure core plus a thin runtime wrapper, declared with flyco_library().
 add_subdirectory(mapping)
+add_subdirectory(perception)

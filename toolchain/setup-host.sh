@@ -19,7 +19,9 @@ library_packages=(
   libembree-dev         # ray casting in the simulator (hal/sim/src/world.cpp)
   libassimp-dev         # OBJ/PLY/STL/OFF mesh loading in the simulator
   libopencv-videoio-dev libopencv-imgproc-dev libopencv-imgcodecs-dev  # camera back end
-  liboctomap-dev libdynamicedt3d-dev   # mapping benchmark baselines (tests/bench/bench_mapping)
+  liboctomap-dev        # the mission map export (modules/mapping/octomap) and a mapping baseline
+  libdynamicedt3d-dev   # distance-field baseline (tests/bench/bench_mapping)
+  libopencv-video-dev libopencv-dnn-dev  # perception: box Kalman filter, segmentation inference
 )
 # Cross toolchain for the Jetson Orin NX and the emulator that runs its tests here.
 cross_packages=(

@@ -57,7 +57,7 @@ function(flyco_find_opencv_modules)
   endforeach()
 endfunction()
 if(NOT CMAKE_CROSSCOMPILING)
-  flyco_find_opencv_modules(core imgproc imgcodecs videoio)
+  flyco_find_opencv_modules(core imgproc imgcodecs videoio video dnn)
 endif()
 
 if(FLYCO_BUILD_TESTS)

@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: Apache-2.0
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "flyco/perception/geometric_clusters.hpp"
+
+namespace flyco::perception {
+namespace {
+
+// A camera at the origin looking along +x (world ENU), 320 x 240.
+CameraView looking_east() {
+  CameraView v;
+  v.intrinsics = {320, 240, 200, 200, 160, 120};
+  Eigen::Matrix3d r;  // optical x = -world y, optical y = -world z, optical z = world x
+  r << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  v.world_from_camera.linear() = r;
+  v.world_from_camera.translation() = Eigen::Vector3d(0, 0, 2);
+  return v;
+}
+
+// A wall facing the camera at x = 10 covering y in [y0, y1], z in [0, 4], sampled every 5 cm,
+// plus ground points.
+void wall(float y0, float y1, std::vector<Eigen::Vector3f>& pts) {
+  for (float y = y0; y <= y1; y += 0.05F)
+    for (float z = 0.0F; z <= 4.0F; z += 0.05F) pts.emplace_back(10.0F, y, z);
+}
+
+cv::Mat1b mask_of(const CameraView& view, float y0, float y1) {
+  // The wall's projection: u from y, v from z.
+  cv::Mat1b m(240, 320, std::uint8_t{0});
+  cv::Point2f a, b;
+  float d;
+  view.project({10, y1, 4}, a, d);
+  view.project({10, y0, 0.01F}, b, d);
+  cv::rectangle(m, cv::Point(int(a.x), int(a.y)), cv::Point(int(b.x), int(b.y)), cv::Scalar(255), cv::FILLED);
+  return m;
+}
+
+TEST(GeometricClusters, SplitsATouchingNeighbourAlongTheFirstMask) {
+  std::vector<Eigen::Vector3f> pts;
+  wall(-2.0F, 0.0F, pts);  // target
+  wall(0.05F, 2.0F, pts);  // neighbour, touching: DBSCAN joins them
+  for (float x = 2; x < 20; x += 0.2F)
+    for (float y = -3; y < 3; y += 0.2F) pts.emplace_back(x, y, 0.02F);  // ground
+  const CameraView view = looking_east();
+  GeometricClusters clusters;
+  clusters.initialise(pts, view, mask_of(view, -2.0F, 0.0F));
+  EXPECT_EQ(clusters.label_at({10, -1, 2}), CellLabel::kTarget);
+  EXPECT_EQ(clusters.label_at({10, 1, 2}), CellLabel::kOther);
+  EXPECT_EQ(clusters.label_at({5, 0, 0.02F}), CellLabel::kGround);
+  // New points: the target grows upwards (joins the nearest, target cells), the neighbour too.
+  std::vector<Eigen::Vector3f> more{{10.0F, -1.0F, 4.3F}, {10.0F, 1.5F, 4.3F}};
+  clusters.add(more, CameraView{}, {});
+  EXPECT_EQ(clusters.label_at({10, -1, 4.3F}), CellLabel::kTarget);
+  EXPECT_EQ(clusters.label_at({10, 1.5F, 4.3F}), CellLabel::kOther);
+  // Projection of the visible target cells covers the target's part of the image.
+  std::vector<Eigen::Vector3f> centres;
+  cv::Mat1b projected, covered;
+  clusters.visible_targets(view, centres, projected, covered);
+  EXPECT_GT(cv::countNonZero(covered), cv::countNonZero(projected)) << "the neighbour is covered too";
+  EXPECT_GT(centres.size(), 100U);
+  const cv::Mat1b expected(mask_of(view, -2.0F, 0.0F));
+  cv::Mat1b both;
+  cv::bitwise_and(projected, expected, both);
+  EXPECT_GT(double(cv::countNonZero(both)) / cv::countNonZero(expected), 0.85);
+  EXPECT_LT(cv::countNonZero(projected) - cv::countNonZero(both), cv::countNonZero(expected) / 5);
+}
+
+TEST(GeometricClusters, HiddenCellsAreNotRelabeled) {
+  std::vector<Eigen::Vector3f> pts;
+  wall(-2.0F, 2.0F, pts);
+  // A pillar in front of the wall's middle, 5 m from the camera.
+  for (float y = -0.3F; y <= 0.3F; y += 0.05F)
+    for (float z = 0.0F; z <= 4.0F; z += 0.05F) pts.emplace_back(5.0F, y, z);
+  const CameraView view = looking_east();
+  GeometricClusters clusters;
+  clusters.initialise(pts, view, mask_of(view, -2.0F, 2.0F));
+  ASSERT_EQ(clusters.label_at({10, 1.5F, 2}), CellLabel::kTarget);
+  // A corrected mask that excludes the wall behind the pillar must not relabel the hidden part.
+  cv::Mat1b mask = mask_of(view, -2.0F, 2.0F);
+  cv::Point2f a;
+  float d;
+  view.project({5, 0, 2}, a, d);
+  cv::rectangle(mask, cv::Rect(int(a.x) - 12, 0, 24, 240), cv::Scalar(0), cv::FILLED);
+  clusters.relabel_visible(view, mask);
+  EXPECT_EQ(clusters.label_at({10, 0.0F, 2}), CellLabel::kTarget) << "behind the pillar: not seen, kept";
+  EXPECT_EQ(clusters.label_at({5, 0.0F, 2}), CellLabel::kOther) << "the pillar itself";
+}
+
+}  // namespace
+}  // namespace flyco::perception
