@@ -18,6 +18,10 @@ if(TARGET flyco::opencv_core AND TARGET flyco::opencv_imgproc AND TARGET flyco::
   flyco_library(perception_sim SOURCES sim/src/sim_segmenter.cpp INCLUDE sim/include
                 DEPS flyco::perception PRIVATE_DEPS flyco::opencv_imgproc)
   target_compile_options(flyco_perception_sim PRIVATE $<$<CONFIG:Debug>:-O1>)
+  if(TARGET flyco::opencv_dnn)
+    flyco_library(perception_dnn SOURCES dnn/src/dnn_segmenter.cpp INCLUDE dnn/include
+                  DEPS flyco::perception flyco::opencv_dnn PRIVATE_DEPS flyco::opencv_imgproc)
+  endif()
 elseif(NOT CMAKE_CROSSCOMPILING)
   message(WARNING "OpenCV core/imgproc/video not found: modules/perception is not built")
 endif()

@@ -21,3 +21,8 @@ if(FLYCO_BUILD_SIM)
     target_compile_definitions(bench_mapping PRIVATE FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 endif()
+if(FLYCO_BUILD_SIM AND TARGET flyco_perception_sim)
+  #   ./build/host-release/tests/bench/bench_perception
+  flyco_bench(bench_perception SOURCES bench_perception.cpp DEPS flyco::perception_sim flyco::hal_sim flyco::opencv_imgproc)
+  target_include_directories(bench_perception PRIVATE ${PROJECT_SOURCE_DIR}/tests/scenario)
+endif()

@@ -62,8 +62,23 @@ class AblationFlight {
   static constexpr int kFrames = 300;
   static constexpr int kLookAwayBegin = 120, kLookAwayEnd = 145;
 
-  AblationFlight(const AblationWorld& w, int rays_per_frame = 1500)
-      : w_(w), camera_({.width = 320, .height = 180, .horizontal_fov_deg = 84.0, .max_range = 200.0}), rays_(rays_per_frame) {}
+  // The test flies 320 x 180 frames with 1,500 rays each (few return: from 6 m up the Mid-360's
+  // -7 degree lower edge meets the ground beyond its range); the benchmark the full 640 x 360
+  // camera and the 20,000 rays the Mid-360 casts in 100 ms.
+  AblationFlight(const AblationWorld& w, int rays_per_frame = 1500, int width = 320, int height = 180)
+      : w_(w), camera_({.width = width, .height = height, .horizontal_fov_deg = 84.0, .max_range = 200.0}), rays_(rays_per_frame) {}
+
+  // LiDAR returns only, at frame k's pose, until at least `count` points were collected.
+  void scan_points(int k, std::size_t count, AblationFrame& out) {
+    hal::sim::RenderedImage image;
+    frame(k, out, image);
+    AblationFrame more = out;
+    while (out.points.size() < count) {
+      scan(more, 20'000);
+      out.points.insert(out.points.end(), more.points.begin(), more.points.end());
+      out.point_objects.insert(out.point_objects.end(), more.point_objects.begin(), more.point_objects.end());
+    }
+  }
 
   // Frame k's pose, image, object ids and LiDAR points.
   void frame(int k, AblationFrame& out, hal::sim::RenderedImage& image) {
