@@ -3,7 +3,8 @@
 // The onboard drivers (real Mid-360 driver over UDP, real R SDK gimbal driver over the CAN test
 // transport, the simulated flight controller) running on lockstep threads against the
 // simulator, with the caller's thread as the simulation driver: the composition flyco-sim runs,
-// and the one the HIL tests and the simulator benchmark use.
+// and the one the HIL tests and the simulator benchmark use. With enable_mapping(), a 10 Hz
+// mapping thread builds the map from the driver's packets and the telemetry's poses.
 #include <unistd.h>
 
 #include <atomic>
@@ -13,7 +14,9 @@
 #include "flyco/hal/dji_rsdk/rsdk_gimbal.hpp"
 #include "flyco/hal/livox/mid360_driver.hpp"
 #include "flyco/hal/sim/simulator.hpp"
+#include "flyco/mapping/mapping_stage.hpp"
 #include "flyco/platform/rate_loop.hpp"
+#include "flyco/platform/spsc_ring.hpp"
 #include "flyco/platform/sim_clock.hpp"
 #include "flyco/platform/thread_group.hpp"
 
@@ -52,9 +55,20 @@ class LockstepStack {
         sim_(world, with_unique_ports(config), clock_),
         lidar_(clock_, lidar_config()),
         gimbal_(clock_, sim_.onboard_can(), {}),
-        threads_({.realtime = false, .fold_cpus = false, .lockstep = &clock_}) {}
+        threads_({.realtime = false, .fold_cpus = false, .lockstep = &clock_}),
+        lidar_offset_(config.lidar_offset) {}
 
   ~LockstepStack() { stop(); }
+
+  // Before start(): run the mapping stage on its own 10 Hz thread. The LiDAR thread hands it
+  // the packets and the telemetry's poses (sampled every 10 ms) through two SPSC rings.
+  void enable_mapping(mapping::MappingStageConfig config) {
+    config.scans.lidar_in_body.translation() =
+        Eigen::Vector3d(lidar_offset_.x, lidar_offset_.y, lidar_offset_.z);
+    mapping_ = std::make_unique<mapping::MappingStage>(config);
+    packet_ring_ = std::make_unique<PacketRing>();
+    pose_ring_ = std::make_unique<PoseRing>();
+  }
 
   platform::Status start(std::function<void(platform::Nanos)> control) {
     control_ = std::move(control);
@@ -78,7 +92,17 @@ class LockstepStack {
                        [this](platform::LoopContext&) {
                          lidar_.service(0ns);
                          hal::LidarPacket p;
-                         while (lidar_.read_packet(p)) packets_.fetch_add(1);
+                         while (lidar_.read_packet(p)) {
+                           packets_.fetch_add(1);
+                           if (packet_ring_ && !packet_ring_->try_push(p)) mapping_drops_.fetch_add(1);
+                         }
+                         if (pose_ring_) {
+                           mapping::Pose pose;
+                           if (mapping::pose_from_telemetry(fc().telemetry(), pose) && pose.t != last_pose_t_) {
+                             last_pose_t_ = pose.t;
+                             if (!pose_ring_->try_push(pose)) mapping_drops_.fetch_add(1);
+                           }
+                         }
                          hal::ImuSample imu;
                          while (lidar_.read_imu(imu)) imu_samples_.fetch_add(1);
                        },
@@ -92,6 +116,24 @@ class LockstepStack {
                  [this](const std::atomic<bool>& stop) {
                    control_loop_.run([this](platform::LoopContext& ctx) { control_(ctx.now()); }, stop);
                  });
+    if (mapping_) {
+      threads_.add({"mapping", SchedPolicy::kOther, 0, CpuSet::of({0}), 100ms, "", 256 * 1024, 10ms},
+                   [this](const std::atomic<bool>& stop) {
+                     mapping_loop_.run(
+                         [this](platform::LoopContext&) {
+                           // Lockstep charges a fixed compute time to the clock; the real CPU
+                           // time of each cycle is kept here as well.
+                           const platform::Nanos cpu0 = platform::cpu_stopwatch_now();
+                           mapping::Pose pose;
+                           while (pose_ring_->try_pop(pose)) mapping_->add_pose(pose);
+                           while (packet_ring_->try_pop(packet_)) mapping_->add_packet(packet_);
+                           const std::int64_t cpu = (platform::cpu_stopwatch_now() - cpu0).count();
+                           if (cpu > mapping_cpu_max_ns_.load()) mapping_cpu_max_ns_.store(cpu);
+                           mapping_cpu_sum_ns_.fetch_add(cpu);
+                         },
+                         stop);
+                   });
+    }
     if (auto t = threads_.start(); !t) return t;
     started_ = true;
     return platform::Status::ok();
@@ -123,8 +165,16 @@ class LockstepStack {
   hal::FlightController& fc() { return sim_.flight_controller(); }
   std::uint64_t packets() const { return packets_.load(); }
   std::uint64_t imu_samples() const { return imu_samples_.load(); }
+  // After stop(): the mapping stage (null unless enabled) and its loop's statistics.
+  const mapping::MappingStage* mapping() const { return mapping_.get(); }
+  platform::LoopStats mapping_loop_stats() const { return mapping_loop_.stats(); }
+  std::uint64_t mapping_drops() const { return mapping_drops_.load(); }
+  std::int64_t mapping_cpu_max_ns() const { return mapping_cpu_max_ns_.load(); }
+  std::int64_t mapping_cpu_sum_ns() const { return mapping_cpu_sum_ns_.load(); }
 
  private:
+  using PacketRing = platform::SpscRing<hal::LidarPacket, 1024>;  // ~0.5 s of packets
+  using PoseRing = platform::SpscRing<mapping::Pose, 128>;
   static hal::sim::SimulatorConfig with_unique_ports(hal::sim::SimulatorConfig c) {
     c.livox.ports = unique_livox_ports();
     return c;
@@ -145,7 +195,16 @@ class LockstepStack {
   platform::RateLoop lidar_loop_{clock_, 10ms, 5ms};
   platform::RateLoop gimbal_loop_{clock_, 20ms, 5ms};
   platform::RateLoop control_loop_{clock_, 20ms, 5ms};
+  platform::RateLoop mapping_loop_{clock_, 100ms, 10ms};  // 10 Hz, within the 10 ms budget
+  std::unique_ptr<mapping::MappingStage> mapping_;
+  std::unique_ptr<PacketRing> packet_ring_;
+  std::unique_ptr<PoseRing> pose_ring_;
+  hal::LidarPacket packet_;
+  platform::Nanos last_pose_t_{-1};
+  std::atomic<std::uint64_t> mapping_drops_{0};
+  std::atomic<std::int64_t> mapping_cpu_max_ns_{0}, mapping_cpu_sum_ns_{0};  // written by the mapping thread only
   platform::ThreadGroup threads_;
+  hal::Vec3 lidar_offset_;  // where the simulator mounts the Mid-360 on the body
   std::function<void(platform::Nanos)> control_;
   std::atomic<std::uint64_t> packets_{0}, imu_samples_{0};
   platform::Nanos now_{0};

@@ -9,6 +9,7 @@ flyco_library(mapping
     src/target_map.cpp
     src/pose_history.cpp
     src/scan_assembler.cpp
+    src/mapping_stage.cpp
   DEPS Eigen3::Eigen flyco::platform flyco::hal)
 # Voxel loops over Eigen types are ~100x slower unoptimised; build them with -O1 even in Debug
 # (as ASan recommends anyway) so the tests, sanitizer runs and qemu runs stay quick.

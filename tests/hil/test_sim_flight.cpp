@@ -8,66 +8,13 @@
 #include <gtest/gtest.h>
 
 #include "lockstep_stack.hpp"
+#include "square_mission.hpp"
 
 namespace flyco::test {
 namespace {
 
 using namespace std::chrono_literals;
 const std::string kSceneDir = std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/default";
-
-constexpr double kDeg = M_PI / 180.0;
-
-// A small mission script: authority, take-off, four corners at <= 1 m/s, land.
-struct SquareMission {
-  enum class Phase { kAuthority, kTakeOff, kClimb, kLeg, kLand, kDone, kFailed } phase = Phase::kAuthority;
-  hal::FlightController* fc = nullptr;
-  hal::Gimbal* gimbal = nullptr;
-  std::array<hal::Vec3, 5> corners{{{0, 0, 3}, {6, 0, 3}, {6, 6, 3}, {0, 6, 3}, {0, 0, 3}}};
-  std::size_t leg = 0;
-  std::vector<double> corner_errors;
-  std::string failure;
-
-  void step(platform::Nanos) {
-    const hal::FcTelemetry t = fc->telemetry();
-    switch (phase) {
-      case Phase::kAuthority:
-        if (auto s = fc->request_authority(); !s) {
-          failure = s.message();
-          phase = Phase::kFailed;
-          return;
-        }
-        phase = Phase::kTakeOff;
-        return;
-      case Phase::kTakeOff:
-        if (fc->take_off()) phase = Phase::kClimb;
-        return;
-      case Phase::kClimb:
-        if (t.state == hal::FlightState::kInAir) phase = Phase::kLeg;
-        (void)fc->brake();
-        return;
-      case Phase::kLeg: {
-        const hal::Vec3 goal = corners[leg];
-        const hal::Vec3 e{goal.x - t.position.x, goal.y - t.position.y, goal.z - t.position.z};
-        const double d = std::sqrt(e.x * e.x + e.y * e.y + e.z * e.z);
-        if (d < 0.15) {
-          corner_errors.push_back(d);
-          if (++leg == corners.size()) phase = Phase::kLand;
-          return;
-        }
-        const double speed = std::min(1.0, 0.8 * d);
-        (void)fc->command_velocity({{e.x / d * speed, e.y / d * speed, e.z / d * speed}, 0.0});
-        // The gimbal looks down at 30 deg and turns toward the direction of travel.
-        (void)gimbal->command_angles(-30 * kDeg, std::atan2(e.y, e.x), std::chrono::milliseconds(500));
-        return;
-      }
-      case Phase::kLand:
-        (void)fc->land();
-        phase = Phase::kDone;
-        return;
-      default: return;
-    }
-  }
-};
 
 TEST(SimFlight, TakeOffFlySquareAndLand) {
   hal::sim::World world;
