@@ -160,12 +160,12 @@ BENCHMARK(BM_FlycoMapAndEsdf)
 // DynamicEDT3D (the dynamic brushfire of Lau et al., the Debian package) on a grid of the same
 // window, both capped at 1.5 m. range(1) as above; occupancy integration is not timed.
 template <class Field>
-void run_esdf_only(benchmark::State& state, Field& field, mapping::OccupancyMap& map, const std::vector<Scan>& scans,
-                   bool cold, const std::function<void()>& reset) {
+void run_esdf_only(benchmark::State& state, Field& field, std::unique_ptr<mapping::OccupancyMap>& map,
+                   const std::vector<Scan>& scans, bool cold, const std::function<void()>& reset) {
   if (!cold) {
     for (const Scan& scan : scans) {
-      map.integrate(scan.points, scan.origin);
-      field.apply(map);
+      map->integrate(scan.points, scan.origin);
+      field.apply(*map);
     }
   }
   std::size_t k = 0;
@@ -174,10 +174,10 @@ void run_esdf_only(benchmark::State& state, Field& field, mapping::OccupancyMap&
     state.PauseTiming();
     if (cold) reset();
     const Scan& scan = scans[k++ % scans.size()];
-    map.integrate(scan.points, scan.origin);
-    flips += double(map.changed_voxels().size());
+    map->integrate(scan.points, scan.origin);
+    flips += double(map->changed_voxels().size());
     state.ResumeTiming();
-    field.apply(map);
+    field.apply(*map);
   }
   state.counters["flips"] = benchmark::Counter(flips, benchmark::Counter::kAvgIterations);
   state.SetLabel(std::string(state.range(0) == 0 ? "simulated Mid-360, default scene" : "real Livox scan (mlcc)") +
@@ -213,7 +213,7 @@ void BM_FlycoEsdfOnly(benchmark::State& state) {
   auto map = std::make_unique<mapping::OccupancyMap>(mapping::OccupancyMapConfig{});
   map->recenter(scans.front().origin);
   FlycoField field{std::make_unique<mapping::DistanceField>(*map, mapping::DistanceFieldConfig{.max_distance = kEsdfRange})};
-  run_esdf_only(state, field, *map, scans, state.range(1) != 0, [&] {
+  run_esdf_only(state, field, map, scans, state.range(1) != 0, [&] {
     field.field.reset();
     map = std::make_unique<mapping::OccupancyMap>(mapping::OccupancyMapConfig{});
     map->recenter(scans.front().origin);
@@ -238,7 +238,7 @@ void BM_DynamicEdt3dOnly(benchmark::State& state) {
     return edt;
   };
   Edt3dField field{fresh()};
-  run_esdf_only(state, field, *map, scans, state.range(1) != 0, [&] {
+  run_esdf_only(state, field, map, scans, state.range(1) != 0, [&] {
     map = std::make_unique<mapping::OccupancyMap>(mapping::OccupancyMapConfig{});
     map->recenter(scans.front().origin);
     field.edt = fresh();

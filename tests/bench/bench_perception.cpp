@@ -70,7 +70,7 @@ const Recording& recording() {
 }
 
 perception::PerceptionFrame frame_of(const RecordedFrame& f, std::uint64_t k) {
-  return {k, f.image, f.frame.view, f.frame.points};
+  return {k, platform::Nanos(std::int64_t(k) * 100'000'000), f.image, f.frame.view, f.frame.points};
 }
 
 std::size_t resident_kib() {

@@ -52,7 +52,7 @@ TEST(PerceptionAblation, RefinementHoldsAfterPlainProjectionCollapses) {
   box -= cv::Point(box.width / 10, box.height / 10);
   box += cv::Size(box.width / 5, box.height / 5);
   perception::Prompt prompt{"scan the red-brick building", {cv::Rect2f(box)}, {}};
-  perception::PerceptionFrame frame{0, AblationFlight::bgr_of(image), f.view, f.points};
+  perception::PerceptionFrame frame{0, platform::Nanos(0), AblationFlight::bgr_of(image), f.view, f.points};
   plain_model.set_object_ids(AblationFlight::ids_of(image));
   ASSERT_TRUE(plain.start(frame, prompt).is_ok());
   refined_model.set_object_ids(AblationFlight::ids_of(image));
@@ -66,7 +66,7 @@ TEST(PerceptionAblation, RefinementHoldsAfterPlainProjectionCollapses) {
   perception::PerceptionResult out;
   for (int k = 1; k < AblationFlight::kFrames; ++k) {
     flight.frame(k, f, image);
-    frame = {std::uint64_t(k), AblationFlight::bgr_of(image), f.view, f.points};
+    frame = {std::uint64_t(k), platform::Nanos(std::int64_t(k) * 100'000'000), AblationFlight::bgr_of(image), f.view, f.points};
     const std::size_t win = std::size_t(k / kWindow);
     plain_model.set_object_ids(AblationFlight::ids_of(image));
     ASSERT_TRUE(plain.process(frame, out).is_ok());

@@ -14,8 +14,30 @@ MappingStage::MappingStage(MappingStageConfig config)
   labeled_.times.reserve(config.scans.max_points);
 }
 
+void MappingStage::report_rejections(platform::Nanos now) {
+  const ScanAssemblerCounters& c = assembler_.counters();
+  const std::uint64_t packets =
+      c.packets_no_pose + c.packets_pose_too_old + c.packets_pose_too_new + c.packets_pose_gap + c.packets_out_of_order;
+  const std::uint64_t total = packets + c.rejected_non_finite + poses_.counters().rejected_non_finite +
+                              poses_.counters().rejected_out_of_order;
+  if (total == rejections_logged_) return;
+  std::uint64_t suppressed = 0;
+  if (!rejection_log_.allow(now, suppressed)) return;
+  rejections_logged_ = total;
+  FLYCO_LOG_WARN("mapping",
+                 "LiDAR packets dropped so far: %llu (no pose %llu, pose too old %llu, too new %llu, in a telemetry gap "
+                 "%llu, out of order %llu); non-finite points %llu; telemetry poses refused %llu",
+                 static_cast<unsigned long long>(packets), static_cast<unsigned long long>(c.packets_no_pose),
+                 static_cast<unsigned long long>(c.packets_pose_too_old), static_cast<unsigned long long>(c.packets_pose_too_new),
+                 static_cast<unsigned long long>(c.packets_pose_gap), static_cast<unsigned long long>(c.packets_out_of_order),
+                 static_cast<unsigned long long>(c.rejected_non_finite),
+                 static_cast<unsigned long long>(poses_.counters().rejected_non_finite + poses_.counters().rejected_out_of_order));
+}
+
 bool MappingStage::add_packet(const hal::LidarPacket& packet) {
-  if (!assembler_.add(packet, poses_)) return false;
+  const bool completed = assembler_.add(packet, poses_);
+  report_rejections(packet.t_sample);
+  if (!completed) return false;
   const DeskewedScan& scan = assembler_.completed();
   // Copy into storage reserved for max_points: assign() into it does not allocate.
   labeled_.t_begin = scan.t_begin;

@@ -18,6 +18,11 @@ CrossModalRefiner::CrossModalRefiner(Segmenter& segmenter, RefinerConfig config)
 platform::Status CrossModalRefiner::check(const PerceptionFrame& frame) {
   auto refuse = [&](const std::string& why) {
     ++counters_.rejected_frames;
+    std::uint64_t suppressed = 0;
+    if (reject_log_.allow(frame.t, suppressed))
+      FLYCO_LOG_WARN("perception", "frame %llu refused: %s (%llu refused in all)",
+                     static_cast<unsigned long long>(frame.frame), why.c_str(),
+                     static_cast<unsigned long long>(counters_.rejected_frames));
     return platform::Status::error("perception: frame " + std::to_string(frame.frame) + ": " + why);
   };
   if (frame.image.empty()) return refuse("empty image");

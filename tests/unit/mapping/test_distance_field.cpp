@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "flyco/mapping/distance_field.hpp"
@@ -68,6 +69,7 @@ TEST(DistanceField, MatchesBruteForceAfterInsertions) {
   EXPECT_FALSE(s.queue_overflow);
   EXPECT_GT(s.lowered, 0U);
   const auto [worst, mean] = errors(map, field);
+  std::printf("distance field vs brute force after insertions: worst %.3f m, mean %.4f m\n", worst, mean);
   EXPECT_LE(worst, 0.1F) << "brushfire propagation is within a voxel of exact";
   EXPECT_LE(mean, 0.01F);
   EXPECT_EQ(field.distance(pts[0].position), 0.0F);
@@ -91,6 +93,7 @@ TEST(DistanceField, FollowsObstaclesThatDisappear) {
   EXPECT_GT(field.distance({0.55F, 0.05F, 0.05F}), 0.5F);
   EXPECT_NEAR(field.distance({1.05F, 0.05F, 0.05F}), 0.5F, 0.06F) << "half a metre before the new wall";
   const auto [worst, mean] = errors(map, field);
+  std::printf("distance field vs brute force after removals: worst %.3f m, mean %.4f m\n", worst, mean);
   EXPECT_LE(worst, 0.1F);
   EXPECT_LE(mean, 0.01F);
 }

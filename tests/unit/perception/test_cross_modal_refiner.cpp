@@ -30,7 +30,7 @@ struct Bench {
     view.project({10, -2, 0.5F}, b, d);
     cv::rectangle(ids, cv::Point(int(a.x), int(a.y)), cv::Point(int(b.x), int(b.y)), cv::Scalar(5), cv::FILLED);
   }
-  PerceptionFrame frame(std::uint64_t k) const { return {k, image, view, points}; }
+  PerceptionFrame frame(std::uint64_t k) const { return {k, platform::Nanos(std::int64_t(k) * 100'000'000), image, view, points}; }
 };
 
 SimSegmenterConfig clean_model() {

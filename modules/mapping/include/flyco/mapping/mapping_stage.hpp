@@ -5,7 +5,8 @@
 // field and the target map; the window follows the drone. Optional hooks: label a scan before
 // it is integrated (perception), and see the map before its window moves (the mission octree
 // drains it then). Everything is allocated at construction; the per-packet and per-scan paths
-// do not allocate.
+// do not allocate. Rejected input (points without a pose, non-finite points, packets out of
+// order) is counted by the assembler and reported in the log at most once a second.
 #include <functional>
 
 #include "flyco/mapping/distance_field.hpp"
@@ -13,6 +14,7 @@
 #include "flyco/mapping/pose_history.hpp"
 #include "flyco/mapping/scan_assembler.hpp"
 #include "flyco/mapping/target_map.hpp"
+#include "flyco/platform/log.hpp"
 
 namespace flyco::mapping {
 
@@ -61,8 +63,12 @@ class MappingStage {
   OccupancyMap map_;
   DistanceField field_;
   TargetMap targets_;
+  void report_rejections(platform::Nanos now);
+
   DeskewedScan labeled_;  // the completed scan, copied so the hook may edit labels
   MappingStageCounters counters_;
+  platform::LogThrottle rejection_log_{std::chrono::seconds(1)};
+  std::uint64_t rejections_logged_ = 0;
 };
 
 }  // namespace flyco::mapping

@@ -32,6 +32,7 @@
 #include "flyco/perception/geometric_clusters.hpp"
 #include "flyco/perception/memory_bank.hpp"
 #include "flyco/perception/segmenter.hpp"
+#include "flyco/platform/log.hpp"
 
 namespace flyco::perception {
 
@@ -51,6 +52,7 @@ struct RefinerConfig {
 
 struct PerceptionFrame {
   std::uint64_t frame = 0;
+  platform::Nanos t{0};  // the image's exposure time (stack clock); also paces the log
   cv::Mat3b image;
   CameraView view;
   std::span<const Eigen::Vector3f> points;  // world, deskewed, since the previous frame
@@ -81,7 +83,8 @@ class CrossModalRefiner {
 
   // The first frame, the user's prompt (text plus a box or clicks) and the first LiDAR data.
   platform::Status start(const PerceptionFrame& first, const Prompt& prompt);
-  // Every later frame. A bad frame is refused with a reason and counted; the state is kept.
+  // Every later frame. A bad frame is refused with a reason, counted and logged (at most once a
+  // second); the state is kept, and the next good frame goes on from it.
   platform::Status process(const PerceptionFrame& frame, PerceptionResult& out);
 
   bool started() const { return started_; }
@@ -110,6 +113,7 @@ class CrossModalRefiner {
   std::vector<float> fps_scratch_;
   std::vector<Eigen::Vector3f> finite_points_;
   cv::Mat1b covered_, checked_mask_;
+  platform::LogThrottle reject_log_{std::chrono::seconds(1)};
 };
 
 }  // namespace flyco::perception
