@@ -11,6 +11,8 @@ if(TARGET flyco::opencv_core AND TARGET flyco::opencv_imgproc AND TARGET flyco::
       src/geometric_clusters.cpp
       src/farthest_point_sampling.cpp
       src/cross_modal_refiner.cpp
+      src/camera_pose_source.cpp
+      src/segmented_frame_buffer.cpp
     DEPS flyco::mapping flyco::hal flyco::opencv_core
     PRIVATE_DEPS flyco::opencv_imgproc flyco::opencv_video)
   target_link_libraries(flyco_perception PUBLIC flyco::opencv_video)  # box_tracker.hpp includes it
