@@ -19,6 +19,7 @@
 #include "flyco/platform/spsc_ring.hpp"
 #include "flyco/platform/sim_clock.hpp"
 #include "flyco/platform/thread_group.hpp"
+#include "sim_perception.hpp"
 
 namespace flyco::sim_app {
 
@@ -54,9 +55,10 @@ class LockstepStack {
       : clock_({.start = 0ns, .charge = platform::ComputeCharge::kFixed, .fixed_charge = 50us}),
         sim_(world, with_unique_ports(config), clock_),
         lidar_(clock_, lidar_config()),
-        gimbal_(clock_, sim_.onboard_can(), {}),
+        gimbal_(clock_, sim_.onboard_can(), gimbal_config()),
         threads_({.realtime = false, .fold_cpus = false, .lockstep = &clock_}),
-        lidar_offset_(config.lidar_offset) {}
+        lidar_offset_(config.lidar_offset),
+        camera_offset_(config.camera_offset) {}
 
   ~LockstepStack() { stop(); }
 
@@ -165,6 +167,15 @@ class LockstepStack {
   hal::FlightController& fc() { return sim_.flight_controller(); }
   std::uint64_t packets() const { return packets_.load(); }
   std::uint64_t imu_samples() const { return imu_samples_.load(); }
+  // After enable_mapping(), before start(): label each scan with perception in the loop.
+  void enable_perception(perception::SimSegmenterConfig model, perception::RefinerConfig refiner, perception::Prompt prompt) {
+    perception_ = std::make_unique<SimPerception>(sim_, gimbal_, mapping_->poses(),
+                                                  perception::CameraMount{Eigen::Vector3d(camera_offset_.x, camera_offset_.y, camera_offset_.z)},
+                                                  std::move(model), refiner, std::move(prompt));
+    mapping_->label_scan = [this](mapping::DeskewedScan& scan) { perception_->label(scan, clock_.now()); };
+  }
+  SimPerception* perception() { return perception_.get(); }
+
   // After stop(): the mapping stage (null unless enabled) and its loop's statistics.
   const mapping::MappingStage* mapping() const { return mapping_.get(); }
   platform::LoopStats mapping_loop_stats() const { return mapping_loop_.stats(); }
@@ -177,6 +188,13 @@ class LockstepStack {
   using PoseRing = platform::SpscRing<mapping::Pose, 128>;
   static hal::sim::SimulatorConfig with_unique_ports(hal::sim::SimulatorConfig c) {
     c.livox.ports = unique_livox_ports();
+    return c;
+  }
+  // Attitude feedback at 50 Hz: perception interpolates the camera's pose at each frame's time
+  // from it, and a 10 Hz poll would leave frames up to 100 ms past the newest sample.
+  static hal::dji_rsdk::RsdkGimbalConfig gimbal_config() {
+    hal::dji_rsdk::RsdkGimbalConfig c;
+    c.attitude_poll_period = 20ms;
     return c;
   }
   static hal::livox::Mid360Config lidar_config() {
@@ -204,7 +222,9 @@ class LockstepStack {
   std::atomic<std::uint64_t> mapping_drops_{0};
   std::atomic<std::int64_t> mapping_cpu_max_ns_{0}, mapping_cpu_sum_ns_{0};  // written by the mapping thread only
   platform::ThreadGroup threads_;
-  hal::Vec3 lidar_offset_;  // where the simulator mounts the Mid-360 on the body
+  hal::Vec3 lidar_offset_;   // where the simulator mounts the Mid-360 on the body
+  hal::Vec3 camera_offset_;  // and the gimbal
+  std::unique_ptr<SimPerception> perception_;
   std::function<void(platform::Nanos)> control_;
   std::atomic<std::uint64_t> packets_{0}, imu_samples_{0};
   platform::Nanos now_{0};
