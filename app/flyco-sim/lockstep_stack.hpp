@@ -175,6 +175,10 @@ class LockstepStack {
     mapping_->label_scan = [this](mapping::DeskewedScan& scan) { perception_->label(scan, clock_.now()); };
   }
   SimPerception* perception() { return perception_.get(); }
+  // Before start(): see the map before each window move, on the mapping thread.
+  void set_before_recenter(std::function<void(mapping::OccupancyMap&)> hook) { mapping_->before_recenter = std::move(hook); }
+  // After stop(): the map itself, e.g. to drain it into the mission octree.
+  mapping::OccupancyMap* mutable_map() { return mapping_ ? &mapping_->mutable_map() : nullptr; }
 
   // After stop(): the mapping stage (null unless enabled) and its loop's statistics.
   const mapping::MappingStage* mapping() const { return mapping_.get(); }

@@ -13,6 +13,7 @@
 #include "check_flight.hpp"
 #include "flyco/hal/sim/coverage_evaluator.hpp"
 #include "flyco/hal/sim/scene.hpp"
+#include "flyco/mapping/mission_octree.hpp"
 #include "lockstep_stack.hpp"
 
 namespace {
@@ -97,6 +98,23 @@ int main(int argc, char** argv) {
   config.start = scene.takeoff_position;
   config.start_yaw = scene.takeoff_yaw;
   sim_app::LockstepStack stack(world, config);
+  // Mapping and perception in the loop: the map and the target map the flight builds, exported
+  // as OctoMap files. The mission octree follows the window (absorbed before every move).
+  stack.enable_mapping({});
+  perception::Prompt prompt;
+  prompt.text = scene.prompt.text;
+  if (scene.prompt.box) {
+    const auto& b = *scene.prompt.box;
+    prompt.boxes.emplace_back(float(b[0]), float(b[1]), float(b[2] - b[0]), float(b[3] - b[1]));
+  }
+  for (const auto& c : scene.prompt.clicks) prompt.points.push_back({cv::Point2f(float(c[0]), float(c[1])), true});
+  perception::SimSegmenterConfig model;
+  model.seed = scene.seed;
+  for (const auto& o : world.objects())
+    if (o.role == hal::sim::ObjectRole::kGround) model.ignore_ids.push_back(std::uint16_t(o.id));
+  stack.enable_perception(model, {}, prompt);
+  mapping::MissionOctree octree(stack.mapping()->map().resolution());
+  stack.set_before_recenter([&](mapping::OccupancyMap& map) { octree.absorb(map); });
   sim_app::CheckFlight flight(stack.fc(), stack.gimbal(), std::chrono::duration_cast<platform::Nanos>(
                                                               std::chrono::duration<double>(opt.hover_seconds)));
   hal::sim::CoverageEvaluator coverage(world, target);
@@ -143,6 +161,14 @@ int main(int argc, char** argv) {
   stack.stop();
   std::printf("\n");
 
+  // The mission map as OctoMap files, next to the report.
+  const mapping::MappingStage& mapped = *stack.mapping();
+  octree.absorb(*stack.mutable_map());
+  octree.absorb_targets(mapped.targets());
+  const platform::Status written = octree.write((fs::path(opt.out) / "map").string());
+  if (!written) std::fprintf(stderr, "flyco-sim: %s\n", written.message().c_str());
+  const perception::RefinerCounters& pc = stack.perception()->refiner().counters();
+
   const hal::LidarCounters c = stack.lidar().counters();
   const hal::GimbalCounters g = stack.gimbal().counters();
   const auto& v = stack.sim().vehicle();
@@ -160,12 +186,20 @@ int main(int argc, char** argv) {
          << "  \"lidar\": {\"packets\": " << c.packets << ", \"points\": " << c.points << ", \"lost\": " << c.lost
          << ", \"crc_errors\": " << c.crc_errors << ", \"malformed\": " << c.malformed << "},\n"
          << "  \"gimbal\": {\"commands\": " << g.commands_sent << ", \"replies\": " << g.replies
-         << ", \"errors\": " << g.errors << ", \"timeouts\": " << g.timeouts << "}\n}\n";
+         << ", \"errors\": " << g.errors << ", \"timeouts\": " << g.timeouts << "},\n"
+         << "  \"mapping\": {\"scans\": " << mapped.counters().scans << ", \"points\": " << mapped.counters().points
+         << ", \"target_voxels\": " << mapped.targets().voxel_count() << ", \"occupied_leaves\": " << octree.occupied_leaves()
+         << "},\n"
+         << "  \"perception\": {\"frames\": " << pc.frames << ", \"reinitialisations\": " << pc.reinitialisations
+         << ", \"empty_masks\": " << pc.empty_masks << ", \"refused_frames\": " << pc.rejected_frames << "}\n}\n";
   std::printf("flyco-sim: %s after %.1f s simulated in %.1f s (%.1fx real time); target coverage from the "
               "check flight %.1f %%; LiDAR %llu packets, %llu lost\n",
               ok ? "landed" : "FAILED", sim_s, wall_s, wall_s > 0 ? sim_s / wall_s : 0.0, 100 * coverage.completeness(),
               static_cast<unsigned long long>(c.packets), static_cast<unsigned long long>(c.lost));
-  std::printf("flyco-sim: wrote %s/{first_frame.png,coverage.csv,report.json}\n", opt.out.c_str());
+  std::printf("flyco-sim: mapped %llu scans; target map %zu voxels; perception %llu frames, %llu re-initialisations\n",
+              static_cast<unsigned long long>(mapped.counters().scans), mapped.targets().voxel_count(),
+              static_cast<unsigned long long>(pc.frames), static_cast<unsigned long long>(pc.reinitialisations));
+  std::printf("flyco-sim: wrote %s/{first_frame.png,coverage.csv,report.json,map.bt,map_target.bt}\n", opt.out.c_str());
   if (!flight.failure().empty()) std::fprintf(stderr, "flyco-sim: %s\n", flight.failure().c_str());
   return ok ? 0 : 1;
 }

@@ -25,7 +25,10 @@ TEST(SimPerception, LabeledScansBuildTheTargetMap) {
     if (o.role == hal::sim::ObjectRole::kGround) ground = o.id;
   }
   ASSERT_NE(station, 0U);
-  sim_app::LockstepStack rig(world);
+  hal::sim::SimulatorConfig config;
+  config.camera.width = 320;  // a quarter of the pixels: the test needs the loop, not the detail
+  config.camera.height = 180;
+  sim_app::LockstepStack rig(world, config);
   // The user's box on the first frame: around the station's pixels, as a person would draw it.
   hal::sim::RenderedImage first;
   rig.sim().render({.colour = false, .object_ids = true, .depth = false}, first);

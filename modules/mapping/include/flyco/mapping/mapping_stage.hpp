@@ -50,6 +50,7 @@ class MappingStage {
   std::function<void(OccupancyMap&)> before_recenter;
 
   const OccupancyMap& map() const { return map_; }
+  OccupancyMap& mutable_map() { return map_; }  // when the stage is not running (export at the end)
   const DistanceField& field() const { return field_; }
   const TargetMap& targets() const { return targets_; }
   const PoseHistory& poses() const { return poses_; }
