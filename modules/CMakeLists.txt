@@ -3,3 +3,4 @@
 # each a pure core plus a thin runtime wrapper, declared with flyco_library().
 add_subdirectory(mapping)
 add_subdirectory(perception)
+add_subdirectory(planning)
