@@ -62,7 +62,9 @@ TEST(Atsp, ExactForSmallToursAndPaths) {
 TEST(Atsp, LocalSearchMatchesTheOptimumOnSmallInstances) {
   AtspOptions search;
   search.exact_up_to = 0;  // force the local search
-  search.time_limit = std::chrono::milliseconds(50);
+  // A fixed amount of work, not of time: the test also runs under sanitizers and qemu.
+  search.max_kicks = 2000;
+  search.time_limit = std::chrono::seconds(60);
   for (std::uint32_t seed = 1; seed <= 5; ++seed) {
     AtspProblem p = random_problem(9, seed);
     AtspResult r;
@@ -81,9 +83,12 @@ TEST(Atsp, LargerInstancesGiveValidToursBetterThanNearestNeighbour) {
   AtspProblem p = random_problem(120, 9);
   AtspOptions quick;
   quick.max_kicks = 0;  // local search from the nearest-neighbour tour only
+  AtspOptions iterate;
+  iterate.max_kicks = 200;
+  iterate.time_limit = std::chrono::seconds(60);
   AtspResult local, iterated;
   ASSERT_TRUE(solve_atsp(p, quick, local).is_ok());
-  ASSERT_TRUE(solve_atsp(p, {}, iterated).is_ok());
+  ASSERT_TRUE(solve_atsp(p, iterate, iterated).is_ok());
   EXPECT_TRUE(is_permutation_of_all(iterated.order, p.n));
   EXPECT_DOUBLE_EQ(iterated.cost, route_cost(p, iterated.order));
   EXPECT_LE(iterated.cost, local.cost);
