@@ -13,6 +13,9 @@ namespace {
 
 constexpr double kEps = 1e-9;
 constexpr std::size_t kMaxOrOptSegment = 3;
+// The walk may go on from a tour up to this much above the best (tried: 0.3%, and half a mean
+// edge length; both no better than accepting only better or equal tours).
+constexpr double kWorseAccepted = 1.01;
 
 // A closed-tour instance of m nodes (the open path's dummy node included).
 struct Instance {
@@ -327,15 +330,26 @@ platform::Status solve_atsp(const AtspProblem& p, const AtspOptions& options, At
     search.optimise();
     best = search.tour();
     double best_cost = search.cost();
+    // The walk goes on from `current`, which is the best tour except now and then a slightly
+    // worse one (within 1% of the best, one time in twenty): pure "better or equal" acceptance
+    // stays in one funnel for good (ftv55 and ftv170 reached 2.2% and 1.2% above the optimum).
+    std::vector<std::size_t> current = best;
+    double current_cost = best_cost;
+    std::mt19937_64 accept_rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
+    std::uniform_int_distribution<int> one_in_twenty(0, 19);
     for (; out.kicks < options.max_kicks && std::chrono::steady_clock::now() < deadline; ++out.kicks) {
       search.kick();
       search.optimise();
       const double c = search.cost();
-      if (c <= best_cost + kEps) {  // equal too: lets the search walk plateaus
-        best_cost = std::min(best_cost, c);
-        best = search.tour();
+      if (c <= current_cost + kEps || (c < best_cost * kWorseAccepted && one_in_twenty(accept_rng) == 0)) {
+        current = search.tour();
+        current_cost = c;
+        if (c <= best_cost + kEps) {  // equal too: lets the search walk plateaus
+          best_cost = std::min(best_cost, c);
+          best = current;
+        }
       } else {
-        search.set_tour(best);
+        search.set_tour(current);
       }
     }
   }
