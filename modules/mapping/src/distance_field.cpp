@@ -40,26 +40,10 @@ DistanceField::DistanceField(const OccupancyMap& map, DistanceFieldConfig config
 }
 
 // The map's window moved: the ring slots that now hold new space still carry the old space's
-// offsets. They are exactly the slots of the voxels that left, as in OccupancyMap::recenter.
+// offsets; they are the slots the map cleared itself.
 void DistanceField::follow_window() {
   const Eigen::Vector3i wanted = map_.window_origin();
-  const Eigen::Vector3i& s = map_.config().size_voxels;
-  for (int axis = 0; axis < 3; ++axis) {
-    const int shift = wanted[axis] - window_origin_[axis];
-    const int count = std::min(std::abs(shift), s[axis]);
-    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-    for (int k = 0; k < count; ++k) {
-      for (int a = 0; a < s[a1]; ++a) {
-        for (int b = 0; b < s[a2]; ++b) {
-          Eigen::Vector3i v;
-          v[axis] = window_origin_[axis] + k;
-          v[a1] = a;
-          v[a2] = b;
-          offsets_[map_.slot(v)] = Offset{};
-        }
-      }
-    }
-  }
+  map_.for_each_leaving_slot(window_origin_, wanted, [&](std::size_t i) { offsets_[i] = Offset{}; });
   window_origin_ = wanted;
 }
 

@@ -73,34 +73,13 @@ Eigen::Vector3i OccupancyMap::voxel_of(const Eigen::Vector3f& p) const {
 bool OccupancyMap::recenter(const Eigen::Vector3f& center) {
   const Eigen::Vector3i wanted = voxel_of(center) - config_.size_voxels / 2;
   if (wanted == origin_) return false;
-  const auto& s = config_.size_voxels;
-  // Forget the voxels of the old window that the new one does not contain. A ring cell keeps
-  // the same storage for every global voxel congruent to it, so a cell must be cleared when the
-  // global voxel it held leaves the window.
-  for (int axis = 0; axis < 3; ++axis) {
-    const int shift = wanted[axis] - origin_[axis];
-    if (shift == 0) continue;
-    const int count = std::min(std::abs(shift), s[axis]);
-    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-    for (int k = 0; k < count; ++k) {
-      // Global coordinate along `axis` that leaves the window.
-      const int leaving = shift > 0 ? origin_[axis] + k : origin_[axis] + s[axis] - 1 - k;
-      for (int a = 0; a < s[a1]; ++a) {
-        for (int b = 0; b < s[a2]; ++b) {
-          Eigen::Vector3i v;
-          v[axis] = leaving;
-          v[a1] = a;
-          v[a2] = b;
-          const std::size_t i = slot(v);
-          log_odds_[i] = kNeverSeen;
-          bits_[i >> 6].saturated_free &= ~(std::uint64_t{1} << (i & 63));
-          target_votes_[i] = other_votes_[i] = 0;
-        }
-      }
-    }
-    origin_[axis] = wanted[axis];
-    axis_[std::size_t(axis)].origin = wanted[axis];
-  }
+  for_each_leaving_slot(origin_, wanted, [&](std::size_t i) {
+    log_odds_[i] = kNeverSeen;
+    bits_[i >> 6].saturated_free &= ~(std::uint64_t{1} << (i & 63));
+    target_votes_[i] = other_votes_[i] = 0;
+  });
+  origin_ = wanted;
+  for (std::size_t a = 0; a < 3; ++a) axis_[a].origin = wanted[int(a)];
   return true;
 }
 

@@ -113,3 +113,35 @@ TEST(DistanceField, GradientPointsAwayFromTheObstacle) {
 
 }  // namespace
 }  // namespace flyco::mapping
+
+namespace flyco::mapping {
+namespace {
+
+// The window moving either way: the field must keep what stays in the window and forget only
+// the slabs that the new space takes over.
+TEST(DistanceField, FollowsTheWindowInBothDirections) {
+  for (const float move : {-1.0F, 1.0F}) {
+    OccupancyMapConfig c;
+    c.size_voxels = {64, 64, 32};  // x from -3.2 to 3.2 m
+    OccupancyMap map(c);
+    DistanceField field(map, {.max_distance = 0.6F});
+    // A wall near the end of the window that stays in it.
+    const float wall_x = move < 0 ? -2.45F : 2.45F;
+    std::vector<LabeledPoint> wall;
+    for (float y = -1.0F; y <= 1.0F; y += 0.05F)
+      for (float z = -0.5F; z <= 0.5F; z += 0.05F) wall.push_back({{wall_x, y, z}, PointLabel::kNonTarget});
+    map.integrate(wall, {0.05F, 0.05F, 0.05F});
+    field.update();
+    ASSERT_EQ(field.distance({wall_x, 0.02F, 0.02F}), 0.0F);
+    ASSERT_TRUE(map.recenter({move, 0.0F, 0.0F}));
+    map.integrate(wall, {0.05F, 0.05F, 0.05F});  // the same wall: nothing flips
+    field.update();
+    EXPECT_EQ(field.distance({wall_x, 0.02F, 0.02F}), 0.0F) << "move " << move;
+    EXPECT_NEAR(field.distance({wall_x - std::copysign(0.3F, move), 0.02F, 0.02F}), 0.3F, 0.06F) << "move " << move;
+    const auto [worst, mean] = errors(map, field);
+    EXPECT_LE(worst, 0.1F) << "move " << move;
+  }
+}
+
+}  // namespace
+}  // namespace flyco::mapping

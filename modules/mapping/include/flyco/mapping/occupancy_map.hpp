@@ -12,6 +12,7 @@
 // updated in this scan" one bit. All storage is allocated at construction; integrate() does not
 // allocate.
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -120,6 +121,13 @@ class OccupancyMap {
   // coordinates), for the incremental distance field.
   const std::vector<Eigen::Vector3i>& changed_voxels() const { return changed_; }
 
+  // Calls visit(slot) for the ring slot of every voxel that leaves the window when its corner
+  // moves from `from` to `to`: the slots the new space takes over. A ring slot holds every
+  // global voxel congruent to it, so these are the slots to clear (the map's and any map
+  // sharing its layout, such as the distance field's).
+  template <class Visit>
+  void for_each_leaving_slot(const Eigen::Vector3i& from, const Eigen::Vector3i& to, Visit&& visit) const;
+
   // Visits every observed voxel of the bricks updated since the last drain and marks them clean:
   // how the mission-long OctoMap copy follows the window (OctomapExport).
   template <class Visit>
@@ -180,6 +188,30 @@ class OccupancyMap {
   std::vector<Eigen::Vector3i> changed_;
   std::int8_t hit_delta_, miss_delta_, min_, max_, threshold_;
 };
+
+template <class Visit>
+void OccupancyMap::for_each_leaving_slot(const Eigen::Vector3i& from, const Eigen::Vector3i& to, Visit&& visit) const {
+  const Eigen::Vector3i& s = config_.size_voxels;
+  Eigen::Vector3i corner = from;  // the window moves one axis at a time
+  for (int axis = 0; axis < 3; ++axis) {
+    const int shift = to[axis] - corner[axis];
+    const int count = std::min(std::abs(shift), s[axis]);
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    for (int k = 0; k < count; ++k) {
+      Eigen::Vector3i v;
+      // Moving up, the low end leaves; moving down, the high end.
+      v[axis] = shift > 0 ? corner[axis] + k : corner[axis] + s[axis] - 1 - k;
+      for (int a = 0; a < s[a1]; ++a) {
+        v[a1] = a;
+        for (int b = 0; b < s[a2]; ++b) {
+          v[a2] = b;
+          visit(slot(v));
+        }
+      }
+    }
+    corner[axis] = to[axis];
+  }
+}
 
 template <class Visit>
 void OccupancyMap::drain_dirty(Visit&& visit) {
