@@ -4,7 +4,9 @@
 // gimbal turned towards the next corner, land.
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -67,5 +69,26 @@ struct SquareMission {
     }
   }
 };
+
+// Flies the whole mission on `rig` (a sim_app::LockstepStack): binds the mission to the rig's
+// devices, starts the rig with `also(now)` run after each mission step on the control thread,
+// drives it until the aircraft is back on the ground or `limit`, and stops it. The simulated end
+// time, or nothing if the rig would not start.
+template <class Rig, class Also>
+std::optional<platform::Nanos> fly_square(Rig& rig, SquareMission& mission, Also&& also,
+                                          platform::Nanos limit = std::chrono::seconds(120)) {
+  mission.fc = &rig.fc();
+  mission.gimbal = &rig.gimbal();
+  if (!rig.start([&](platform::Nanos now) {
+        mission.step(now);
+        also(now);
+      }))
+    return std::nullopt;
+  const platform::Nanos end = rig.run_until(
+      [&] { return mission.phase == SquareMission::Phase::kDone && rig.sim().vehicle().flight == hal::FlightState::kOnGround; },
+      limit);
+  rig.stop();
+  return end;
+}
 
 }  // namespace flyco::test

@@ -21,13 +21,9 @@ TEST(SimFlight, TakeOffFlySquareAndLand) {
   ASSERT_TRUE(sim_app::build_test_world(world, kSceneDir));
   sim_app::LockstepStack rig(world);
   SquareMission mission;
-  mission.fc = &rig.fc();
-  mission.gimbal = &rig.gimbal();
-  ASSERT_TRUE(rig.start([&](platform::Nanos now) { mission.step(now); }));
-  const auto end = rig.run_until(
-      [&] { return mission.phase == SquareMission::Phase::kDone && rig.sim().vehicle().flight == hal::FlightState::kOnGround; },
-      120s);
-  rig.stop();
+  const std::optional<platform::Nanos> flown = fly_square(rig, mission, [](platform::Nanos) {});
+  ASSERT_TRUE(flown.has_value());
+  const platform::Nanos end = *flown;
   const auto& v = rig.sim().vehicle();
   EXPECT_FALSE(v.collided);
   EXPECT_EQ(v.flight, hal::FlightState::kOnGround);

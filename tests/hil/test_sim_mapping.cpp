@@ -20,18 +20,13 @@ TEST(SimMapping, TheMapOfTheSquareFlightMatchesTheWorld) {
   sim_app::LockstepStack rig(world);
   rig.enable_mapping({});
   SquareMission mission;
-  mission.fc = &rig.fc();
-  mission.gimbal = &rig.gimbal();
   std::vector<hal::Vec3> path;
-  ASSERT_TRUE(rig.start([&](platform::Nanos now) {
-    mission.step(now);
+  const std::optional<platform::Nanos> flown = fly_square(rig, mission, [&](platform::Nanos) {
     const hal::FcTelemetry t = rig.fc().telemetry();
     if (t.valid && t.position.z > 2.0) path.push_back(t.position);
-  }));
-  const auto end = rig.run_until(
-      [&] { return mission.phase == SquareMission::Phase::kDone && rig.sim().vehicle().flight == hal::FlightState::kOnGround; },
-      120s);
-  rig.stop();
+  });
+  ASSERT_TRUE(flown.has_value());
+  const platform::Nanos end = *flown;
   ASSERT_EQ(mission.phase, SquareMission::Phase::kDone) << mission.failure;
   const mapping::MappingStage& m = *rig.mapping();
   const double seconds = std::chrono::duration<double>(end).count();

@@ -45,13 +45,7 @@ TEST(SimPerception, LabeledScansBuildTheTargetMap) {
   model.ignore_ids = {0, std::uint16_t(ground)};
   rig.enable_perception(model, {}, {"scan the red-brick building", {cv::Rect2f(box)}, {}});
   SquareMission mission;
-  mission.fc = &rig.fc();
-  mission.gimbal = &rig.gimbal();
-  ASSERT_TRUE(rig.start([&](platform::Nanos now) { mission.step(now); }));
-  rig.run_until(
-      [&] { return mission.phase == SquareMission::Phase::kDone && rig.sim().vehicle().flight == hal::FlightState::kOnGround; },
-      120s);
-  rig.stop();
+  ASSERT_TRUE(fly_square(rig, mission, [](platform::Nanos) {}).has_value());
   ASSERT_EQ(mission.phase, SquareMission::Phase::kDone) << mission.failure;
   sim_app::SimPerception& p = *rig.perception();
   ASSERT_TRUE(p.refiner().started()) << p.counters().start_failures << " failed starts, " << p.counters().no_view

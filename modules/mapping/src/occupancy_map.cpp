@@ -38,13 +38,12 @@ OccupancyMap::OccupancyMap(OccupancyMapConfig config) : config_(config) {
   assert(validate(config).is_ok());
   int brick_bits[3];
   for (int a = 0; a < 3; ++a) {
-    mask_[std::size_t(a)] = unsigned(config_.size_voxels[a]) - 1;
     brick_bits[a] = std::countr_zero(unsigned(config_.size_voxels[a])) - kBrickBits;
   }
   brick_shift_ = {brick_bits[0], brick_bits[0] + brick_bits[1]};
   const int outer_shift[3] = {3 * kBrickBits, 3 * kBrickBits + brick_shift_[0], 3 * kBrickBits + brick_shift_[1]};
   for (std::size_t a = 0; a < 3; ++a)
-    axis_[a] = {mask_[a], outer_shift[a], int(a) * kBrickBits, 0, unsigned(config_.size_voxels[int(a)])};
+    axis_[a] = {unsigned(config_.size_voxels[int(a)]) - 1, outer_shift[a], int(a) * kBrickBits, 0, unsigned(config_.size_voxels[int(a)])};
   const std::size_t n = std::size_t(config_.size_voxels.x()) * config_.size_voxels.y() * config_.size_voxels.z();
   log_odds_.assign(n, kNeverSeen);
   bits_.assign((n + 63) / 64, VoxelBits{});

@@ -2,7 +2,6 @@
 #include "flyco/perception/camera_pose_source.hpp"
 
 #include <cmath>
-#include <limits>
 
 namespace flyco::perception {
 namespace {
@@ -50,11 +49,13 @@ CameraPoseSource::CameraPoseSource(const mapping::PoseSource& body, CameraMount 
     : body_(body), mount_(mount), gimbal_(gimbal_history) {}
 
 bool CameraPoseSource::add_gimbal(const hal::GimbalAttitude& a) {
+  if (!a.valid) {
+    ++invalid_gimbal_samples_;
+    return false;
+  }
   mapping::Pose p;
   p.t = a.t_sample;
-  p.attitude = gimbal_rotation(a.pitch, a.yaw, a.roll);
-  if (!a.valid || !std::isfinite(a.pitch) || !std::isfinite(a.yaw) || !std::isfinite(a.roll))
-    p.attitude.coeffs().setConstant(std::numeric_limits<double>::quiet_NaN());  // counted as non-finite
+  p.attitude = gimbal_rotation(a.pitch, a.yaw, a.roll);  // non-finite angles: refused by the history
   return gimbal_.push(p);
 }
 

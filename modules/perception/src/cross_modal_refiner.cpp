@@ -69,7 +69,9 @@ platform::Status CrossModalRefiner::run_segmenter(const PerceptionFrame& frame, 
 platform::Status CrossModalRefiner::start(const PerceptionFrame& first, const Prompt& prompt) {
   if (platform::Status s = check(first); !s) return s;
   if (!prompt.has_visual()) return platform::Status::error("perception: the first prompt needs a box or a click");
-  text_ = prompt.text;
+  text_prompt_ = Prompt{prompt.text, {}, {}};
+  virtual_prompt_ = Prompt{prompt.text, {}, {}};
+  virtual_prompt_.points.reserve(config_.virtual_prompts);
   if (platform::Status s = run_segmenter(first, &prompt, {}, current_); !s) return s;
   if (cv::countNonZero(current_.mask) == 0)
     return platform::Status::error("perception: the prompt selects nothing in the first frame");
@@ -90,9 +92,7 @@ platform::Status CrossModalRefiner::process(const PerceptionFrame& frame, Percep
   out.s_geo = 0;
   const KeyframePolicy policy = config_.cross_modal ? KeyframePolicy::kScored : KeyframePolicy::kMostRecent;
   const auto keyframes = bank_.select(config_.keyframes, policy);
-  Prompt text_only;
-  text_only.text = text_;
-  if (platform::Status s = run_segmenter(frame, &text_only, keyframes, current_); !s) return s;
+  if (platform::Status s = run_segmenter(frame, &text_prompt_, keyframes, current_); !s) return s;
 
   if (config_.cross_modal) {
     clusters_.visible_targets(frame.view, target_centres_, out.projected, covered_);
@@ -102,15 +102,14 @@ platform::Status CrossModalRefiner::process(const PerceptionFrame& frame, Percep
       if (out.box_iou < config_.reinit_iou) {
         // Re-initialisation: virtual point prompts from the target cells, the original text.
         farthest_point_sample(target_centres_, config_.virtual_prompts, samples_, fps_scratch_);
-        Prompt virtual_prompt;
-        virtual_prompt.text = text_;
+        virtual_prompt_.points.clear();
         for (std::size_t i : samples_) {
           cv::Point2f px;
           float depth = 0;
-          if (frame.view.project(target_centres_[i], px, depth)) virtual_prompt.points.push_back({px, true});
+          if (frame.view.project(target_centres_[i], px, depth)) virtual_prompt_.points.push_back({px, true});
         }
-        if (!virtual_prompt.points.empty()) {
-          if (platform::Status s = run_segmenter(frame, &virtual_prompt, {}, current_); !s) return s;
+        if (!virtual_prompt_.points.empty()) {
+          if (platform::Status s = run_segmenter(frame, &virtual_prompt_, {}, current_); !s) return s;
           tracker_.reset(mask_box(current_.mask));
           clusters_.relabel_visible(frame.view, current_.mask);
           out.reinitialised = true;
@@ -146,6 +145,7 @@ platform::Status CrossModalRefiner::process(const PerceptionFrame& frame, Percep
 void CrossModalRefiner::label_points(const PerceptionFrame& frame, const cv::Mat1b& mask,
                                      std::vector<mapping::LabeledPoint>& out) {
   out.clear();
+  const CameraView::Projector projector = frame.view.projector();
   for (const Eigen::Vector3f& p : finite_points_) {
     mapping::PointLabel label = mapping::PointLabel::kUnlabeled;
     if (config_.cross_modal) {
@@ -163,7 +163,7 @@ void CrossModalRefiner::label_points(const PerceptionFrame& frame, const cv::Mat
     } else {
       cv::Point2f px;
       float depth = 0;
-      if (frame.view.project(p, px, depth))
+      if (projector.project(p, px, depth))
         label = mask(int(px.y), int(px.x)) != 0 ? mapping::PointLabel::kTarget : mapping::PointLabel::kNonTarget;
     }
     out.push_back({p, label});

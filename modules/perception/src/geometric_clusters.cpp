@@ -29,8 +29,16 @@ constexpr int kZBufferScale = 4;  // the occlusion test's depth buffer is a quar
 
 }  // namespace
 
-GeometricClusters::GeometricClusters(ClusterConfig config) : config_(config), cells_by_key_(config.capacity) {
+GeometricClusters::GeometricClusters(ClusterConfig config)
+    : config_(config),
+      cells_by_key_(config.capacity),
+      margin_kernel_(cv::getStructuringElement(
+          cv::MORPH_ELLIPSE, cv::Size(2 * labelling_.margin_px + 1, 2 * labelling_.margin_px + 1))) {
+  // Per-cell scratch at full capacity: a frame never grows it.
   cells_.reserve(cells_by_key_.capacity());
+  visible_.reserve(cells_by_key_.capacity());
+  pixel_.reserve(cells_by_key_.capacity());
+  depth_.reserve(cells_by_key_.capacity());
 }
 
 bool GeometricClusters::key_of(const Eigen::Vector3f& p, std::uint64_t& key) const {
@@ -45,10 +53,8 @@ void GeometricClusters::prepare_mask(const cv::Mat1b& mask) {
     outer_.release();
     return;
   }
-  const cv::Mat kernel =
-      cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * labelling_.margin_px + 1, 2 * labelling_.margin_px + 1));
-  cv::erode(mask, inner_, kernel);
-  cv::dilate(mask, outer_, kernel);
+  cv::erode(mask, inner_, margin_kernel_);
+  cv::dilate(mask, outer_, margin_kernel_);
 }
 
 CellLabel GeometricClusters::mask_label(const cv::Point2f& px) const {
@@ -69,8 +75,9 @@ void GeometricClusters::compute_visibility(const CameraView& view) {
   zbuffer_.setTo(std::numeric_limits<float>::infinity());
   const float f = float(view.intrinsics.fx);
   // Pass 1: splat every cell's depth (its footprint, at a quarter resolution).
+  const CameraView::Projector projector = view.projector();
   for (std::size_t i = 0; i < n; ++i) {
-    if (!view.project(centre_of(cells_[i]), pixel_[i], depth_[i])) {
+    if (!projector.project(centre_of(cells_[i]), pixel_[i], depth_[i])) {
       depth_[i] = std::numeric_limits<float>::infinity();
       continue;
     }
@@ -202,6 +209,8 @@ CellLabel GeometricClusters::nearest_label(std::uint64_t key) const {
 
 void GeometricClusters::add(std::span<const Eigen::Vector3f> points, const CameraView& view, const cv::Mat1b& mask) {
   prepare_mask(mask);
+  const bool seeing = view.valid();
+  const CameraView::Projector projector = view.projector();
   for (const Eigen::Vector3f& p : points) {
     std::uint64_t key = 0;
     bool inserted = false;
@@ -212,7 +221,7 @@ void GeometricClusters::add(std::span<const Eigen::Vector3f> points, const Camer
     const CellLabel joined = nearest_label(key);
     cv::Point2f px;
     float depth = 0;
-    const CellLabel seen = view.valid() && view.project(centre_of(key), px, depth) ? mask_label(px) : CellLabel::kUnknown;
+    const CellLabel seen = seeing && projector.project(centre_of(key), px, depth) ? mask_label(px) : CellLabel::kUnknown;
     if (joined == CellLabel::kUnknown) {
       c->label = seen;
     } else if (seen == CellLabel::kUnknown || seen == joined) {

@@ -34,9 +34,12 @@ std::span<const MemoryEntry* const> MemoryBank::select(std::size_t count, Keyfra
   selected_.clear();
   for (std::size_t k = size_; k-- > 0;) selected_.push_back(&entries_[(head_ + k) % entries_.size()]);  // newest first
   if (policy == KeyframePolicy::kScored) {
-    // Ties keep the newer entry first (stable sort over newest-first order).
-    std::stable_sort(selected_.begin(), selected_.end(),
-                     [](const MemoryEntry* a, const MemoryEntry* b) { return a->s_kf + a->s_geo > b->s_kf + b->s_geo; });
+    // Ties go to the newer entry. (std::sort rather than std::stable_sort, which may allocate
+    // a buffer every frame.)
+    std::sort(selected_.begin(), selected_.end(), [](const MemoryEntry* a, const MemoryEntry* b) {
+      const float sa = a->s_kf + a->s_geo, sb = b->s_kf + b->s_geo;
+      return sa != sb ? sa > sb : a->frame > b->frame;
+    });
   }
   if (selected_.size() > count) selected_.resize(count);
   return selected_;

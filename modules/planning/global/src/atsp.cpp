@@ -112,19 +112,18 @@ class LocalSearch {
     out_.resize(m_);
     in_.resize(m_);
     std::vector<std::size_t> order;
+    // The k other nodes u with the smallest cost(u), cheapest first.
+    auto cheapest = [&](std::size_t v, auto&& cost) {
+      order.resize(m_);
+      std::iota(order.begin(), order.end(), 0);
+      order.erase(order.begin() + long(v));
+      std::partial_sort(order.begin(), order.begin() + long(k), order.end(),
+                        [&](std::size_t a, std::size_t b) { return cost(a) < cost(b); });
+      return std::vector<std::size_t>(order.begin(), order.begin() + long(k));
+    };
     for (std::size_t v = 0; v < m_; ++v) {
-      order.resize(m_);
-      std::iota(order.begin(), order.end(), 0);
-      order.erase(order.begin() + long(v));
-      std::partial_sort(order.begin(), order.begin() + long(k), order.end(),
-                        [&](std::size_t a, std::size_t b) { return inst_.at(v, a) < inst_.at(v, b); });
-      out_[v].assign(order.begin(), order.begin() + long(k));
-      order.resize(m_);
-      std::iota(order.begin(), order.end(), 0);
-      order.erase(order.begin() + long(v));
-      std::partial_sort(order.begin(), order.begin() + long(k), order.end(),
-                        [&](std::size_t a, std::size_t b) { return inst_.at(a, v) < inst_.at(b, v); });
-      in_[v].assign(order.begin(), order.begin() + long(k));
+      out_[v] = cheapest(v, [&](std::size_t u) { return inst_.at(v, u); });
+      in_[v] = cheapest(v, [&](std::size_t u) { return inst_.at(u, v); });
     }
   }
 

@@ -66,7 +66,6 @@ class MappingStage {
   TargetMap targets_;
   void report_rejections(platform::Nanos now);
 
-  DeskewedScan labeled_;  // the completed scan, copied so the hook may edit labels
   MappingStageCounters counters_;
   platform::LogThrottle rejection_log_{std::chrono::seconds(1)};
   std::uint64_t rejections_logged_ = 0;

@@ -93,19 +93,11 @@ class OccupancyMap {
   }
   bool contains(const Eigen::Vector3i& v) const { return contains(v.x(), v.y(), v.z()); }
   bool contains(int x, int y, int z) const {
-    return unsigned(x - origin_.x()) < unsigned(config_.size_voxels.x()) &&
-           unsigned(y - origin_.y()) < unsigned(config_.size_voxels.y()) &&
-           unsigned(z - origin_.z()) < unsigned(config_.size_voxels.z());
+    return axis_[0].contains(x) && axis_[1].contains(y) && axis_[2].contains(z);
   }
   // Ring-buffer slot of a voxel in the window; maps sharing this window's size can use it.
   std::size_t slot(const Eigen::Vector3i& v) const { return slot(v.x(), v.y(), v.z()); }
-  std::size_t slot(int x, int y, int z) const {
-    const unsigned rx = unsigned(x) & mask_[0], ry = unsigned(y) & mask_[1], rz = unsigned(z) & mask_[2];
-    const std::size_t brick = (std::size_t(rz >> kBrickBits) << brick_shift_[1]) |
-                              (std::size_t(ry >> kBrickBits) << brick_shift_[0]) | (rx >> kBrickBits);
-    return (brick << (3 * kBrickBits)) |
-           (((rz & kBrickMask) << (2 * kBrickBits)) | ((ry & kBrickMask) << kBrickBits) | (rx & kBrickMask));
-  }
+  std::size_t slot(int x, int y, int z) const { return axis_[0].part(x) | axis_[1].part(y) | axis_[2].part(z); }
   bool occupied(int x, int y, int z) const {
     if (!contains(x, y, z)) return false;
     const std::int8_t lo = log_odds_[slot(x, y, z)];
@@ -150,12 +142,11 @@ class OccupancyMap {
   void carve(const Eigen::Vector3f& origin, const Eigen::Vector3f& end, bool stop_before_end, IntegrationStats& stats);
   // Global coordinate along `axis` of a window voxel whose ring coordinate is `ring`.
   int global_of_ring(int axis, unsigned ring) const {
-    return origin_[axis] + int((ring - unsigned(origin_[axis])) & mask_[std::size_t(axis)]);
+    return origin_[axis] + int((ring - unsigned(origin_[axis])) & axis_[std::size_t(axis)].mask);
   }
   static std::int8_t quantise(float log_odds);
 
   OccupancyMapConfig config_;
-  std::array<unsigned, 3> mask_{};         // size - 1 per axis
   std::array<int, 2> brick_shift_{};       // log2 of bricks along x, and along x times y
   // One axis's share of a slot and of the window test: slot(x, y, z) is the bitwise or of
   // part(x), part(y), part(z) of the three axes.

@@ -54,9 +54,11 @@ class ScanAssembler {
   explicit ScanAssembler(ScanAssemblerConfig config = {});
 
   // Adds one packet. Returns true when this packet completed the previous scan, which is then
-  // available from completed() until the next call that returns true.
+  // available from completed() until the next call that returns true; the caller may edit it
+  // in between (perception sets the points' labels in place).
   bool add(const hal::LidarPacket& packet, const PoseSource& poses);
   const DeskewedScan& completed() const { return scans_[1 - current_]; }
+  DeskewedScan& completed() { return scans_[1 - current_]; }
   const ScanAssemblerCounters& counters() const { return counters_; }
 
  private:

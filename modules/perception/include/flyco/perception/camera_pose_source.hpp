@@ -28,13 +28,15 @@ class CameraPoseSource {
  public:
   CameraPoseSource(const mapping::PoseSource& body, CameraMount mount, mapping::PoseHistoryConfig gimbal_history = {});
 
-  // Gimbal feedback, in time order (invalid or non-finite samples are refused and counted).
+  // Gimbal feedback, in time order. Samples the driver marks invalid are refused and counted
+  // here; non-finite or out-of-order ones by the history.
   bool add_gimbal(const hal::GimbalAttitude& attitude);
 
   // The view at exposure time `t`; the failing source's reason otherwise.
   mapping::PoseLookup view_at(platform::Nanos t, const hal::CameraIntrinsics& intrinsics, CameraView& out) const;
 
   const mapping::PoseHistory& gimbal_history() const { return gimbal_; }
+  std::uint64_t invalid_gimbal_samples() const { return invalid_gimbal_samples_; }
 
  private:
   const mapping::PoseSource& body_;
@@ -42,6 +44,7 @@ class CameraPoseSource {
   // The gimbal's angles as a rotation (yaw about up, then pitch, then roll), so that the
   // history's spherical interpolation applies to them as to the body's attitude.
   mapping::PoseHistory gimbal_;
+  std::uint64_t invalid_gimbal_samples_ = 0;
 };
 
 }  // namespace flyco::perception

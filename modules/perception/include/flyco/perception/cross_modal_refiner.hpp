@@ -103,7 +103,9 @@ class CrossModalRefiner {
   MemoryBank bank_;
   GeometricClusters clusters_;
   BoxTracker tracker_;
-  std::string text_;
+  // The user's text alone (tracking), and with the virtual point prompts (re-initialisation):
+  // built at start so a frame does not allocate them.
+  Prompt text_prompt_, virtual_prompt_;
   cv::Size image_size_;
   bool started_ = false;
   RefinerCounters counters_;

@@ -107,6 +107,7 @@ class GeometricClusters {
   std::vector<float> depth_;
   cv::Mat1f zbuffer_;
   cv::Mat1b inner_, outer_;
+  cv::Mat margin_kernel_;  // MaskLabelling's margin as a structuring element
 };
 
 }  // namespace flyco::perception
