@@ -7,6 +7,7 @@ flyco_library(platform
     src/sim_clock.cpp
     src/realtime.cpp
     src/thread_group.cpp
+    src/worker_pool.cpp
     src/params.cpp
     src/param_file.cpp
     src/log.cpp

@@ -22,6 +22,9 @@ library_packages=(
   liboctomap-dev        # the mission map export (modules/mapping/octomap) and a mapping baseline
   libdynamicedt3d-dev   # distance-field baseline (tests/bench/bench_mapping)
   libopencv-video-dev libopencv-dnn-dev  # perception: box Kalman filter, segmentation inference
+  libnanoflann-dev      # KD-trees in the global planner (modules/planning/global), header-only
+  liblzf-dev            # binary_compressed PCD files in tests/bench/pcd_points.hpp
+  libcgal-dev           # closed test meshes by alpha wrapping (tests/tools/make_closed_mesh), host only
 )
 # Cross toolchain for the Jetson Orin NX and the emulator that runs its tests here.
 cross_packages=(

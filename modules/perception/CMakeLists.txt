@@ -9,11 +9,10 @@ if(TARGET flyco::opencv_core AND TARGET flyco::opencv_imgproc AND TARGET flyco::
       src/memory_bank.cpp
       src/box_tracker.cpp
       src/geometric_clusters.cpp
-      src/farthest_point_sampling.cpp
       src/cross_modal_refiner.cpp
       src/camera_pose_source.cpp
       src/segmented_frame_buffer.cpp
-    DEPS flyco::mapping flyco::hal flyco::opencv_core
+    DEPS flyco::mapping flyco::common_geometry flyco::hal flyco::opencv_core
     PRIVATE_DEPS flyco::opencv_imgproc flyco::opencv_video)
   target_link_libraries(flyco_perception PUBLIC flyco::opencv_video)  # box_tracker.hpp includes it
   target_compile_options(flyco_perception PRIVATE $<$<CONFIG:Debug>:-O1>)

@@ -1,5 +1,18 @@
 # SPDX-License-Identifier: Apache-2.0
 # planning: global/ (coverage route on the predicted mesh, 1 Hz) and local/ (trajectory, 20 Hz).
-flyco_library(planning_global SOURCES global/src/atsp.cpp global/src/surface_mesh.cpp INCLUDE global/include
-              DEPS flyco::platform Eigen3::Eigen)
+flyco_library(planning_global
+  SOURCES
+    global/src/atsp.cpp
+    global/src/surface_mesh.cpp
+    global/src/triangle_bvh.cpp
+    global/src/point_kd_tree.cpp
+    global/src/inside_tests.cpp
+    global/src/camera_model.cpp
+    global/src/viewpoint_generation.cpp
+    global/src/route_planning.cpp
+    global/src/global_planner.cpp
+    global/src/global_planning_stage.cpp
+  INCLUDE global/include
+  DEPS flyco::platform Eigen3::Eigen
+  PRIVATE_DEPS flyco::common_geometry flyco_nanoflann)
 target_compile_options(flyco_planning_global PRIVATE $<$<CONFIG:Debug>:-O1>)

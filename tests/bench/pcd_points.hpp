@@ -3,13 +3,16 @@
 // Reads x, y, z from a PCD file with float fields, ASCII or binary. Written here rather than
 // taken from PCL because the benchmark's real Livox scans (../shared/data/pointclouds/
 // livox_mlcc) say "WIDTH 0 / HEIGHT 0", which PCL's reader rejects; only the POINTS count and
-// the field layout matter for a plain point list.
+// the field layout matter for a plain point list. "binary_compressed" (LZF, fields stored one
+// after another) is decompressed with liblzf; users link it (see tests/bench/CMakeLists.txt).
 #include <Eigen/Core>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <liblzf/lzf.h>
 
 namespace flyco::bench {
 
@@ -64,6 +67,27 @@ inline bool read_pcd_xyz(const std::string& path, std::vector<Eigen::Vector3f>& 
       std::istringstream s(line);
       float x, y, z;
       if (s >> x >> y >> z) out.emplace_back(x, y, z);
+    }
+  } else if (data == "binary_compressed") {
+    std::uint32_t sizes_on_disk[2] = {0, 0};  // compressed, uncompressed
+    if (!in.read(reinterpret_cast<char*>(sizes_on_disk), sizeof sizes_on_disk) || sizes_on_disk[1] < points * stride) {
+      error = path + ": truncated or inconsistent compressed header";
+      return false;
+    }
+    std::vector<char> packed(sizes_on_disk[0]), plain(sizes_on_disk[1]);
+    if (!in.read(packed.data(), std::streamsize(packed.size())) ||
+        lzf_decompress(packed.data(), unsigned(packed.size()), plain.data(), unsigned(plain.size())) != plain.size()) {
+      error = path + ": compressed data is truncated or corrupt";
+      return false;
+    }
+    // Field-major: all x, then all y, then all z (each field `points` values long).
+    const std::size_t sx = std::size_t(sizes[0]), sy = std::size_t(sizes[1]);
+    for (std::size_t i = 0; i < points; ++i) {
+      float xyz[3];
+      std::memcpy(&xyz[0], plain.data() + i * 4, 4);
+      std::memcpy(&xyz[1], plain.data() + points * sx + i * 4, 4);
+      std::memcpy(&xyz[2], plain.data() + points * (sx + sy) + i * 4, 4);
+      out.emplace_back(xyz[0], xyz[1], xyz[2]);
     }
   } else {
     error = path + ": DATA " + data + " is not supported";

@@ -21,6 +21,25 @@ function(flyco_header_only_library target subdir probe)
   target_include_directories(${target} SYSTEM INTERFACE "${dir}")
 endfunction()
 
+# The same for a library that is one header straight in /usr/include.
+function(flyco_single_header_library target header)
+  find_path(_flyco_dir_${target} "${header}" PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
+  set(dir "${_flyco_dir_${target}}")
+  if(CMAKE_CROSSCOMPILING AND dir STREQUAL "/usr/include")
+    set(isolated "${CMAKE_BINARY_DIR}/host-header-only/${target}")
+    file(MAKE_DIRECTORY "${isolated}")
+    if(NOT EXISTS "${isolated}/${header}")
+      file(CREATE_LINK "/usr/include/${header}" "${isolated}/${header}" SYMBOLIC)
+    endif()
+    set(dir "${isolated}")
+  endif()
+  add_library(${target} INTERFACE)
+  target_include_directories(${target} SYSTEM INTERFACE "${dir}")
+endfunction()
+
+# nanoflann (KD-trees in the global planner): modules/planning/global/src/point_kd_tree.cpp.
+flyco_single_header_library(flyco_nanoflann nanoflann.hpp)
+
 # toml++ (parameter files), used header-only in one translation unit: platform/src/param_file.cpp.
 flyco_header_only_library(flyco_tomlpp toml++ toml.h)
 target_compile_definitions(flyco_tomlpp INTERFACE TOML_HEADER_ONLY=1 TOML_EXCEPTIONS=0)

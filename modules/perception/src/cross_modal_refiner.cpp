@@ -4,7 +4,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 
-#include "flyco/perception/farthest_point_sampling.hpp"
+#include "flyco/geometry/farthest_point_sampling.hpp"
 
 namespace flyco::perception {
 
@@ -101,7 +101,7 @@ platform::Status CrossModalRefiner::process(const PerceptionFrame& frame, Percep
       out.box_iou = box_iou(mask_box(checked_mask_), mask_box(out.projected));
       if (out.box_iou < config_.reinit_iou) {
         // Re-initialisation: virtual point prompts from the target cells, the original text.
-        farthest_point_sample(target_centres_, config_.virtual_prompts, samples_, fps_scratch_);
+        geometry::farthest_point_sample(target_centres_, config_.virtual_prompts, samples_, fps_scratch_);
         virtual_prompt_.points.clear();
         for (std::size_t i : samples_) {
           cv::Point2f px;

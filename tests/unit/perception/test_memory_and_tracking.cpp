@@ -4,7 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "flyco/perception/box_tracker.hpp"
-#include "flyco/perception/farthest_point_sampling.hpp"
+#include "flyco/geometry/farthest_point_sampling.hpp"
 #include "flyco/perception/memory_bank.hpp"
 
 namespace flyco::perception {
@@ -79,11 +79,11 @@ TEST(FarthestPointSampling, SpreadsOverTheSet) {
   for (int i = 0; i <= 100; ++i) pts.emplace_back(float(i), 0, 0);
   std::vector<std::size_t> chosen;
   std::vector<float> scratch;
-  farthest_point_sample(pts, 3, chosen, scratch);
+  geometry::farthest_point_sample(pts, 3, chosen, scratch);
   ASSERT_EQ(chosen.size(), 3U);
   EXPECT_EQ(chosen[0], 50U) << "starts at the centroid";
   EXPECT_TRUE((chosen[1] == 0 && chosen[2] == 100) || (chosen[1] == 100 && chosen[2] == 0)) << "then the ends";
-  farthest_point_sample(pts, 500, chosen, scratch);
+  geometry::farthest_point_sample(pts, 500, chosen, scratch);
   EXPECT_EQ(chosen.size(), pts.size()) << "never more than the set";
 }
 

@@ -10,6 +10,7 @@ flyco_test(platform_unit_tests
     test_bounded_mpsc_queue.cpp
     test_realtime.cpp
     test_thread_group.cpp
+    test_worker_pool.cpp
     test_params.cpp
     test_param_file.cpp
     test_log.cpp

@@ -41,6 +41,7 @@ platform::Status check_mesh(const SurfaceMesh& mesh, MeshCheck* report) {
                           c = mesh.vertices[tri[2]].cast<double>();
     const double area = 0.5 * (b - a).cross(c - a).norm();
     check.area += area;
+    check.volume += a.dot(b.cross(c)) / 6.0;
     if (area < kMinArea) {
       if (check.degenerate_triangles++ == 0) first_degenerate = std::to_string(t);
       continue;
@@ -70,6 +71,9 @@ platform::Status check_mesh(const SurfaceMesh& mesh, MeshCheck* report) {
   if (check.boundary_edges > 0)
     return done(platform::Status::error("mesh: not closed: " + std::to_string(check.boundary_edges) +
                                         " edges bound a hole, the first is " + first_boundary));
+  if (check.volume <= 0)
+    return done(platform::Status::error("mesh: inside out: its triangles enclose a volume of " +
+                                        std::to_string(check.volume) + " m^3 (they must turn counter-clockwise seen from outside)"));
   return done(platform::Status::ok());
 }
 

@@ -6,6 +6,7 @@
 // than the incidence limit from its surface normal. Completeness is the observed share of the
 // surface area.
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "flyco/hal/camera.hpp"
@@ -35,6 +36,21 @@ class CoverageEvaluator {
   // Marks what a camera at `pose` (optical frame -> world) with `intrinsics` sees now; returns
   // how many samples became observed.
   std::size_t observe(const SensorPose& pose, const CameraIntrinsics& intrinsics);
+
+  // Leaves out the samples `keep` refuses, from the surface and from what counts as observed:
+  // for meshes with faces no camera outside can see (interior floors, walls inside the shell).
+  template <class Keep>
+  void restrict_to(Keep keep) {
+    std::vector<SurfaceSample> kept;
+    total_area_ = observed_area_ = 0;
+    for (const SurfaceSample& s : samples_) {
+      if (!keep(s)) continue;
+      kept.push_back(s);
+      total_area_ += s.area;
+      if (s.observed) observed_area_ += s.area;
+    }
+    samples_ = std::move(kept);
+  }
 
   double completeness() const { return total_area_ > 0 ? observed_area_ / total_area_ : 0.0; }
   double surface_area() const { return total_area_; }

@@ -4,7 +4,8 @@
 // (world ENU), with the checks that must pass before any viewpoint or route is computed. The
 // planner's inside tests (paper, Eqs. 8-9) count ray crossings, which only mean something on a
 // closed two-manifold; so an empty mesh, a NaN vertex, an index out of range, a triangle of zero
-// area, an edge shared by more than two triangles, or a hole is refused with what and where.
+// area, an edge shared by more than two triangles, a hole, or a surface turned inside out is
+// refused with what and where.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -24,6 +25,7 @@ struct MeshCheck {
   std::size_t non_manifold_edges = 0;  // edges of three or more triangles
   std::size_t degenerate_triangles = 0;
   double area = 0;                     // m^2
+  double volume = 0;                   // m^3 enclosed, negative when the triangles face inwards
 };
 
 // Checks `mesh` for the planner; `report` (optional) gets the counts even when it fails. The

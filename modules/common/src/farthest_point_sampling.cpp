@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "flyco/perception/farthest_point_sampling.hpp"
+#include "flyco/geometry/farthest_point_sampling.hpp"
 
 #include <algorithm>
 #include <limits>
 
-namespace flyco::perception {
+namespace flyco::geometry {
 
 void farthest_point_sample(std::span<const Eigen::Vector3f> points, std::size_t count, std::vector<std::size_t>& chosen,
                            std::vector<float>& nearest) {
@@ -38,4 +38,4 @@ void farthest_point_sample(std::span<const Eigen::Vector3f> points, std::size_t 
   }
 }
 
-}  // namespace flyco::perception
+}  // namespace flyco::geometry

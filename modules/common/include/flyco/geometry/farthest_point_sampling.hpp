@@ -7,9 +7,9 @@
 #include <span>
 #include <vector>
 
-namespace flyco::perception {
+namespace flyco::geometry {
 
 void farthest_point_sample(std::span<const Eigen::Vector3f> points, std::size_t count, std::vector<std::size_t>& chosen,
                            std::vector<float>& scratch);
 
-}  // namespace flyco::perception
+}  // namespace flyco::geometry

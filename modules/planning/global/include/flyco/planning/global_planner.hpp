@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// One consistency-aware global planning cycle (paper, Algorithm 2): configuration space from the
+// inliers, reuse of last cycle's viewpoints (Eq. 11), viewpoint generation (Eq. 10), skeleton
+// grouping seeded with last cycle's centroids, matching of the first m groups of the last
+// sequence (Eq. 12), and the two-level route. The planner keeps what the next cycle needs; a
+// switch turns every consistency step off (the paper's ablation). No threads of its own beyond
+// an optional pool for the per-group routes; the 1 Hz thread that calls it is the runtime's.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "flyco/planning/camera_model.hpp"
+#include "flyco/planning/inside_tests.hpp"
+#include "flyco/planning/route_planning.hpp"
+#include "flyco/planning/surface_mesh.hpp"
+#include "flyco/planning/viewpoint_generation.hpp"
+#include "flyco/platform/status.hpp"
+#include "flyco/platform/worker_pool.hpp"
+
+namespace flyco::planning {
+
+struct GlobalPlannerConfig {
+  CameraModel camera;
+  InlierOptions inliers;
+  ViewpointOptions viewpoints;
+  RouteOptions route;
+  float target_spacing = 0.7F;     // m, coverage targets on the mesh surface
+  bool consistency = true;         // Algorithm 2's reuse, seeding and matching
+  std::size_t matched_groups = 2;  // m (paper, Implementation Details)
+  std::size_t workers = 0;         // extra threads for the per-group routes (0: the caller only)
+};
+
+struct PlannerInput {
+  const SurfaceMesh* mesh = nullptr;
+  const ObservedSurface* observed = nullptr;  // may be null
+  const ObstacleField* obstacles = nullptr;   // may be null
+  Viewpoint drone;                            // where the aircraft and gimbal are now
+};
+
+struct CycleStats {
+  double prepare_ms = 0;     // mesh check, normals, BVH, coverage targets
+  double inliers_ms = 0;     // configuration space (Eqs. 8-9)
+  double viewpoints_ms = 0;  // reuse, candidates, visibility, pruning
+  double grouping_ms = 0;    // skeleton and groups
+  double route_ms = 0;       // matching and both ATSP levels
+  double total_ms = 0;
+  std::size_t targets = 0, coverable = 0;
+  std::size_t reused = 0;   // viewpoints carried over from the last cycle
+  std::size_t matched = 0;  // leading groups matched to the last sequence
+  InlierStats inliers;
+};
+
+struct GlobalPlan {
+  std::vector<Viewpoint> viewpoints;
+  std::vector<std::uint8_t> reused;  // per viewpoint
+  GlobalRoute route;
+  CycleStats stats;
+};
+
+class GlobalPlanner {
+ public:
+  explicit GlobalPlanner(GlobalPlannerConfig config = {});
+
+  // Errors (and no route, the history left as it was): a degenerate mesh (see check_mesh), a
+  // non-finite drone pose, no inlier found.
+  platform::Status plan(const PlannerInput& input, GlobalPlan& out);
+
+  // Forget the last cycle (a new target, or the mission restarted).
+  void reset() { history_ = {}; }
+  const GlobalPlannerConfig& config() const { return config_; }
+
+ private:
+  struct History {
+    bool valid = false;
+    PreviousViewpoints viewpoints;
+    float mean_edge = 0;
+    std::vector<Eigen::Vector3f> centroids;
+    std::vector<std::vector<Eigen::Vector3f>> sequence;  // viewpoint positions of each group, in flight order
+  };
+
+  GlobalPlannerConfig config_;
+  std::unique_ptr<platform::WorkerPool> pool_;
+  History history_;
+};
+
+// Symmetric chamfer distance between two point sets (CD_d of Eq. 12): the mean of the two
+// one-directional means.
+float chamfer_distance(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::Vector3f>& b);
+
+float mean_edge_length(const SurfaceMesh& mesh);
+
+}  // namespace flyco::planning

@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// Route determination (paper, "Route determination in parallel"): the viewpoints are split into
+// groups along a skeleton of the mesh, groups wider than R_g or whose members cannot all see one
+// another are split again, and two ATSPs give the route: the group order starting from the
+// drone, then the order inside each group (solved in parallel). Costs are flight times: distance
+// at v_max or the gimbal's turn at its rate limit, whichever is longer; where the straight line
+// between two viewpoints crosses the mesh, the length is the shortest path over a roadmap of
+// mutually visible viewpoints, and that path's nodes become the route's intermediate waypoints.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "flyco/planning/atsp.hpp"
+#include "flyco/planning/camera_model.hpp"
+#include "flyco/planning/triangle_bvh.hpp"
+#include "flyco/platform/worker_pool.hpp"
+
+namespace flyco::planning {
+
+struct RouteOptions {
+  float group_radius = 8.0F;   // m, R_g (paper, Implementation Details)
+  float max_speed = 2.0F;      // m/s
+  float yaw_rate = 1.0F;       // rad/s, the gimbal/aircraft yaw rate limit
+  float pitch_rate = 1.0F;     // rad/s
+  float roadmap_radius = 16.0F;  // m, longest roadmap edge between mutually visible viewpoints
+  std::size_t lloyd_iterations = 4;
+  // Both levels are small (tens of nodes): a bound on kicks ends the search long before the
+  // solver's default 20 ms, at no loss measured on the office building (see bench_global_planner).
+  AtspOptions group_order = bounded_atsp(1000);  // the first-level ATSP
+  AtspOptions within_group = bounded_atsp(100);  // the second-level ATSPs
+
+  static AtspOptions bounded_atsp(std::size_t kicks) {
+    AtspOptions o;
+    o.max_kicks = kicks;
+    return o;
+  }
+};
+
+struct ViewpointGroup {
+  std::vector<std::uint32_t> members;  // viewpoint indices
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+};
+
+struct RouteWaypoint {
+  Viewpoint pose;
+  long viewpoint = -1;  // index of the viewpoint it is, or -1 for an intermediate waypoint
+};
+
+struct GlobalRoute {
+  std::vector<ViewpointGroup> groups;
+  std::vector<std::uint32_t> group_sequence;  // group indices in flight order
+  std::vector<std::uint32_t> order;           // viewpoint indices in flight order
+  std::vector<RouteWaypoint> path;            // from the drone: viewpoints and waypoints between
+  double flight_time = 0;                     // s, by the cost model, from the drone
+  double length = 0;                          // m, along `path` from the drone
+};
+
+// A skeleton of the mesh from its inliers: their minimum spanning tree over edges that stay
+// inside the mesh (so it follows the structure's branches), cut into pieces no longer than
+// `piece_length`. Returns each inlier's piece.
+std::vector<std::uint32_t> skeleton_pieces(const std::vector<Eigen::Vector3f>& inliers, const TriangleBvh& bvh,
+                                           float piece_length);
+
+// Groups: viewpoints go to the piece of their nearest inlier (or, when `seeds` are given, start
+// from those centroids: Algorithm 2's consistency seeding), a few Lloyd steps, then every group
+// wider than R_g or not mutually visible is split in two until none is.
+std::vector<ViewpointGroup> group_viewpoints(const std::vector<Viewpoint>& viewpoints,
+                                             const std::vector<Eigen::Vector3f>& inliers,
+                                             const std::vector<std::uint32_t>& inlier_piece,
+                                             const std::vector<Eigen::Vector3f>& seeds, const TriangleBvh& bvh,
+                                             const RouteOptions& options);
+
+// Cost in seconds from a to b flown straight.
+double flight_time(const Viewpoint& a, const Viewpoint& b, const RouteOptions& options);
+
+// `fixed_prefix` are groups that must come first, in that order (the sequence matching of
+// Algorithm 2); the rest are ordered by the first-level ATSP from the last of them (or from the
+// drone). `pool` may be null (everything on the calling thread).
+platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>& viewpoints,
+                            std::vector<ViewpointGroup> groups, const std::vector<std::uint32_t>& fixed_prefix,
+                            const TriangleBvh& bvh, const RouteOptions& options, platform::WorkerPool* pool,
+                            GlobalRoute& out);
+
+}  // namespace flyco::planning

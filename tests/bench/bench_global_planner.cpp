@@ -1,0 +1,194 @@
+// SPDX-License-Identifier: Apache-2.0
+// The global planner's figures (issue "Consistency-aware global coverage planning"):
+//  1. the configuration-space comparison: the paper's inliers (Eqs. 8-9) against an exact SDF
+//     query and plain ray casting to the centroid, on the same candidate viewpoints of each
+//     closed mesh, timed and scored against the generalised winding number;
+//  2. FC-Planner's public scenes under its published settings, side by side with its figures;
+//  3. full cycles on the 18 m office building, stage by stage.
+// Timings are medians over repetitions on one core (no worker threads).
+//
+//   ./build/host-release/tests/bench/bench_global_planner [repetitions, default 7]
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "flyco/planning/global_planner.hpp"
+#include "flyco/platform/clock.hpp"
+#include "planner_scene.hpp"
+
+namespace {
+
+using namespace flyco;
+const std::string kSource = FLYCO_SOURCE_DIR;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+double ms_since(platform::Nanos t0) { return double((platform::cpu_stopwatch_now() - t0).count()) * 1e-6; }
+
+planning::SurfaceMesh load(const std::string& name, bool on_ground) {
+  planning::SurfaceMesh m;
+  const auto status = test::load_surface(kSource + "/tests/data/closed/" + name + ".obj", m);
+  if (!status.is_ok()) {
+    std::fprintf(stderr, "%s\n", status.message().c_str());
+    std::exit(1);
+  }
+  if (on_ground) {  // the point-cloud scenes float; stand them on z = 0 like a building
+    float low = m.vertices.front().z();
+    for (const auto& v : m.vertices) low = std::min(low, v.z());
+    for (auto& v : m.vertices) v.z() -= low;
+  }
+  return m;
+}
+
+void configuration_space(const std::string& name, const planning::SurfaceMesh& mesh, int reps) {
+  const auto normals = planning::vertex_normals(mesh);
+  planning::TriangleBvh bvh;
+  bvh.build(mesh);
+  // The candidates a cycle tests: two per seed target, 5 m out along +- the normal.
+  const auto targets = planning::sample_surface(mesh, 1.5F);
+  std::vector<Eigen::Vector3f> candidates;
+  for (std::size_t i = 0; i < targets.points.size(); ++i)
+    for (float side : {1.0F, -1.0F}) candidates.push_back(targets.points[i] + side * 5.0F * targets.normals[i]);
+  std::vector<std::uint8_t> truth(candidates.size());
+  for (std::size_t i = 0; i < candidates.size(); ++i) truth[i] = planning::winding_number(mesh, candidates[i]) > 0.5 ? 1 : 0;
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+  for (const auto& v : mesh.vertices) centroid += v;
+  centroid /= float(mesh.vertices.size());
+
+  std::vector<double> inlier_build, inlier_query, sdf_build, sdf_query, ray_query;
+  std::size_t inlier_wrong = 0, sdf_wrong = 0, ray_wrong = 0, inlier_unsafe = 0, sdf_unsafe = 0, ray_unsafe = 0;
+  std::size_t inliers = 0;
+  for (int r = 0; r < reps; ++r) {
+    auto t = platform::cpu_stopwatch_now();
+    planning::InlierSet set;
+    (void)set.build(mesh, normals, bvh);
+    inlier_build.push_back(ms_since(t));
+    inliers = set.points().size();
+    t = platform::cpu_stopwatch_now();
+    std::vector<std::uint8_t> a(candidates.size());
+    for (std::size_t i = 0; i < candidates.size(); ++i) a[i] = set.inside(candidates[i], bvh) ? 1 : 0;
+    inlier_query.push_back(ms_since(t));
+    t = platform::cpu_stopwatch_now();
+    planning::SignedDistance sdf;
+    sdf.build(mesh, bvh);
+    sdf_build.push_back(ms_since(t));
+    t = platform::cpu_stopwatch_now();
+    std::vector<std::uint8_t> b(candidates.size());
+    for (std::size_t i = 0; i < candidates.size(); ++i) b[i] = sdf.inside(candidates[i]) ? 1 : 0;
+    sdf_query.push_back(ms_since(t));
+    t = platform::cpu_stopwatch_now();
+    std::vector<std::uint8_t> c(candidates.size());
+    for (std::size_t i = 0; i < candidates.size(); ++i) c[i] = planning::inside_by_centroid_ray(candidates[i], centroid, bvh) ? 1 : 0;
+    ray_query.push_back(ms_since(t));
+    if (r == 0) {
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        inlier_wrong += a[i] != truth[i] ? 1 : 0;
+        sdf_wrong += b[i] != truth[i] ? 1 : 0;
+        ray_wrong += c[i] != truth[i] ? 1 : 0;
+        // Unsafe: inside, but called outside (a viewpoint in the structure).
+        inlier_unsafe += (truth[i] != 0 && a[i] == 0) ? 1 : 0;
+        sdf_unsafe += (truth[i] != 0 && b[i] == 0) ? 1 : 0;
+        ray_unsafe += (truth[i] != 0 && c[i] == 0) ? 1 : 0;
+      }
+    }
+  }
+  const double n = double(candidates.size());
+  auto row = [&](const char* method, double build, double query, std::size_t wrong, std::size_t unsafe) {
+    std::printf("  %-14s %-22s %9.2f %9.2f %9.2f %9.2f%% %7zu\n", name.c_str(), method, build, query, build + query,
+                100.0 * (1.0 - double(wrong) / n), unsafe);
+  };
+  std::printf("  %s: %zu triangles, %zu candidates (%zu inside by winding number), %zu inliers\n", name.c_str(),
+              mesh.triangles.size(), candidates.size(), std::size_t(std::count(truth.begin(), truth.end(), 1)), inliers);
+  row("inliers (paper)", median(inlier_build), median(inlier_query), inlier_wrong, inlier_unsafe);
+  row("SDF (pseudonormal)", median(sdf_build), median(sdf_query), sdf_wrong, sdf_unsafe);
+  row("ray to centroid", 0.0, median(ray_query), ray_wrong, ray_unsafe);
+}
+
+struct SceneResult {
+  std::size_t viewpoints = 0;
+  double length = 0, total_ms = 0, coverage = 0;
+  planning::CycleStats stats;
+};
+
+SceneResult plan_scene(const planning::SurfaceMesh& mesh, const planning::GlobalPlannerConfig& config, int reps) {
+  SceneResult out;
+  std::vector<double> totals;
+  planning::GlobalPlan plan;
+  for (int r = 0; r < reps; ++r) {
+    planning::GlobalPlanner planner(config);  // fresh: a first cycle every time
+    planning::PlannerInput input;
+    input.mesh = &mesh;
+    Eigen::Vector3f lo = mesh.vertices.front(), hi = lo;
+    for (const auto& v : mesh.vertices) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    input.drone.position = {0.5F * (lo.x() + hi.x()), lo.y() - 10.0F, 2.0F};
+    const auto status = planner.plan(input, plan);
+    if (!status.is_ok()) {
+      std::fprintf(stderr, "plan: %s\n", status.message().c_str());
+      std::exit(1);
+    }
+    totals.push_back(plan.stats.total_ms);
+  }
+  out.viewpoints = plan.viewpoints.size();
+  out.length = plan.route.length;
+  out.total_ms = median(totals);
+  out.stats = plan.stats;
+  test::CoverageScene scene;
+  (void)test::make_coverage_scene(test::to_world_mesh(mesh), mesh, 0.3F, config.camera, 0.1, scene);
+  std::vector<planning::Viewpoint> flown;
+  for (const auto& w : plan.route.path)
+    if (w.viewpoint >= 0) flown.push_back(w.pose);
+  out.coverage = test::fly_viewpoints(scene, flown, config.camera);
+  return out;
+}
+
+planning::GlobalPlannerConfig fc_planner_settings(float range) {
+  planning::GlobalPlannerConfig c;
+  c.camera.hfov = 75.0F * float(M_PI) / 180.0F;
+  c.camera.vfov = 55.0F * float(M_PI) / 180.0F;
+  c.camera.max_range = range;
+  c.viewpoints.viewing_distance = 0.625F * range;  // 5 m of 8, as for the office
+  c.route.max_speed = 2.0F;
+  return c;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 7;
+  std::printf("1. Configuration space: inside tests on each cycle's candidates (ms, median of %d)\n", reps);
+  std::printf("  %-14s %-22s %9s %9s %9s %10s %7s\n", "mesh", "method", "build", "queries", "total", "correct", "unsafe");
+  const planning::SurfaceMesh office = load("office_building", false);
+  const planning::SurfaceMesh fire = load("fire_station", false);
+  const planning::SurfaceMesh christ = load("christ", true);
+  const planning::SurfaceMesh pipe = load("pipe", true);
+  configuration_space("office", office, reps);
+  configuration_space("fire_station", fire, reps);
+  configuration_space("christ", christ, reps);
+  configuration_space("pipe", pipe, reps);
+
+  std::printf("\n2. FC-Planner scenes (75 x 55 deg camera, 2 m/s; FC-Planner's published figures beside ours)\n");
+  std::printf("  %-8s %-12s %10s %11s %11s %10s\n", "scene", "planner", "compute ms", "viewpoints", "path m", "coverage");
+  const SceneResult c = plan_scene(christ, fc_planner_settings(8.0F), reps);
+  std::printf("  %-8s %-12s %10.1f %11d %11.1f %9.1f%%\n", "christ", "FC-Planner", 506.7, 111, 530.4, 99.7);
+  std::printf("  %-8s %-12s %10.1f %11zu %11.1f %9.1f%%\n", "christ", "ours", c.total_ms, c.viewpoints, c.length, 100 * c.coverage);
+  const SceneResult p = plan_scene(pipe, fc_planner_settings(11.0F), reps);
+  std::printf("  %-8s %-12s %10.1f %11d %11.1f %9.1f%%\n", "pipe", "FC-Planner", 1614.8, 210, 1440.4, 97.5);
+  std::printf("  %-8s %-12s %10.1f %11zu %11.1f %9.1f%%\n", "pipe", "ours", p.total_ms, p.viewpoints, p.length, 100 * p.coverage);
+
+  std::printf("\n3. Full cycle on the office building (18.9 m tall), ms, median of %d\n", reps);
+  const SceneResult o = plan_scene(office, planning::GlobalPlannerConfig{}, reps);
+  std::printf("  total %.1f (last run: prepare %.1f, inliers %.1f, viewpoints %.1f, grouping %.1f, route %.1f); "
+              "%zu viewpoints, %.1f m, coverage %.2f%%\n",
+              o.total_ms, o.stats.prepare_ms, o.stats.inliers_ms, o.stats.viewpoints_ms, o.stats.grouping_ms,
+              o.stats.route_ms, o.viewpoints, o.length, 100 * o.coverage);
+  return 0;
+}

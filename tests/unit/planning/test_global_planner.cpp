@@ -1,0 +1,225 @@
+// SPDX-License-Identifier: Apache-2.0
+// One global planning cycle and the next (paper, Algorithm 2) on small closed solids: the
+// viewpoints cover what can be seen, every one is outside and clear of the mesh, the route visits
+// each once, consistency keeps the next cycle's route, and bad meshes are refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "flyco/planning/global_planner.hpp"
+#include "flyco/planning/global_planning_stage.hpp"
+#include "voxel_solids.hpp"
+
+namespace flyco::planning {
+namespace {
+
+GlobalPlannerConfig small_config() {
+  GlobalPlannerConfig c;
+  c.viewpoints.viewing_distance = 3.0F;
+  c.camera.max_range = 6.0F;
+  c.route.group_radius = 5.0F;
+  c.target_spacing = 0.8F;
+  return c;
+}
+
+PlannerInput input_for(const SurfaceMesh& mesh) {
+  PlannerInput in;
+  in.mesh = &mesh;
+  in.drone.position = {0, -12, 2};
+  return in;
+}
+
+TEST(GlobalPlanner, CoversAUShapeFromOutsideWithOneVisitEach) {
+  const SurfaceMesh u = test::u_block();
+  GlobalPlanner planner(small_config());
+  GlobalPlan plan;
+  ASSERT_TRUE(planner.plan(input_for(u), plan).is_ok());
+  ASSERT_FALSE(plan.viewpoints.empty());
+  // Nearly everything open is coverable (the floor it stands on is not a target), and the
+  // chosen set covers all of that.
+  EXPECT_GT(double(plan.stats.coverable), 0.95 * double(plan.stats.targets));
+  TriangleBvh bvh;
+  bvh.build(u);
+  for (const Viewpoint& vp : plan.viewpoints) {
+    EXPECT_LT(winding_number(u, vp.position), 0.5) << "inside: " << vp.position.transpose();
+    EXPECT_GE(bvh.closest(vp.position, 10).distance, small_config().viewpoints.safe_distance - 1e-4F);
+    EXPECT_GE(vp.position.z(), small_config().viewpoints.min_height);
+    EXPECT_GE(vp.pitch, small_config().camera.pitch_min);
+    EXPECT_LE(vp.pitch, small_config().camera.pitch_max);
+  }
+  // The route: every viewpoint exactly once, groups partition them.
+  std::set<std::uint32_t> visited(plan.route.order.begin(), plan.route.order.end());
+  EXPECT_EQ(visited.size(), plan.viewpoints.size());
+  EXPECT_EQ(plan.route.order.size(), plan.viewpoints.size());
+  std::size_t members = 0;
+  for (const auto& g : plan.route.groups) members += g.members.size();
+  EXPECT_EQ(members, plan.viewpoints.size());
+  EXPECT_EQ(plan.route.group_sequence.size(), plan.route.groups.size());
+  // Every leg of the path between consecutive waypoints is clear of the mesh (detours through
+  // the roadmap where the straight leg is not).
+  Eigen::Vector3f at = input_for(u).drone.position;
+  for (const auto& w : plan.route.path) {
+    EXPECT_FALSE(bvh.segment_blocked(at, w.pose.position)) << at.transpose() << " -> " << w.pose.position.transpose();
+    at = w.pose.position;
+  }
+  EXPECT_GT(plan.route.length, 0);
+}
+
+TEST(GlobalPlanner, AFullyObservedSurfaceNeedsNoViewpoints) {
+  struct All final : ObservedSurface {
+    bool observed(const Eigen::Vector3f&) const override { return true; }
+  } all;
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  GlobalPlanner planner(small_config());
+  PlannerInput in = input_for(box);
+  in.observed = &all;
+  GlobalPlan plan;
+  ASSERT_TRUE(planner.plan(in, plan).is_ok());
+  EXPECT_TRUE(plan.viewpoints.empty());
+  EXPECT_TRUE(plan.route.path.empty());
+}
+
+TEST(GlobalPlanner, ObstaclesKeepViewpointsAway) {
+  // A wall of obstacle (say a row of trees) 2.5 m in front of the box's -y face.
+  struct Wall final : ObstacleField {
+    float clearance(const Eigen::Vector3f& p) const override { return std::abs(p.y() + 4.5F); }
+  } wall;
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  GlobalPlanner planner(small_config());
+  PlannerInput in = input_for(box);
+  in.obstacles = &wall;
+  GlobalPlan plan;
+  ASSERT_TRUE(planner.plan(in, plan).is_ok());
+  for (const Viewpoint& vp : plan.viewpoints) EXPECT_GE(wall.clearance(vp.position), 1.0F) << vp.position.transpose();
+}
+
+TEST(GlobalPlanner, DegenerateMeshesGetAClearErrorAndNoRoute) {
+  GlobalPlanner planner(small_config());
+  GlobalPlan plan;
+  auto expect_refused = [&](const SurfaceMesh& mesh, const std::string& words) {
+    const auto status = planner.plan(input_for(mesh), plan);
+    EXPECT_FALSE(status.is_ok());
+    EXPECT_NE(status.message().find(words), std::string::npos) << status.message();
+    EXPECT_TRUE(plan.viewpoints.empty());
+    EXPECT_TRUE(plan.route.path.empty());
+  };
+  expect_refused(SurfaceMesh{}, "empty");
+  SurfaceMesh open = test::box_block(4, 4, 4);
+  open.triangles.pop_back();
+  expect_refused(open, "not closed");
+  SurfaceMesh nan = test::box_block(4, 4, 4);
+  nan.vertices[3].x() = std::numeric_limits<float>::quiet_NaN();
+  expect_refused(nan, "not finite");
+  // Two boxes sharing one edge's triangles three times over: a fin glued onto a box edge.
+  SurfaceMesh fin = test::box_block(4, 4, 4);
+  const std::uint32_t a = fin.triangles[0][0], b = fin.triangles[0][1];
+  fin.vertices.emplace_back(0, 0, 9);
+  fin.triangles.push_back({a, b, std::uint32_t(fin.vertices.size() - 1)});
+  fin.triangles.push_back({b, a, std::uint32_t(fin.vertices.size() - 1)});
+  expect_refused(fin, "manifold");
+  SurfaceMesh out_of_range = test::box_block(4, 4, 4);
+  out_of_range.triangles[2][1] = 9999;
+  expect_refused(out_of_range, "uses vertex 9999");
+  // A NaN drone pose is refused too, before any work.
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  PlannerInput in = input_for(box);
+  in.drone.position.z() = std::numeric_limits<float>::infinity();
+  EXPECT_FALSE(planner.plan(in, plan).is_ok());
+  // And after all that, a good mesh still plans.
+  EXPECT_TRUE(planner.plan(input_for(box), plan).is_ok());
+  EXPECT_FALSE(plan.viewpoints.empty());
+}
+
+// The same building, then the prediction refined a little (vertices moved by up to 4 cm).
+SurfaceMesh nudged(SurfaceMesh m, int cycle) {
+  for (std::size_t i = 0; i < m.vertices.size(); ++i)
+    m.vertices[i] += 0.04F * Eigen::Vector3f(std::sin(float(i) * 1.3F + float(cycle)), std::cos(float(i) * 0.7F + float(cycle)),
+                                             0.5F * std::sin(float(i) * 2.1F));
+  return m;
+}
+
+struct TwoCycles {
+  GlobalPlan first, second;
+};
+
+TwoCycles plan_twice(bool consistency) {
+  GlobalPlannerConfig config = small_config();
+  config.consistency = consistency;
+  GlobalPlanner planner(config);
+  const SurfaceMesh u = test::u_block();
+  const SurfaceMesh u2 = nudged(u, 1);
+  TwoCycles out;
+  EXPECT_TRUE(planner.plan(input_for(u), out.first).is_ok());
+  EXPECT_TRUE(planner.plan(input_for(u2), out.second).is_ok());
+  return out;
+}
+
+// Share of the second cycle's viewpoints within 0.2 m and 5 degrees of one in the first.
+double kept_share(const GlobalPlan& a, const GlobalPlan& b) {
+  std::size_t kept = 0;
+  for (const auto& q : b.viewpoints)
+    for (const auto& p : a.viewpoints)
+      if ((p.position - q.position).norm() < 0.2F && std::abs(std::remainder(p.yaw - q.yaw, 2 * float(M_PI))) < 0.09F) {
+        ++kept;
+        break;
+      }
+  return b.viewpoints.empty() ? 0.0 : double(kept) / double(b.viewpoints.size());
+}
+
+double first_groups_shift(const GlobalPlan& a, const GlobalPlan& b, std::size_t m) {
+  double worst = 0;
+  for (std::size_t k = 0; k < m && k < a.route.group_sequence.size() && k < b.route.group_sequence.size(); ++k)
+    worst = std::max(worst, double((a.route.groups[a.route.group_sequence[k]].centroid -
+                                    b.route.groups[b.route.group_sequence[k]].centroid)
+                                       .norm()));
+  return worst;
+}
+
+TEST(GlobalPlannerConsistency, ARefinedMeshKeepsViewpointsAndFirstGroupsWithConsistencyOn) {
+  const TwoCycles on = plan_twice(true);
+  EXPECT_GT(on.second.stats.reused, on.second.viewpoints.size() / 2) << "reused " << on.second.stats.reused;
+  EXPECT_GT(kept_share(on.first, on.second), 0.5);
+  EXPECT_EQ(on.second.stats.matched, 2U);
+  EXPECT_LT(first_groups_shift(on.first, on.second, 2), 0.5);
+}
+
+TEST(GlobalPlannerConsistency, WithConsistencyOffTheSameRefinementReshuffles) {
+  const TwoCycles on = plan_twice(true);
+  const TwoCycles off = plan_twice(false);
+  EXPECT_EQ(off.second.stats.reused, 0U);
+  EXPECT_EQ(off.second.stats.matched, 0U);
+  // Planned from scratch, the 4 cm refinement moves the viewpoints (every candidate and merge
+  // shifts) and with them the groups.
+  EXPECT_LT(kept_share(off.first, off.second), 0.5 * kept_share(on.first, on.second));
+}
+
+TEST(GlobalPlanningStage, PublishesEachGoodRouteAndKeepsItThroughAFailedCycle) {
+  GlobalPlanningStage stage(small_config());
+  GlobalPath path;
+  EXPECT_FALSE(stage.output().read(path));  // nothing yet
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  ASSERT_TRUE(stage.run_cycle(input_for(box), platform::Nanos(1'000'000'000)).is_ok());
+  ASSERT_TRUE(stage.output().read(path));
+  EXPECT_EQ(path.cycle, 1U);
+  EXPECT_EQ(path.count, stage.last_plan().route.path.size());
+  EXPECT_GT(path.count, 0U);
+  EXPECT_FALSE(path.truncated);
+  EXPECT_EQ(path.t_pub, platform::Nanos(1'000'000'000));
+  // A broken prediction: an error, counted, and the route the local planner reads stays.
+  SurfaceMesh open = box;
+  open.triangles.pop_back();
+  EXPECT_FALSE(stage.run_cycle(input_for(open), platform::Nanos(2'000'000'000)).is_ok());
+  EXPECT_EQ(stage.stats().failures, 1U);
+  EXPECT_NE(stage.last_error().find("not closed"), std::string::npos);
+  GlobalPath still;
+  ASSERT_TRUE(stage.output().read(still));
+  EXPECT_EQ(still.cycle, 1U);
+  EXPECT_EQ(still.count, path.count);
+  EXPECT_EQ(stage.stats().cycles, 2U);
+  EXPECT_GT(stage.stats().max_ms, 0.0);
+}
+
+}  // namespace
+}  // namespace flyco::planning
