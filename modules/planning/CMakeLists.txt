@@ -9,6 +9,7 @@ flyco_library(planning_global
     global/src/inside_tests.cpp
     global/src/camera_model.cpp
     global/src/viewpoint_generation.cpp
+    global/src/viewpoint_selection.cpp
     global/src/route_planning.cpp
     global/src/global_planner.cpp
     global/src/global_planning_stage.cpp

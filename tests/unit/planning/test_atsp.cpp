@@ -117,5 +117,27 @@ TEST(Atsp, BadProblemsAreRefusedWithTheReason) {
   EXPECT_EQ(r.order, std::vector<std::size_t>{0});
 }
 
+TEST(Atsp, AnInitialRouteIsOnlyImprovedAndABadOneRefused) {
+  AtspProblem p = random_problem(40, 9);
+  p.start = 3;
+  // A poor start: the nodes in index order from 3.
+  p.initial.push_back(3);
+  for (std::size_t v = 0; v < 40; ++v)
+    if (v != 3) p.initial.push_back(v);
+  const double initial_cost = route_cost(p, p.initial);
+  AtspOptions o;
+  o.max_kicks = 50;
+  AtspResult r;
+  ASSERT_TRUE(solve_atsp(p, o, r).is_ok());
+  EXPECT_EQ(r.order.front(), 3U);
+  EXPECT_LT(r.cost, initial_cost);
+  AtspProblem bad = p;
+  bad.initial[5] = bad.initial[6];  // a node twice
+  EXPECT_NE(solve_atsp(bad, o, r).message().find("initial route"), std::string::npos);
+  bad = p;
+  std::swap(bad.initial[0], bad.initial[1]);  // not from the start
+  EXPECT_FALSE(solve_atsp(bad, o, r).is_ok());
+}
+
 }  // namespace
 }  // namespace flyco::planning

@@ -315,6 +315,16 @@ platform::Status solve_atsp(const AtspProblem& p, const AtspOptions& options, At
       if (i != j && !(std::isfinite(p.cost[i * p.n + j]) && p.cost[i * p.n + j] >= 0))
         return platform::Status::error("atsp: cost from " + std::to_string(i) + " to " + std::to_string(j) +
                                        " is negative or not finite");
+  if (!p.initial.empty()) {
+    std::vector<std::uint8_t> seen(p.n, 0);
+    bool valid = p.initial.size() == p.n && (p.start < 0 || p.initial.front() == std::size_t(p.start));
+    for (std::size_t v : p.initial) {
+      if (!valid) break;
+      valid = v < p.n && seen[v] == 0;
+      if (valid) seen[v] = 1;
+    }
+    if (!valid) return platform::Status::error("atsp: the initial route is not every node once from the start");
+  }
   const Instance inst = closed_instance(p);
   std::vector<std::size_t> best;
   // Held-Karp's table is 2^(m-1) x (m-1): capped at 16 nodes (~8 MB).
@@ -324,7 +334,13 @@ platform::Status solve_atsp(const AtspProblem& p, const AtspOptions& options, At
   } else {
     const auto deadline = std::chrono::steady_clock::now() + options.time_limit;
     LocalSearch search(inst, options);
-    search.nearest_neighbour();
+    if (p.initial.empty()) {
+      search.nearest_neighbour();
+    } else {
+      std::vector<std::size_t> tour = p.initial;
+      if (p.start >= 0) tour.push_back(p.n);  // the open path's dummy closes it
+      search.set_tour(std::move(tour));
+    }
     search.activate_all();
     search.optimise();
     best = search.tour();

@@ -124,6 +124,45 @@ class Roadmap {
 
 }  // namespace
 
+platform::Status refine_order(const Viewpoint& drone, const std::vector<Viewpoint>& viewpoints, std::size_t keep,
+                              const TriangleBvh& bvh, const RouteOptions& options, std::vector<std::uint32_t>& order) {
+  if (options.refine.max_kicks == 0 || order.size() < keep + 3) return platform::Status::ok();
+  // Node 0 is where the free part starts (the drone, or the end of the kept prefix).
+  std::vector<const Viewpoint*> nodes{keep == 0 ? &drone : &viewpoints[order[keep - 1]]};
+  for (std::size_t k = keep; k < order.size(); ++k) nodes.push_back(&viewpoints[order[k]]);
+  AtspProblem problem;
+  problem.n = nodes.size();
+  problem.start = 0;
+  problem.cost.assign(problem.n * problem.n, 0.0);
+  for (std::size_t i = 0; i < problem.n; ++i)
+    for (std::size_t j = 0; j < problem.n; ++j)
+      if (i != j) problem.cost[i * problem.n + j] = flight_time(*nodes[i], *nodes[j], options);
+  // Legs the search is likely to use (each node's cheapest few, and the current route's) are
+  // checked against the mesh; a blocked one costs three times its straight time, as between
+  // groups. The rest are left straight: a route that takes one gets the roadmap detour anyway.
+  const std::size_t k = std::min(options.refine.candidates, problem.n - 1);
+  std::vector<std::size_t> by_cost(problem.n);
+  auto penalise = [&](std::size_t i, std::size_t j) {
+    if (bvh.segment_blocked(nodes[i]->position, nodes[j]->position)) problem.cost[i * problem.n + j] *= 3.0;
+  };
+  for (std::size_t i = 0; i < problem.n; ++i) {
+    std::iota(by_cost.begin(), by_cost.end(), 0);
+    std::partial_sort(by_cost.begin(), by_cost.begin() + std::ptrdiff_t(k + 1), by_cost.end(), [&](std::size_t a, std::size_t b) {
+      return (a == i ? kInf : problem.cost[i * problem.n + a]) < (b == i ? kInf : problem.cost[i * problem.n + b]);
+    });
+    for (std::size_t q = 0; q < k; ++q) penalise(i, by_cost[q]);
+  }
+  problem.initial.resize(problem.n);
+  std::iota(problem.initial.begin(), problem.initial.end(), 0);
+  for (std::size_t i = 0; i + 1 < problem.n; ++i) penalise(i, i + 1);
+  AtspResult result;
+  if (auto status = solve_atsp(problem, options.refine, result); !status.is_ok()) return status;
+  std::vector<std::uint32_t> refined(order.begin(), order.begin() + std::ptrdiff_t(keep));
+  for (std::size_t r = 1; r < result.order.size(); ++r) refined.push_back(order[keep + result.order[r] - 1]);
+  order = std::move(refined);
+  return platform::Status::ok();
+}
+
 double flight_time(const Viewpoint& a, const Viewpoint& b, const RouteOptions& options) {
   const double travel = double((a.position - b.position).norm()) / options.max_speed;
   const double yaw = std::abs(double(wrapped_angle(b.yaw - a.yaw))) / options.yaw_rate;
@@ -329,6 +368,9 @@ platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>
     if (!s.is_ok()) return s;
   for (std::uint32_t g : out.group_sequence)
     for (std::uint32_t v : inside[g]) out.order.push_back(v);
+  std::size_t fixed_count = 0;
+  for (std::uint32_t g : fixed_prefix) fixed_count += out.groups[g].members.size();
+  if (auto status = refine_order(drone, viewpoints, fixed_count, bvh, options, out.order); !status.is_ok()) return status;
 
   // The path: straight legs, or the roadmap's detour where the straight leg crosses the mesh.
   std::uint32_t at = drone_node;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "flyco/planning/viewpoint_generation.hpp"
 
+#include "viewpoint_selection.hpp"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -8,41 +10,6 @@
 #include <numeric>
 
 namespace flyco::planning {
-namespace {
-
-struct Candidate {
-  Viewpoint vp;
-  std::vector<std::uint32_t> seen;  // target indices (into `targets`), not vertex indices
-};
-
-// Targets in `seen` not yet covered.
-std::size_t gain(const std::vector<std::uint32_t>& seen, const std::vector<std::uint8_t>& covered) {
-  std::size_t g = 0;
-  for (std::uint32_t t : seen) g += covered[t] == 0 ? 1 : 0;
-  return g;
-}
-
-// The coverage-weighted mean pose of a viewpoint and the weaker neighbours it pulls in. Eq. 10
-// adds sum (vc_n / vc_i)(p_n - p_i) to p_i; with several neighbours those weights can add up
-// to more than one and throw the viewpoint past all of them, so they are normalised together
-// with the viewpoint's own weight (one), which keeps the result among the merged poses. The
-// view direction is merged the same way and turned back into pitch and yaw.
-Viewpoint merged_pose(const Candidate& self, const std::vector<const Candidate*>& weaker, const CameraModel& camera) {
-  const auto vc_i = float(self.seen.size());
-  Eigen::Vector3f p = self.vp.position;
-  Eigen::Vector3f d = view_direction(self.vp.pitch, self.vp.yaw);
-  float total = 1;
-  for (const Candidate* n : weaker) {
-    const float w = float(n->seen.size()) / vc_i;
-    p += w * n->vp.position;
-    d += w * view_direction(n->vp.pitch, n->vp.yaw);
-    total += w;
-  }
-  if (d.squaredNorm() < 1e-8F) d = view_direction(self.vp.pitch, self.vp.yaw);
-  return aim(p / total, d, camera);
-}
-
-}  // namespace
 
 Unsafe check_viewpoint_position(const Eigen::Vector3f& p, const CoverageProblem& problem,
                                 const ViewpointOptions& options) {
@@ -81,19 +48,7 @@ CoverageTargets sample_surface(const SurfaceMesh& mesh, float spacing) {
 
 void visible_targets(const Viewpoint& vp, const CoverageProblem& problem, const PointKdTree& open_tree,
                      const std::vector<std::uint32_t>& open, std::vector<std::uint32_t>& out) {
-  std::vector<std::uint32_t> near;
-  open_tree.within(vp.position, problem.camera.max_range, near);
-  out.clear();
-  const ViewFrustum frustum(vp, problem.camera);
-  const auto& points = problem.targets->points;
-  const auto& normals = problem.targets->normals;
-  // The cheap tests first: most targets in range face away or lie outside the frustum, and only
-  // the rest cost an occlusion ray.
-  for (std::uint32_t t : near) {
-    const std::uint32_t g = open[t];
-    if (frustum.sees(points[g], normals[g], *problem.bvh)) out.push_back(t);
-  }
-  std::sort(out.begin(), out.end());
+  out = detail::Visibility(problem, open_tree, open).evaluate(vp, true).seen;
 }
 
 float unidirectional_chamfer(const std::vector<Eigen::Vector3f>& now, const std::vector<Eigen::Vector3f>& before) {
@@ -127,14 +82,14 @@ ViewpointSet generate_viewpoints(const CoverageProblem& problem, const Viewpoint
   PointKdTree target_tree;
   target_tree.build(target_points);
 
-  std::vector<Candidate> reused;
+  const detail::Visibility visibility(problem, target_tree, targets);
+  std::vector<detail::Candidate> reused;
   if (previous != nullptr) {
     std::vector<Eigen::Vector3f> now;
     for (std::size_t i = 0; i < previous->viewpoints.size(); ++i) {
       const Viewpoint& vp = previous->viewpoints[i];
       if (check_viewpoint_position(vp.position, problem, options) != Unsafe::kSafe) continue;
-      Candidate c{vp, {}};
-      visible_targets(vp, problem, target_tree, targets, c.seen);
+      detail::Candidate c = visibility.evaluate(vp, true);
       if (c.seen.empty()) continue;
       now.clear();
       for (std::uint32_t t : c.seen) now.push_back(target_points[t]);
@@ -162,14 +117,15 @@ ViewpointSet generate_viewpoints(const CoverageProblem& problem, const Viewpoint
     for (std::size_t i = 0; i < cells.size(); ++i)
       if (i == 0 || cells[i].first != cells[i - 1].first) seeds.push_back(cells[i].second);
   }
-  std::vector<Candidate> pool;
-  auto try_candidate = [&](const Eigen::Vector3f& v, const Eigen::Vector3f& p) {
+  std::vector<detail::Candidate> pool;
+  // The paper's two candidates are kept on their upper bound (no rays yet); a fallback is kept
+  // only if it truly sees something, since it stands in for a target no other candidate may see.
+  auto try_candidate = [&](const Eigen::Vector3f& v, const Eigen::Vector3f& p, bool exact) {
     ++result.candidates;
     if (check_viewpoint_position(p, problem, options) != Unsafe::kSafe) return false;
     ++result.safe_candidates;
-    Candidate c{aim(p, v - p, problem.camera), {}};
-    visible_targets(c.vp, problem, target_tree, targets, c.seen);
-    if (c.seen.empty()) return false;
+    detail::Candidate c = visibility.evaluate(aim(p, v - p, problem.camera), exact);
+    if ((exact ? c.seen : c.admitted).empty()) return false;
     pool.push_back(std::move(c));
     return true;
   };
@@ -177,7 +133,7 @@ ViewpointSet generate_viewpoints(const CoverageProblem& problem, const Viewpoint
     const Eigen::Vector3f& v = target_points[t];
     const Eigen::Vector3f& n = all.normals[targets[t]];
     bool any = false;
-    for (const float side : {1.0F, -1.0F}) any = try_candidate(v, v + side * options.viewing_distance * n) || any;
+    for (const float side : {1.0F, -1.0F}) any = try_candidate(v, v + side * options.viewing_distance * n, false) || any;
     if (any) continue;
     // Neither side is safe: an overhang's ceiling close above the lowest allowed height, a
     // recess narrower than the viewing distance. Beyond the paper's two candidates, look from
@@ -190,7 +146,7 @@ ViewpointSet generate_viewpoints(const CoverageProblem& problem, const Viewpoint
         for (int k = 0; k < 8 && !any; ++k) {
           const float az = float(k) * float(M_PI) / 4;
           const Eigen::Vector3f d = std::cos(tilt) * n + std::sin(tilt) * (std::cos(az) * u + std::sin(az) * w);
-          any = try_candidate(v, v + distance * d);
+          any = try_candidate(v, v + distance * d, true);
         }
         if (any) break;
       }
@@ -198,107 +154,18 @@ ViewpointSet generate_viewpoints(const CoverageProblem& problem, const Viewpoint
     }
   }
 
-  std::vector<std::uint8_t> coverable(targets.size(), 0), covered(targets.size(), 0);
-  for (const auto* set : {&reused, &pool})
-    for (const Candidate& c : *set)
-      for (std::uint32_t t : c.seen) coverable[t] = 1;
-  result.coverable = std::size_t(std::count(coverable.begin(), coverable.end(), 1));
-  std::size_t left = result.coverable;
-
-  std::vector<Candidate> chosen;
-  auto take = [&](Candidate&& c, bool from_last) {
-    for (std::uint32_t t : c.seen) {
-      if (coverable[t] == 0) {  // a merged pose can see what no candidate did
-        coverable[t] = 1;
-        ++result.coverable;
-        ++left;
-      }
-      if (covered[t] == 0) --left;
-      covered[t] = 1;
-    }
-    chosen.push_back(std::move(c));
-    result.reused.push_back(from_last ? 1 : 0);
-  };
-  for (Candidate& c : reused)
-    if (gain(c.seen, covered) > 0) take(std::move(c), true);
-
-  // Eq. 10, strongest first.
-  std::vector<std::uint32_t> order(pool.size());
-  std::iota(order.begin(), order.end(), 0U);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return pool[a].seen.size() > pool[b].seen.size(); });
-  std::vector<Eigen::Vector3f> pool_points(pool.size());
-  for (std::size_t i = 0; i < pool.size(); ++i) pool_points[i] = pool[i].vp.position;
-  PointKdTree pool_tree;
-  pool_tree.build(pool_points);
-  std::vector<std::uint8_t> alive(pool.size(), 1);
-  std::vector<std::uint32_t> near;
-  std::vector<const Candidate*> weaker;
-  std::vector<std::uint32_t> merged_seen;
-  for (std::uint32_t i : order) {
-    if (left == 0) break;
-    if (alive[i] == 0) continue;
-    alive[i] = 0;
-    pool_tree.within(pool[i].vp.position, options.merge_radius, near);
-    weaker.clear();
-    for (std::uint32_t n : near)
-      if (alive[n] != 0 && pool[n].seen.size() < pool[i].seen.size()) weaker.push_back(&pool[n]);
-    Candidate c = pool[i];
-    if (!weaker.empty()) {
-      const Viewpoint vp = merged_pose(pool[i], weaker, problem.camera);
-      if (check_viewpoint_position(vp.position, problem, options) == Unsafe::kSafe) {
-        visible_targets(vp, problem, target_tree, targets, merged_seen);
-        // Keep the pull only if the merged pose sees at least as much of what is left.
-        if (gain(merged_seen, covered) >= gain(c.seen, covered)) c = {vp, merged_seen};
-      }
-      for (std::uint32_t n : near)
-        if (pool[n].seen.size() < pool[i].seen.size()) alive[n] = 0;
-    }
-    if (gain(c.seen, covered) > 0) take(std::move(c), false);
-  }
-  // The pruning may have removed the only candidate that saw some vertex: cover what is left
-  // greedily from the whole pool, largest gain first.
-  while (left > 0) {
-    std::size_t best = pool.size(), best_gain = 0;
-    for (std::size_t i = 0; i < pool.size(); ++i) {
-      const std::size_t g = gain(pool[i].seen, covered);
-      if (g > best_gain) {
-        best_gain = g;
-        best = i;
-      }
-    }
-    if (best == pool.size()) break;
-    take(Candidate(pool[best]), false);
-  }
-  // Minimal set: drop, weakest first, any new viewpoint whose every target another one also sees.
-  std::vector<std::uint32_t> multiplicity(targets.size(), 0);
-  for (const Candidate& c : chosen)
-    for (std::uint32_t t : c.seen) ++multiplicity[t];
-  std::vector<std::uint32_t> by_size(chosen.size());
-  std::iota(by_size.begin(), by_size.end(), 0U);
-  std::stable_sort(by_size.begin(), by_size.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return chosen[a].seen.size() < chosen[b].seen.size(); });
-  std::vector<std::uint8_t> keep(chosen.size(), 1);
-  for (std::uint32_t i : by_size) {
-    if (result.reused[i] != 0) continue;
-    const bool redundant =
-        std::all_of(chosen[i].seen.begin(), chosen[i].seen.end(), [&](std::uint32_t t) { return multiplicity[t] > 1; });
-    if (!redundant) continue;
-    keep[i] = 0;
-    for (std::uint32_t t : chosen[i].seen) --multiplicity[t];
-  }
-  std::vector<std::uint8_t> reused_flags;
-  for (std::size_t i = 0; i < chosen.size(); ++i) {
-    if (keep[i] == 0) continue;
-    result.viewpoints.push_back(chosen[i].vp);
+  detail::Selection selection =
+      detail::select_viewpoints(std::move(reused), std::move(pool), targets.size(), visibility, problem, options);
+  result.coverable = selection.coverable;
+  result.covered = selection.covered;
+  for (std::size_t i = 0; i < selection.chosen.size(); ++i) {
+    result.viewpoints.push_back(selection.chosen[i].vp);
     std::vector<std::uint32_t> seen;
-    seen.reserve(chosen[i].seen.size());
-    for (std::uint32_t t : chosen[i].seen) seen.push_back(targets[t]);
+    seen.reserve(selection.chosen[i].seen.size());
+    for (std::uint32_t t : selection.chosen[i].seen) seen.push_back(targets[t]);
     result.seen.push_back(std::move(seen));
-    reused_flags.push_back(result.reused[i]);
   }
-  result.reused = std::move(reused_flags);
-  result.covered = result.coverable - left;
+  result.reused = std::move(selection.reused);
   return result;
 }
 

@@ -26,6 +26,9 @@ struct AtspProblem {
   std::vector<double> cost;  // n x n, row-major: cost[i * n + j] from i to j; the diagonal is ignored
   // -1: a closed tour. Otherwise an open path that starts at this node and ends anywhere.
   long start = -1;
+  // Optional: a route to start the local search from (every node once; an open path beginning
+  // at `start`) instead of the nearest-neighbour one, so a good route can only get better.
+  std::vector<std::size_t> initial;
 };
 
 struct AtspOptions {
@@ -45,7 +48,7 @@ struct AtspResult {
 };
 
 // Errors: n = 0, a matrix of the wrong size, non-finite or negative off-diagonal costs, a start
-// out of range.
+// out of range, an initial route that is not a permutation (or does not begin at the start).
 platform::Status solve_atsp(const AtspProblem& problem, const AtspOptions& options, AtspResult& out);
 
 // Cost of a closed tour (with the return edge) or an open path (without).

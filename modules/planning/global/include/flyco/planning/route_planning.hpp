@@ -29,6 +29,10 @@ struct RouteOptions {
   // solver's default 20 ms, at no loss measured on the office building (see bench_global_planner).
   AtspOptions group_order = bounded_atsp(1000);  // the first-level ATSP
   AtspOptions within_group = bounded_atsp(100);  // the second-level ATSPs
+  // A last local search over the joined route after the matched groups (not in the paper):
+  // the per-group paths are entered at the member nearest the previous group and end anywhere,
+  // which leaves 10-20% of length on the table between groups; off with max_kicks = 0.
+  AtspOptions refine = bounded_atsp(2000);
 
   static AtspOptions bounded_atsp(std::size_t kicks) {
     AtspOptions o;
@@ -73,6 +77,11 @@ std::vector<ViewpointGroup> group_viewpoints(const std::vector<Viewpoint>& viewp
 
 // Cost in seconds from a to b flown straight.
 double flight_time(const Viewpoint& a, const Viewpoint& b, const RouteOptions& options);
+
+// The local search over a joined route: order[0, keep) stays, the rest is reordered as an open
+// path from order[keep - 1] (or the drone), starting from its current order.
+platform::Status refine_order(const Viewpoint& drone, const std::vector<Viewpoint>& viewpoints, std::size_t keep,
+                              const TriangleBvh& bvh, const RouteOptions& options, std::vector<std::uint32_t>& order);
 
 // `fixed_prefix` are groups that must come first, in that order (the sequence matching of
 // Algorithm 2); the rest are ordered by the first-level ATSP from the last of them (or from the
