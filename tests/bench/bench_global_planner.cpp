@@ -4,7 +4,8 @@
 //     query and plain ray casting to the centroid, on the same candidate viewpoints of each
 //     closed mesh, timed and scored against the generalised winding number;
 //  2. FC-Planner's public scenes under its published settings, side by side with its figures;
-//  3. full cycles on the 18 m office building, stage by stage.
+//  3. full cycles on the 18 m office building, stage by stage, on one core and with a worker;
+//  4. consistency on and off: the office planned, its mesh refined by up to 4 cm, planned again.
 // Timings are medians over repetitions on one core (no worker threads).
 //
 //   ./build/host-release/tests/bench/bench_global_planner [repetitions, default 7]
@@ -18,6 +19,7 @@
 #include "flyco/planning/global_planner.hpp"
 #include "flyco/platform/clock.hpp"
 #include "planner_scene.hpp"
+#include "route_consistency.hpp"
 
 namespace {
 
@@ -190,5 +192,30 @@ int main(int argc, char** argv) {
               "%zu viewpoints, %.1f m, coverage %.2f%%\n",
               o.total_ms, o.stats.prepare_ms, o.stats.inliers_ms, o.stats.viewpoints_ms, o.stats.grouping_ms,
               o.stats.route_ms, o.viewpoints, o.length, 100 * o.coverage);
+  {
+    planning::GlobalPlannerConfig two;
+    two.workers = 1;
+    const SceneResult w = plan_scene(office, two, reps);
+    std::printf("  with one worker thread besides the caller (2 cores): total %.1f, route %.1f\n", w.total_ms, w.stats.route_ms);
+  }
+
+  std::printf("\n4. Consistency (office, second cycle after a 4 cm refinement of the mesh)\n");
+  std::printf("  %-5s %8s %10s %12s %14s %10s %10s\n", "mode", "reused", "viewpoints", "kept", "first 2 kept", "path m", "cycle ms");
+  for (const bool on : {true, false}) {
+    planning::GlobalPlannerConfig config;
+    config.consistency = on;
+    planning::GlobalPlanner planner(config);
+    planning::PlannerInput input;
+    input.drone.position = {0, -20, 2};
+    planning::GlobalPlan first, second;
+    input.mesh = &office;
+    (void)planner.plan(input, first);
+    const planning::SurfaceMesh refined = planning::test::nudged(office, 1);
+    input.mesh = &refined;
+    (void)planner.plan(input, second);
+    std::printf("  %-5s %8zu %10zu %11.0f%% %13.0f%% %10.1f %10.1f\n", on ? "on" : "off", second.stats.reused,
+                second.viewpoints.size(), 100 * planning::test::kept_share(first, second),
+                100 * planning::test::first_groups_kept(first, second, 2), second.route.length, second.stats.total_ms);
+  }
   return 0;
 }

@@ -4,4 +4,5 @@ flyco_test(planning_unit_tests
            DEPS flyco::planning_global LABELS cross planning TIMEOUT 300)
 if(TARGET planning_unit_tests)
   target_compile_options(planning_unit_tests PRIVATE $<$<CONFIG:Debug>:-O1>)
+  target_include_directories(planning_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 endif()

@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <algorithm>
 #include <set>
 
 #include "flyco/planning/global_planner.hpp"
 #include "flyco/planning/global_planning_stage.hpp"
+#include "route_consistency.hpp"
 #include "voxel_solids.hpp"
 
 namespace flyco::planning {
@@ -132,14 +135,6 @@ TEST(GlobalPlanner, DegenerateMeshesGetAClearErrorAndNoRoute) {
   EXPECT_FALSE(plan.viewpoints.empty());
 }
 
-// The same building, then the prediction refined a little (vertices moved by up to 4 cm).
-SurfaceMesh nudged(SurfaceMesh m, int cycle) {
-  for (std::size_t i = 0; i < m.vertices.size(); ++i)
-    m.vertices[i] += 0.04F * Eigen::Vector3f(std::sin(float(i) * 1.3F + float(cycle)), std::cos(float(i) * 0.7F + float(cycle)),
-                                             0.5F * std::sin(float(i) * 2.1F));
-  return m;
-}
-
 struct TwoCycles {
   GlobalPlan first, second;
 };
@@ -149,50 +144,35 @@ TwoCycles plan_twice(bool consistency) {
   config.consistency = consistency;
   GlobalPlanner planner(config);
   const SurfaceMesh u = test::u_block();
-  const SurfaceMesh u2 = nudged(u, 1);
+  const SurfaceMesh u2 = test::nudged(u, 1);
   TwoCycles out;
   EXPECT_TRUE(planner.plan(input_for(u), out.first).is_ok());
   EXPECT_TRUE(planner.plan(input_for(u2), out.second).is_ok());
   return out;
 }
 
-// Share of the second cycle's viewpoints within 0.2 m and 5 degrees of one in the first.
-double kept_share(const GlobalPlan& a, const GlobalPlan& b) {
-  std::size_t kept = 0;
-  for (const auto& q : b.viewpoints)
-    for (const auto& p : a.viewpoints)
-      if ((p.position - q.position).norm() < 0.2F && std::abs(std::remainder(p.yaw - q.yaw, 2 * float(M_PI))) < 0.09F) {
-        ++kept;
-        break;
-      }
-  return b.viewpoints.empty() ? 0.0 : double(kept) / double(b.viewpoints.size());
-}
-
-double first_groups_shift(const GlobalPlan& a, const GlobalPlan& b, std::size_t m) {
-  double worst = 0;
-  for (std::size_t k = 0; k < m && k < a.route.group_sequence.size() && k < b.route.group_sequence.size(); ++k)
-    worst = std::max(worst, double((a.route.groups[a.route.group_sequence[k]].centroid -
-                                    b.route.groups[b.route.group_sequence[k]].centroid)
-                                       .norm()));
-  return worst;
-}
-
 TEST(GlobalPlannerConsistency, ARefinedMeshKeepsViewpointsAndFirstGroupsWithConsistencyOn) {
   const TwoCycles on = plan_twice(true);
   EXPECT_GT(on.second.stats.reused, on.second.viewpoints.size() / 2) << "reused " << on.second.stats.reused;
-  EXPECT_GT(kept_share(on.first, on.second), 0.5);
+  EXPECT_GT(test::kept_share(on.first, on.second), 0.5);
   EXPECT_EQ(on.second.stats.matched, 2U);
-  EXPECT_LT(first_groups_shift(on.first, on.second, 2), 0.5);
+  EXPECT_GT(test::first_groups_kept(on.first, on.second, 2), 0.7);
 }
 
 TEST(GlobalPlannerConsistency, WithConsistencyOffTheSameRefinementReshuffles) {
   const TwoCycles on = plan_twice(true);
   const TwoCycles off = plan_twice(false);
+  std::printf("consistency on: %zu of %zu viewpoints reused, %.0f%% kept, first two groups %.0f%% kept; "
+              "off: %.0f%% kept, first two groups %.0f%% kept\n",
+              on.second.stats.reused, on.second.viewpoints.size(), 100 * test::kept_share(on.first, on.second),
+              100 * test::first_groups_kept(on.first, on.second, 2), 100 * test::kept_share(off.first, off.second),
+              100 * test::first_groups_kept(off.first, off.second, 2));
   EXPECT_EQ(off.second.stats.reused, 0U);
   EXPECT_EQ(off.second.stats.matched, 0U);
   // Planned from scratch, the 4 cm refinement moves the viewpoints (every candidate and merge
   // shifts) and with them the groups.
-  EXPECT_LT(kept_share(off.first, off.second), 0.5 * kept_share(on.first, on.second));
+  EXPECT_LT(test::kept_share(off.first, off.second), 0.5 * test::kept_share(on.first, on.second));
+  EXPECT_LT(test::first_groups_kept(off.first, off.second, 2), 0.5 * test::first_groups_kept(on.first, on.second, 2));
 }
 
 TEST(GlobalPlanningStage, PublishesEachGoodRouteAndKeepsItThroughAFailedCycle) {

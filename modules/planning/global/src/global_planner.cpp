@@ -44,7 +44,7 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
   const std::vector<Eigen::Vector3f> normals = vertex_normals(mesh);
   TriangleBvh bvh;
   bvh.build(mesh);
-  const CoverageTargets targets = sample_surface(mesh, config_.target_spacing);
+  const CoverageTargets targets = sample_surface(mesh, config_.effective_target_spacing());
   const float mean_edge = mean_edge_length(mesh);
   out.stats.prepare_ms = elapsed_ms(t0);
 

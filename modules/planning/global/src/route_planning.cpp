@@ -248,7 +248,9 @@ std::vector<ViewpointGroup> group_viewpoints(const std::vector<Viewpoint>& viewp
     if (!members.empty()) start.push_back(centroid_of(viewpoints, members));
   std::vector<std::uint32_t> all(viewpoints.size());
   std::iota(all.begin(), all.end(), 0U);
-  std::vector<ViewpointGroup> queue = lloyd(viewpoints, all, start, options.lloyd_iterations);
+  // Seeded from last cycle, one assignment only: Lloyd steps would let the groups drift away
+  // from the ones the drone is flying, which is what the seeding is for.
+  std::vector<ViewpointGroup> queue = lloyd(viewpoints, all, start, seeds.empty() ? options.lloyd_iterations : 0);
   // Split until every group is within R_g and mutually visible.
   while (!queue.empty()) {
     ViewpointGroup g = std::move(queue.back());

@@ -103,7 +103,7 @@ ViewpointSet generate_viewpoints(const CoverageProblem& problem, const Viewpoint
   std::vector<std::uint32_t> seeds;
   {
     std::vector<std::pair<std::uint64_t, std::uint32_t>> cells(targets.size());
-    const float inv = 1.0F / options.candidate_spacing;
+    const float inv = 1.0F / options.effective_candidate_spacing();
     for (std::uint32_t t = 0; t < targets.size(); ++t) {
       const Eigen::Vector3f q = target_points[t] * inv;
       const Eigen::Vector3f& n = all.normals[targets[t]];
@@ -120,12 +120,12 @@ ViewpointSet generate_viewpoints(const CoverageProblem& problem, const Viewpoint
   std::vector<detail::Candidate> pool;
   // The paper's two candidates are kept on their upper bound (no rays yet); a fallback is kept
   // only if it truly sees something, since it stands in for a target no other candidate may see.
-  auto try_candidate = [&](const Eigen::Vector3f& v, const Eigen::Vector3f& p, bool exact) {
+  auto try_candidate = [&](const Eigen::Vector3f& v, const Eigen::Vector3f& p, bool must_see) {
     ++result.candidates;
     if (check_viewpoint_position(p, problem, options) != Unsafe::kSafe) return false;
     ++result.safe_candidates;
-    detail::Candidate c = visibility.evaluate(aim(p, v - p, problem.camera), exact);
-    if ((exact ? c.seen : c.admitted).empty()) return false;
+    detail::Candidate c = visibility.evaluate(aim(p, v - p, problem.camera), false);
+    if (c.admitted.empty() || (must_see && !visibility.sees_any(c))) return false;
     pool.push_back(std::move(c));
     return true;
   };

@@ -2,6 +2,7 @@
 #include "viewpoint_selection.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <queue>
 
@@ -43,8 +44,22 @@ Viewpoint merged_pose(const Candidate& self, const std::vector<const Candidate*>
 }  // namespace
 
 void Visibility::admitted(const Viewpoint& vp, std::vector<std::uint32_t>& out) const {
+  // Only the frustum within range can admit anything: query the smallest sphere around it
+  // rather than the whole range ball. Its far corners lie at angle t off the axis (tan^2 t =
+  // tan^2(hfov/2) + tan^2(vfov/2)); the sphere through them and the apex is centred on the
+  // axis at R / (2 cos t), with that radius (5.45 m for the 75 x 55 degree camera at 8 m: a
+  // third of the ball's volume, and of the candidates the KD-tree returns).
+  const CameraModel& cam = problem_.camera;
+  const float ta = std::tan(0.5F * cam.hfov), tb = std::tan(0.5F * cam.vfov);
+  const float cos_corner = 1.0F / std::sqrt(1.0F + ta * ta + tb * tb);
+  float radius = cam.max_range;
+  Eigen::Vector3f centre = vp.position;
+  if (const float c = cam.max_range / (2.0F * cos_corner); c < cam.max_range) {
+    radius = c;
+    centre = vp.position + c * view_direction(vp.pitch, vp.yaw);
+  }
   std::vector<std::uint32_t> near;
-  tree_.within(vp.position, problem_.camera.max_range, near);
+  tree_.within(centre, radius, near);
   out.clear();
   const ViewFrustum frustum(vp, problem_.camera);
   for (std::uint32_t t : near) {
@@ -63,6 +78,15 @@ void Visibility::make_exact(Candidate& c) const {
     if (frustum.sees(problem_.targets->points[g], problem_.targets->normals[g], *problem_.bvh)) c.seen.push_back(t);
   }
   c.exact = true;
+}
+
+bool Visibility::sees_any(const Candidate& c) const {
+  if (c.exact) return !c.seen.empty();
+  const ViewFrustum frustum(c.vp, problem_.camera);
+  return std::any_of(c.admitted.begin(), c.admitted.end(), [&](std::uint32_t t) {
+    const std::uint32_t g = open_[t];
+    return frustum.sees(problem_.targets->points[g], problem_.targets->normals[g], *problem_.bvh);
+  });
 }
 
 Candidate Visibility::evaluate(const Viewpoint& vp, bool exact) const {

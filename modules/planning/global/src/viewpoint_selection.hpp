@@ -33,6 +33,8 @@ class Visibility {
   void admitted(const Viewpoint& vp, std::vector<std::uint32_t>& out) const;
   // Fills c.seen from c.admitted with occlusion rays, once.
   void make_exact(Candidate& c) const;
+  // Whether anything admitted is in line of sight: rays only until the first clear one.
+  bool sees_any(const Candidate& c) const;
   Candidate evaluate(const Viewpoint& vp, bool exact) const;
 
  private:

@@ -26,7 +26,12 @@ struct GlobalPlannerConfig {
   InlierOptions inliers;
   ViewpointOptions viewpoints;
   RouteOptions route;
-  float target_spacing = 0.7F;     // m, coverage targets on the mesh surface
+  // m, coverage targets on the mesh surface; zero: 0.14 x the viewing distance (0.7 m at 5 m),
+  // the same number of targets per camera footprint at any range.
+  float target_spacing = 0.0F;
+  float effective_target_spacing() const {
+    return target_spacing > 0 ? target_spacing : 0.14F * viewpoints.viewing_distance;
+  }
   bool consistency = true;         // Algorithm 2's reuse, seeding and matching
   std::size_t matched_groups = 2;  // m (paper, Implementation Details)
   std::size_t workers = 0;         // extra threads for the per-group routes (0: the caller only)

@@ -32,11 +32,14 @@ struct RouteOptions {
   // A last local search over the joined route after the matched groups (not in the paper):
   // the per-group paths are entered at the member nearest the previous group and end anywhere,
   // which leaves 10-20% of length on the table between groups; off with max_kicks = 0.
-  AtspOptions refine = bounded_atsp(2000);
+  AtspOptions refine = bounded_atsp(500);  // 200: most of the gain; 2000: 2% shorter for 15 ms more
 
+  // Exact only up to 9 nodes here: Held-Karp's table doubles per node (13 nodes: 0.8 MB to zero
+  // per group, a fifth of the christ cycle), and the local search finds those optima anyway.
   static AtspOptions bounded_atsp(std::size_t kicks) {
     AtspOptions o;
     o.max_kicks = kicks;
+    o.exact_up_to = 9;
     return o;
   }
 };

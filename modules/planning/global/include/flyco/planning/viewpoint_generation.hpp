@@ -49,9 +49,14 @@ struct ViewpointOptions {
   float safe_distance = 1.0F;     // m, from the mesh and from known obstacles (drone radius 0.55 m + margin)
   float min_height = 1.0F;        // m, above the take-off ground (z = 0)
   float merge_radius = 2.5F;      // m, the neighbourhood the gravitation step pulls in (Eq. 10)
-  // Candidates come from the targets thinned to one per cell of this size, two each (+/- the
-  // normal), so the pool does not grow with the target density.
-  float candidate_spacing = 1.5F;  // m (1.0 m: 2x the time for +0.15% coverage on the office building)
+  // Candidates come from the targets thinned to one per cell of this size and facing, two each
+  // (+/- the normal), so the pool does not grow with the target density. Zero: 0.3 x the
+  // viewing distance (1.5 m at 5 m; 1.0 m there costs 2x the time for +0.15% coverage on the
+  // office building), which keeps the candidates per camera footprint the same at any range.
+  float candidate_spacing = 0.0F;  // m
+  float effective_candidate_spacing() const {
+    return candidate_spacing > 0 ? candidate_spacing : 0.3F * viewing_distance;
+  }
 };
 
 // The mesh and what the planner knows about it for one cycle.
