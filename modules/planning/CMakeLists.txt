@@ -17,3 +17,10 @@ flyco_library(planning_global
   DEPS flyco::platform Eigen3::Eigen
   PRIVATE_DEPS flyco::common_geometry flyco_nanoflann)
 target_compile_options(flyco_planning_global PRIVATE $<$<CONFIG:Debug>:-O1>)
+flyco_library(planning_local
+  SOURCES
+    local/src/banded_lu.cpp
+    local/src/minco_snap.cpp
+  INCLUDE local/include
+  DEPS flyco::platform Eigen3::Eigen)
+target_compile_options(flyco_planning_local PRIVATE $<$<CONFIG:Debug>:-O1>)

@@ -1,0 +1,154 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "flyco/planning/minco_snap.hpp"
+
+#include <array>
+#include <cmath>
+
+namespace flyco::planning {
+namespace {
+
+constexpr int kN = MincoSnap::kCoefficients;
+
+// j! / (j - k)!: the factor t^j picks up when differentiated k times.
+constexpr double falling(int j, int k) {
+  double f = 1;
+  for (int m = 0; m < k; ++m) f *= double(j - m);
+  return f;
+}
+
+// The row of d^k/dt^k [1, t, ..., t^7] at t.
+std::array<double, kN> basis(double t, int k) {
+  std::array<double, kN> b{};
+  for (int j = k; j < kN; ++j) b[std::size_t(j)] = falling(j, k) * std::pow(t, j - k);
+  return b;
+}
+
+// Equation rows: the 4 head conditions, then 8 per joint, then the 4 tail conditions. Without
+// pivoting the LU needs a non-zero diagonal all the way down, so each joint's rows come in the
+// order that puts the largest derivative's coefficient on the diagonal first: continuity of the
+// 4th, 5th and 6th derivatives (pivoting on c_{i,4}, c_{i,5}, c_{i,6}), the value p_i(T_i) = q_i
+// (on c_{i,7}), then continuity of the 0th to 3rd derivatives (on the next piece's c_0..c_3).
+// Both bandwidths are then 8.
+constexpr std::size_t kLower = 8, kUpper = 8;
+
+// The row of joint i's continuity of derivative k (0..6), and of its value condition.
+constexpr std::size_t continuity_row(std::size_t joint, int k) {
+  return kN * joint + (k >= 4 ? std::size_t(k) : std::size_t(8 + k));
+}
+constexpr std::size_t value_row(std::size_t joint) { return kN * joint + 7; }
+
+}  // namespace
+
+void MincoSnap::reset(const BoundaryState& head, const BoundaryState& tail, std::size_t pieces) {
+  head_ = head;
+  tail_ = tail;
+  pieces_ = pieces;
+  system_.reset(std::size_t(kN) * pieces, kLower, kUpper);
+  coefficients_.setZero(Eigen::Index(kN * pieces), kDim);
+  durations_.setZero(Eigen::Index(pieces));
+}
+
+bool MincoSnap::generate(const Eigen::Ref<const Eigen::MatrixXd>& points, const Eigen::Ref<const Eigen::VectorXd>& durations) {
+  const std::size_t k_pieces = pieces_;
+  if (k_pieces == 0 || std::size_t(durations.size()) != k_pieces || std::size_t(points.rows()) + 1 != k_pieces) return false;
+  for (Eigen::Index i = 0; i < durations.size(); ++i)
+    if (!(durations[i] > 0) || !std::isfinite(durations[i])) return false;
+  durations_ = durations;
+  system_.set_zero();
+  coefficients_.setZero();
+  // Head: p_1^(k)(0) = head_k, i.e. k! c_{1,k}.
+  for (int k = 0; k < 4; ++k) {
+    system_.at(std::size_t(k), std::size_t(k)) = falling(k, k);
+    coefficients_.row(k) = head_.row(k);
+  }
+  for (std::size_t i = 0; i + 1 < k_pieces; ++i) {
+    const std::size_t c0 = kN * i;
+    const double t = durations[Eigen::Index(i)];
+    // p_i(T_i) = q_i.
+    const auto value = basis(t, 0);
+    for (int j = 0; j < kN; ++j) system_.at(value_row(i), c0 + std::size_t(j)) = value[std::size_t(j)];
+    coefficients_.row(Eigen::Index(value_row(i))) = points.row(Eigen::Index(i));
+    // p_i^(k)(T_i) - p_{i+1}^(k)(0) = 0 for k = 0..6: continuous up to the 6th derivative.
+    for (int k = 0; k < 7; ++k) {
+      const std::size_t r = continuity_row(i, k);
+      const auto b = basis(t, k);
+      for (int j = k; j < kN; ++j) system_.at(r, c0 + std::size_t(j)) = b[std::size_t(j)];
+      system_.at(r, c0 + kN + std::size_t(k)) = -falling(k, k);
+    }
+  }
+  // Tail: p_K^(k)(T_K) = tail_k.
+  const std::size_t last = kN * (k_pieces - 1);
+  for (int k = 0; k < 4; ++k) {
+    const std::size_t r = kN * k_pieces - 4 + std::size_t(k);
+    const auto b = basis(durations[Eigen::Index(k_pieces - 1)], k);
+    for (int j = k; j < kN; ++j) system_.at(r, last + std::size_t(j)) = b[std::size_t(j)];
+    coefficients_.row(Eigen::Index(r)) = tail_.row(k);
+  }
+  if (!system_.factorise()) return false;
+  system_.solve(coefficients_);
+  return coefficients_.allFinite();
+}
+
+MincoSnap::Row MincoSnap::evaluate(std::size_t piece, double t, int derivative) const {
+  const auto b = basis(t, derivative);
+  Row out = Row::Zero();
+  for (int j = derivative; j < kN; ++j) out += b[std::size_t(j)] * coefficients_.row(Eigen::Index(kN * piece) + j);
+  return out;
+}
+
+double MincoSnap::snap_energy(int channels) const {
+  // p''''(t) = sum_{j>=4} falling(j,4) c_j t^(j-4); its square integrates term by term.
+  double total = 0;
+  for (std::size_t i = 0; i < pieces_; ++i) {
+    const double t = durations_[Eigen::Index(i)];
+    for (int a = 4; a < kN; ++a)
+      for (int b = 4; b < kN; ++b) {
+        const int power = a + b - 7;
+        const double w = falling(a, 4) * falling(b, 4) * std::pow(t, power) / double(power);
+        const auto ca = coefficients_.row(Eigen::Index(kN * i) + a).head(channels);
+        const auto cb = coefficients_.row(Eigen::Index(kN * i) + b).head(channels);
+        total += w * ca.dot(cb);
+      }
+  }
+  return total;
+}
+
+void MincoSnap::add_snap_energy_gradient(int channels, Eigen::Ref<Eigen::MatrixXd> grad_coefficients,
+                                         Eigen::Ref<Eigen::VectorXd> grad_durations) const {
+  for (std::size_t i = 0; i < pieces_; ++i) {
+    const double t = durations_[Eigen::Index(i)];
+    for (int a = 4; a < kN; ++a)
+      for (int b = 4; b < kN; ++b) {
+        const int power = a + b - 7;
+        const double w = falling(a, 4) * falling(b, 4) * std::pow(t, power) / double(power);
+        grad_coefficients.row(Eigen::Index(kN * i) + a).head(channels) +=
+            2.0 * w * coefficients_.row(Eigen::Index(kN * i) + b).head(channels);
+      }
+    // d/dT of the integral is the integrand at T.
+    grad_durations[Eigen::Index(i)] += evaluate(i, t, 4).head(channels).squaredNorm();
+  }
+}
+
+void MincoSnap::propagate(Eigen::Ref<Eigen::MatrixXd> grad_coefficients, const Eigen::Ref<const Eigen::VectorXd>& grad_durations,
+                          Eigen::Ref<Eigen::MatrixXd> grad_points, Eigen::Ref<Eigen::VectorXd> grad_durations_total) const {
+  // lambda = M^-T dJ/dc, in place.
+  system_.solve_transposed(grad_coefficients);
+  const Eigen::MatrixXd& lambda = grad_coefficients;
+  grad_durations_total = grad_durations;
+  for (std::size_t i = 0; i + 1 < pieces_; ++i) {
+    grad_points.row(Eigen::Index(i)) = lambda.row(Eigen::Index(value_row(i)));
+    // Rows of piece i's end that hold T_i: the value row (derivative 0) and the continuity rows
+    // (derivatives 0..6); d/dT of the k-th derivative row is the (k+1)-th derivative.
+    const double t = durations_[Eigen::Index(i)];
+    double g = -lambda.row(Eigen::Index(value_row(i))).dot(evaluate(i, t, 1));
+    for (int k = 0; k < 7; ++k) g -= lambda.row(Eigen::Index(continuity_row(i, k))).dot(evaluate(i, t, k + 1));
+    grad_durations_total[Eigen::Index(i)] += g;
+  }
+  const std::size_t last = pieces_ - 1;
+  const double t = durations_[Eigen::Index(last)];
+  double g = 0;
+  for (int k = 0; k < 4; ++k) g -= lambda.row(Eigen::Index(kN * pieces_ - 4) + k).dot(evaluate(last, t, k + 1));
+  grad_durations_total[Eigen::Index(last)] += g;
+}
+
+}  // namespace flyco::planning
