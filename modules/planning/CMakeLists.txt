@@ -21,6 +21,7 @@ flyco_library(planning_local
   SOURCES
     local/src/banded_lu.cpp
     local/src/minco_snap.cpp
+    local/src/grid_astar.cpp
   INCLUDE local/include
   DEPS flyco::platform Eigen3::Eigen)
 target_compile_options(flyco_planning_local PRIVATE $<$<CONFIG:Debug>:-O1>)
