@@ -22,6 +22,7 @@ flyco_library(planning_local
     local/src/banded_lu.cpp
     local/src/minco_snap.cpp
     local/src/grid_astar.cpp
+    local/src/trajectory_cost.cpp
   INCLUDE local/include
   DEPS flyco::platform Eigen3::Eigen)
 target_compile_options(flyco_planning_local PRIVATE $<$<CONFIG:Debug>:-O1>)
