@@ -24,6 +24,7 @@ library_packages=(
   libopencv-video-dev libopencv-dnn-dev  # perception: box Kalman filter, segmentation inference
   libnanoflann-dev      # KD-trees in the global planner (modules/planning/global), header-only
   liblzf-dev            # binary_compressed PCD files in tests/bench/pcd_points.hpp
+  liblbfgs-dev          # the L-BFGS baseline in tests/bench/bench_local_planner (not linked onboard)
   libcgal-dev           # closed test meshes by alpha wrapping (tests/tools/make_closed_mesh), host only
 )
 # Cross toolchain for the Jetson Orin NX and the emulator that runs its tests here.

@@ -23,6 +23,7 @@ flyco_library(planning_local
     local/src/minco_snap.cpp
     local/src/grid_astar.cpp
     local/src/trajectory_cost.cpp
+    local/src/lbfgs.cpp
   INCLUDE local/include
   DEPS flyco::platform Eigen3::Eigen)
 target_compile_options(flyco_planning_local PRIVATE $<$<CONFIG:Debug>:-O1>)

@@ -35,3 +35,9 @@ if(FLYCO_BUILD_SIM)
   target_include_directories(bench_global_planner PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(bench_global_planner PRIVATE FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# liblbfgs only for the comparison; the onboard optimiser is modules/planning/local/src/lbfgs.cpp.
+find_library(FLYCO_LIBLBFGS lbfgs)
+if(FLYCO_LIBLBFGS)
+  #   ./build/host-release/tests/bench/bench_local_planner
+  flyco_bench(bench_local_planner SOURCES bench_local_planner.cpp DEPS flyco::planning_local ${FLYCO_LIBLBFGS})
+endif()

@@ -94,10 +94,10 @@ TEST(MincoSnap, MeetsItsEndsAndPointsAndIsSmoothAtEveryJoint) {
 double cost(MincoSnap& minco, const Eigen::MatrixXd& q, const Eigen::VectorXd& t, Eigen::MatrixXd* gq, Eigen::VectorXd* gt) {
   EXPECT_TRUE(minco.generate(q, t));
   const std::size_t n = minco.pieces();
-  double j = minco.snap_energy(3);
+  double j = minco.snap_energy();
   Eigen::MatrixXd gc = Eigen::MatrixXd::Zero(minco.coefficients().rows(), MincoSnap::kDim);
   Eigen::VectorXd gtp = Eigen::VectorXd::Zero(Eigen::Index(n));
-  minco.add_snap_energy_gradient(3, gc, gtp);
+  minco.add_snap_energy_gradient(gc, gtp);
   for (std::size_t i = 0; i < n; ++i) {
     // The middle moves with T: s = T / 2, so the explicit T partial is p'(s) . dJ/dp / 2.
     const double s = 0.5 * t[Eigen::Index(i)];

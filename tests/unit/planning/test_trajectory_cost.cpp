@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
+#include "flyco/planning/lbfgs.hpp"
 #include "flyco/planning/trajectory_cost.hpp"
 
 namespace flyco::planning {
@@ -36,19 +38,17 @@ struct Problem {
   Pillar pillar;
 };
 
-void build(Problem& s) {
+void build(Problem& s, const TrajectoryLimits& limits = TrajectoryLimits{}) {
   MincoSnap::BoundaryState head = MincoSnap::BoundaryState::Zero(), tail = MincoSnap::BoundaryState::Zero();
   head.row(0) << 0, 0, 2, -0.2, 0.1;
   head.row(1) << 0.5, 0, 0, 0, 0;
   std::vector<LocalPathPoint> path(4);
   path[0].q << 1.2, 0.1, 2.1, -0.1, 0.3;
-  path[1].q << 2.1, 0.8, 2.3, -0.3, 0.9;  // a viewpoint near the pillar: fixed
+  path[1].q << 2.1, 1.0, 2.3, -0.3, 0.9;  // a viewpoint near the pillar: fixed
   path[1].fixed = true;
   path[2].q << 3.4, 1.1, 2.0, -0.2, 1.4;
   path[3].q << 4.5, 1.0, 2.2, 0.0, 1.6;
   // Short durations: speed, acceleration, jerk and gimbal-rate limits are all broken.
-  TrajectoryLimits limits;
-  limits.clearance = 0.55;
   s.cost.setup(head, tail, path, {0.9, 1.1, 0.8, 1.0}, &s.pillar, limits, TrajectoryWeights{});
 }
 
@@ -88,8 +88,50 @@ TEST(TrajectoryCost, FixedViewpointsAreKeptExactly) {
   // The viewpoint is the end of piece 1.
   const MincoSnap::Row at = traj.evaluate(1, traj.durations()[1], 0);
   MincoSnap::Row expected;
-  expected << 2.1, 0.8, 2.3, -0.3, 0.9;
+  expected << 2.1, 1.0, 2.3, -0.3, 0.9;
   EXPECT_LT((at - expected).norm(), 1e-9);
+}
+
+TEST(TrajectoryCost, OptimisedTrajectoryKeepsTheLimitsTheViewpointAndTheClearance) {
+  // The optimiser works to 95% of each limit, so the soft penalties leave the true limit kept.
+  const TrajectoryLimits hard;
+  TrajectoryLimits soft = hard;
+  soft.max_speed *= 0.95;
+  soft.max_acceleration *= 0.95;
+  soft.max_jerk *= 0.95;
+  soft.max_gimbal_rate *= 0.95;
+  soft.clearance += 0.05;
+  Problem s;
+  build(s, soft);
+  Eigen::VectorXd x(Eigen::Index(s.cost.variables())), g(x.size());
+  s.cost.initial(x);
+  const double before = s.cost.evaluate(x, g);
+  Lbfgs solver(x.size());
+  const LbfgsResult r = solver.minimise(s.cost, x);
+  ASSERT_NE(r.stop, LbfgsStop::kNotFinite);
+  ASSERT_NE(r.stop, LbfgsStop::kLineSearchFailed);
+  EXPECT_LT(r.cost, before);
+  EXPECT_LE(r.iterations, 100U);
+  s.cost.evaluate(x, g);
+  const MincoSnap& traj = s.cost.trajectory();
+  double top_speed = 0, top_rate = 0, closest = 1e9;
+  for (std::size_t i = 0; i < traj.pieces(); ++i)
+    for (int k = 0; k <= 200; ++k) {
+      const double t = traj.durations()[Eigen::Index(i)] * k / 200.0;
+      const MincoSnap::Row v = traj.evaluate(i, t, 1), p = traj.evaluate(i, t, 0);
+      top_speed = std::max(top_speed, v.head(3).norm());
+      top_rate = std::max({top_rate, std::abs(v[3]), std::abs(v[4])});
+      Eigen::Vector3d unused;
+      closest = std::min(closest, s.pillar.distance(p.head(3).transpose(), unused));
+    }
+  std::printf("optimised in %zu iterations (%s): cost %.1f -> %.1f, %.2f s, top speed %.3f m/s, top gimbal rate %.1f deg/s, closest %.3f m\n",
+              r.iterations, to_string(r.stop), before, r.cost, traj.total_duration(), top_speed, top_rate * 180 / M_PI, closest);
+  EXPECT_LE(top_speed, hard.max_speed);
+  EXPECT_LE(top_rate, hard.max_gimbal_rate);
+  EXPECT_GE(closest, hard.clearance);
+  MincoSnap::Row expected;
+  expected << 2.1, 1.0, 2.3, -0.3, 0.9;
+  EXPECT_LT((traj.evaluate(1, traj.durations()[1], 0) - expected).norm(), 1e-9);
 }
 
 }  // namespace

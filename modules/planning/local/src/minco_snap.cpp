@@ -96,7 +96,7 @@ MincoSnap::Row MincoSnap::evaluate(std::size_t piece, double t, int derivative) 
   return out;
 }
 
-double MincoSnap::snap_energy(int channels) const {
+double MincoSnap::snap_energy() const {
   // p''''(t) = sum_{j>=4} falling(j,4) c_j t^(j-4); its square integrates term by term.
   double total = 0;
   for (std::size_t i = 0; i < pieces_; ++i) {
@@ -105,15 +105,15 @@ double MincoSnap::snap_energy(int channels) const {
       for (int b = 4; b < kN; ++b) {
         const int power = a + b - 7;
         const double w = falling(a, 4) * falling(b, 4) * std::pow(t, power) / double(power);
-        const auto ca = coefficients_.row(Eigen::Index(kN * i) + a).head(channels);
-        const auto cb = coefficients_.row(Eigen::Index(kN * i) + b).head(channels);
+        const auto ca = coefficients_.row(Eigen::Index(kN * i) + a).head<3>();
+        const auto cb = coefficients_.row(Eigen::Index(kN * i) + b).head<3>();
         total += w * ca.dot(cb);
       }
   }
   return total;
 }
 
-void MincoSnap::add_snap_energy_gradient(int channels, Eigen::Ref<Eigen::MatrixXd> grad_coefficients,
+void MincoSnap::add_snap_energy_gradient(Eigen::Ref<Eigen::MatrixXd> grad_coefficients,
                                          Eigen::Ref<Eigen::VectorXd> grad_durations) const {
   for (std::size_t i = 0; i < pieces_; ++i) {
     const double t = durations_[Eigen::Index(i)];
@@ -121,11 +121,11 @@ void MincoSnap::add_snap_energy_gradient(int channels, Eigen::Ref<Eigen::MatrixX
       for (int b = 4; b < kN; ++b) {
         const int power = a + b - 7;
         const double w = falling(a, 4) * falling(b, 4) * std::pow(t, power) / double(power);
-        grad_coefficients.row(Eigen::Index(kN * i) + a).head(channels) +=
-            2.0 * w * coefficients_.row(Eigen::Index(kN * i) + b).head(channels);
+        grad_coefficients.row(Eigen::Index(kN * i) + a).head<3>() +=
+            2.0 * w * coefficients_.row(Eigen::Index(kN * i) + b).head<3>();
       }
     // d/dT of the integral is the integrand at T.
-    grad_durations[Eigen::Index(i)] += evaluate(i, t, 4).head(channels).squaredNorm();
+    grad_durations[Eigen::Index(i)] += evaluate(i, t, 4).head<3>().squaredNorm();
   }
 }
 

@@ -86,8 +86,8 @@ double TrajectoryCost::evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eige
   const TrajectoryWeights& w = weights_;
 
   // Smoothness and time.
-  terms_.smoothness = minco_.snap_energy(3);
-  minco_.add_snap_energy_gradient(3, grad_c_, grad_t_);
+  terms_.smoothness = minco_.snap_energy();
+  minco_.add_snap_energy_gradient(grad_c_, grad_t_);
   terms_.time = durations_.sum();
   grad_t_.array() += w.time;
 
@@ -112,15 +112,19 @@ double TrajectoryCost::evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eige
       };
       MincoSnap::Row dv = MincoSnap::Row::Zero();
       const double limit[3] = {limits_.max_speed, limits_.max_acceleration, limits_.max_jerk};
+      // Violations relative to the limit (|v|^2 / limit^2 - 1), so that the Smooth-L1 zone and
+      // the weight mean the same for every limit whatever its units.
       for (int k = 1; k <= 3; ++k) {
+        const double inv = 1.0 / (limit[k - 1] * limit[k - 1]);
         dv.setZero();
-        dv.head(3) = 2 * z[k].head(3);
-        penalise(w.dynamics, terms_.dynamics, k, z[k].head(3).squaredNorm() - limit[k - 1] * limit[k - 1], dv);
+        dv.head(3) = 2 * inv * z[k].head(3);
+        penalise(w.dynamics, terms_.dynamics, k, inv * z[k].head(3).squaredNorm() - 1, dv);
       }
+      const double inv_rate = 1.0 / (limits_.max_gimbal_rate * limits_.max_gimbal_rate);
       for (int channel = 3; channel < 5; ++channel) {
         dv.setZero();
-        dv[channel] = 2 * z[1][channel];
-        penalise(w.dynamics, terms_.dynamics, 1, z[1][channel] * z[1][channel] - limits_.max_gimbal_rate * limits_.max_gimbal_rate, dv);
+        dv[channel] = 2 * inv_rate * z[1][channel];
+        penalise(w.dynamics, terms_.dynamics, 1, inv_rate * z[1][channel] * z[1][channel] - 1, dv);
       }
       if (field_ != nullptr) {
         Eigen::Vector3d g;

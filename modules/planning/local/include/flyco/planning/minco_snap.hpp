@@ -41,11 +41,10 @@ class MincoSnap {
   // The `derivative`-th derivative (0..7) of piece i at t in [0, T_i].
   Row evaluate(std::size_t piece, double t, int derivative) const;
 
-  // Integral of the squared snap of the first `channels` channels (the position: 3).
-  double snap_energy(int channels = 3) const;
+  // Integral of the squared snap of the position channels (x, y, z; Eq. 16's J_s).
+  double snap_energy() const;
   // Adds its partials with respect to the coefficients and the durations.
-  void add_snap_energy_gradient(int channels, Eigen::Ref<Eigen::MatrixXd> grad_coefficients,
-                                Eigen::Ref<Eigen::VectorXd> grad_durations) const;
+  void add_snap_energy_gradient(Eigen::Ref<Eigen::MatrixXd> grad_coefficients, Eigen::Ref<Eigen::VectorXd> grad_durations) const;
 
   // From partials dJ/dc (8 pieces x kDim) and explicit dJ/dT to the gradient over the free
   // variables: dJ/dq ((pieces - 1) x kDim) and the total dJ/dT. `grad_coefficients` is used as

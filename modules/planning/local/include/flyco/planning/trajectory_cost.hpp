@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "flyco/planning/lbfgs.hpp"
 #include "flyco/planning/minco_snap.hpp"
 
 namespace flyco::planning {
@@ -40,7 +41,7 @@ struct TrajectoryLimits {
 
 struct TrajectoryWeights {  // paper, Implementation Details
   double time = 60, dynamics = 500, collision = 500, spacing = 60, timing = 80;
-  double smooth_l1 = 0.01;  // the Smooth-L1 loss's quadratic zone (in the violation's units)
+  double smooth_l1 = 0.01;  // the Smooth-L1 loss's quadratic zone: 1% over a limit, 1 cm of clearance
   int samples_per_piece = 16;
 };
 
@@ -54,7 +55,7 @@ struct LocalPathPoint {
   bool fixed = false;  // a viewpoint: kept exactly
 };
 
-class TrajectoryCost {
+class TrajectoryCost final : public DifferentiableObjective {
  public:
   // `points` are the path after the start (the head state's position); the last one is the end
   // of the horizon, where the trajectory arrives with the tail state. `durations` initial T_i.
@@ -66,7 +67,7 @@ class TrajectoryCost {
   // The starting variables: the free waypoints as given, tau from the initial durations.
   void initial(Eigen::Ref<Eigen::VectorXd> x) const;
   // J at x and its gradient; +infinity when the trajectory cannot be formed.
-  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> gradient);
+  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> gradient) override;
   // The trajectory of the last evaluate().
   const MincoSnap& trajectory() const { return minco_; }
 

@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: Apache-2.0
+// The local trajectory optimisation (paper, Eq. 19) on random local paths through pillars:
+// this project's L-BFGS with the Lewis-Overton line search against Debian's liblbfgs (its
+// default More-Thuente search, and its backtracking weak-Wolfe search), on the same problems
+// from the same start. Reports median and p99 time per solve, iterations, final cost relative
+// to the best of the three, and how often each stops on a failure; and whether each allocates
+// (liblbfgs mallocs its history on every call).
+//
+//   ./build/host-release/tests/bench/bench_local_planner [problems, default 200]
+#include <lbfgs.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+#include "flyco/planning/lbfgs.hpp"
+#include "flyco/planning/trajectory_cost.hpp"
+#include "flyco/platform/clock.hpp"
+
+namespace {
+
+using namespace flyco::planning;
+
+class Pillars final : public ClearanceField {
+ public:
+  std::vector<Eigen::Vector2d> centres;
+  double radius = 0.3;
+  double distance(const Eigen::Vector3d& p, Eigen::Vector3d& gradient) const override {
+    double best = 1e9;
+    gradient = Eigen::Vector3d::UnitX();
+    for (const auto& c : centres) {
+      const Eigen::Vector2d d = p.head<2>() - c;
+      const double r = d.norm();
+      if (r - radius < best) {
+        best = r - radius;
+        gradient = r > 1e-9 ? Eigen::Vector3d(d.x() / r, d.y() / r, 0) : Eigen::Vector3d::UnitX();
+      }
+    }
+    return best;
+  }
+};
+
+// A 10 m horizon: a waypoint every ~1.2 m, every third a viewpoint, pillars beside the line.
+void random_problem(std::mt19937& rng, Pillars& field, TrajectoryCost& cost) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  MincoSnap::BoundaryState head = MincoSnap::BoundaryState::Zero(), tail = MincoSnap::BoundaryState::Zero();
+  head.row(0) << 0, 0, 3, -0.3, 0;
+  head.row(1) << 0.6 * u(rng), 0.3 * u(rng), 0, 0, 0;
+  std::vector<LocalPathPoint> path(8);
+  std::vector<double> durations(path.size());
+  field.centres.clear();
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const double x = 1.25 * double(i + 1);
+    path[i].q << x, 0.6 * u(rng), 3 + 0.4 * u(rng), -0.3 + 0.3 * u(rng), 0.5 * u(rng);
+    path[i].fixed = i % 3 == 1;
+    durations[i] = 1.25 / 0.8;
+    field.centres.emplace_back(x + 0.6, (u(rng) > 0 ? 1.0 : -1.0) * (1.0 + 0.3 * u(rng)));
+  }
+  TrajectoryLimits limits;
+  limits.max_speed *= 0.95;
+  cost.setup(head, tail, path, durations, &field, limits, TrajectoryWeights{});
+}
+
+struct Row {
+  const char* name;
+  std::vector<double> ms, iterations, cost;
+  int failures = 0;
+};
+
+lbfgsfloatval_t evaluate_c(void* instance, const lbfgsfloatval_t* x, lbfgsfloatval_t* g, const int n, const lbfgsfloatval_t) {
+  auto* cost = static_cast<TrajectoryCost*>(instance);
+  Eigen::Map<const Eigen::VectorXd> xv(x, n);
+  Eigen::Map<Eigen::VectorXd> gv(g, n);
+  return cost->evaluate(xv, gv);
+}
+
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[std::min(v.size() - 1, std::size_t(q * double(v.size())))];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int problems = argc > 1 ? std::max(1, std::atoi(argv[1])) : 200;
+  Row ours{"ours (Lewis-Overton)", {}, {}, {}}, mt{"liblbfgs More-Thuente", {}, {}, {}},
+      bt{"liblbfgs backtracking Wolfe", {}, {}, {}};
+  std::mt19937 rng(11);
+  Pillars field;
+  TrajectoryCost cost;
+  Lbfgs solver(64);
+  for (int p = 0; p < problems; ++p) {
+    random_problem(rng, field, cost);
+    const auto n = Eigen::Index(cost.variables());
+    Eigen::VectorXd x0(n), x(n), g(n);
+    cost.initial(x0);
+    double best = 1e300;
+    double results[3] = {0, 0, 0};
+    {
+      x = x0;
+      const auto t0 = flyco::platform::cpu_stopwatch_now();
+      const LbfgsResult r = solver.minimise(cost, x);
+      ours.ms.push_back(double((flyco::platform::cpu_stopwatch_now() - t0).count()) * 1e-6);
+      ours.iterations.push_back(double(r.iterations));
+      if (r.stop == LbfgsStop::kLineSearchFailed || r.stop == LbfgsStop::kNotFinite) ++ours.failures;
+      results[0] = r.cost;
+    }
+    for (int which = 0; which < 2; ++which) {
+      Row& row = which == 0 ? mt : bt;
+      lbfgs_parameter_t param;
+      lbfgs_parameter_init(&param);
+      param.max_iterations = 100;
+      param.epsilon = 1e-5;
+      param.linesearch = which == 0 ? LBFGS_LINESEARCH_MORETHUENTE : LBFGS_LINESEARCH_BACKTRACKING_WOLFE;
+      x = x0;
+      lbfgsfloatval_t fx = 0;
+      int iterations = 0;
+      // liblbfgs takes C callbacks and one user pointer.
+      struct Ctx {
+        TrajectoryCost* cost;
+        int* iterations;
+      } ctx{&cost, &iterations};
+      auto eval = [](void* c, const lbfgsfloatval_t* xx, lbfgsfloatval_t* gg, const int nn, const lbfgsfloatval_t step) {
+        return evaluate_c(static_cast<Ctx*>(c)->cost, xx, gg, nn, step);
+      };
+      auto prog = [](void* c, const lbfgsfloatval_t*, const lbfgsfloatval_t*, const lbfgsfloatval_t, const lbfgsfloatval_t,
+                     const lbfgsfloatval_t, const lbfgsfloatval_t, int, int k, int) -> int {
+        *static_cast<Ctx*>(c)->iterations = k;
+        return 0;
+      };
+      const auto t0 = flyco::platform::cpu_stopwatch_now();
+      const int status = lbfgs(int(n), x.data(), &fx, eval, prog, &ctx, &param);
+      row.ms.push_back(double((flyco::platform::cpu_stopwatch_now() - t0).count()) * 1e-6);
+      row.iterations.push_back(double(iterations));
+      // Converged, stopped by the delta test, or already minimal count as success.
+      if (status < 0 && status != LBFGSERR_MAXIMUMITERATION) ++row.failures;
+      results[1 + which] = cost.evaluate(x, g);
+    }
+    for (double r : results) best = std::min(best, r);
+    ours.cost.push_back(results[0] / best);
+    mt.cost.push_back(results[1] / best);
+    bt.cost.push_back(results[2] / best);
+  }
+  std::printf("%d problems (8-point horizon, 3 viewpoints fixed, 45 variables), one core\n", problems);
+  std::printf("  %-30s %10s %10s %11s %12s %12s %9s %s\n", "solver", "median ms", "p99 ms", "median its",
+              "cost/best md", "cost/best p99", "failures", "allocates per call");
+  for (const Row* r : {&ours, &mt, &bt})
+    std::printf("  %-30s %10.2f %10.2f %11.0f %12.3f %12.3f %9d %s\n", r->name, percentile(r->ms, 0.5), percentile(r->ms, 0.99),
+                percentile(r->iterations, 0.5), percentile(r->cost, 0.5), percentile(r->cost, 0.99), r->failures,
+                r == &ours ? "no" : "yes (its history, every call)");
+  return 0;
+}
