@@ -9,17 +9,28 @@ namespace {
 
 constexpr int kN = MincoSnap::kCoefficients;
 
-// j! / (j - k)!: the factor t^j picks up when differentiated k times.
-constexpr double falling(int j, int k) {
+// j! / (j - k)!: the factor t^j picks up when differentiated k times; tabulated, since the
+// optimiser asks for it at every sample of every evaluation.
+constexpr double falling_product(int j, int k) {
   double f = 1;
   for (int m = 0; m < k; ++m) f *= double(j - m);
   return f;
 }
+struct FallingTable {
+  double v[kN][kN]{};
+  constexpr FallingTable() {
+    for (int j = 0; j < kN; ++j)
+      for (int k = 0; k <= j; ++k) v[j][k] = falling_product(j, k);
+  }
+};
+constexpr FallingTable kFalling;
+inline double falling(int j, int k) { return kFalling.v[j][k]; }
 
 // The row of d^k/dt^k [1, t, ..., t^7] at t.
 std::array<double, kN> basis(double t, int k) {
   std::array<double, kN> b{};
-  for (int j = k; j < kN; ++j) b[std::size_t(j)] = falling(j, k) * std::pow(t, j - k);
+  double p = 1;
+  for (int j = k; j < kN; ++j, p *= t) b[std::size_t(j)] = falling(j, k) * p;
   return b;
 }
 
@@ -87,6 +98,20 @@ bool MincoSnap::generate(const Eigen::Ref<const Eigen::MatrixXd>& points, const 
   if (!system_.factorise()) return false;
   system_.solve(coefficients_);
   return coefficients_.allFinite();
+}
+
+double MincoSnap::falling_factor(int j, int k) { return j < k ? 0.0 : falling(j, k); }
+
+void MincoSnap::evaluate_derivatives(std::size_t piece, double t, int count, Row* out, double* powers) const {
+  double p[kN];
+  p[0] = 1;
+  for (int j = 1; j < kN; ++j) p[j] = p[j - 1] * t;
+  for (int k = 0; k < count; ++k) {
+    out[k].setZero();
+    for (int j = k; j < kN; ++j) out[k] += falling(j, k) * p[j - k] * coefficients_.row(Eigen::Index(kN * piece) + j);
+  }
+  if (powers != nullptr)
+    for (int j = 0; j < kN; ++j) powers[j] = p[j];
 }
 
 MincoSnap::Row MincoSnap::evaluate(std::size_t piece, double t, int derivative) const {

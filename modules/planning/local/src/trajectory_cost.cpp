@@ -9,14 +9,6 @@ namespace {
 
 constexpr int kN = MincoSnap::kCoefficients;
 
-// d^k/dt^k t^m.
-double basis_term(int m, int k, double t) {
-  if (m < k) return 0;
-  double f = 1;
-  for (int j = 0; j < k; ++j) f *= double(m - j);
-  return f * std::pow(t, m - k);
-}
-
 // Smooth L1 of a violation v > 0: quadratic below mu, linear above, continuous slope.
 double smooth_l1(double v, double mu, double& slope) {
   if (v < mu) {
@@ -99,7 +91,8 @@ double TrajectoryCost::evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eige
     for (int j = 0; j <= n; ++j) {
       const double alpha = double(j) / n, t = alpha * ti, omega = (j == 0 || j == n) ? 0.5 : 1.0;
       MincoSnap::Row z[5];
-      for (int k = 0; k < 5; ++k) z[k] = minco_.evaluate(i, t, k);
+      double powers[kN];
+      minco_.evaluate_derivatives(i, t, 5, z, powers);
       // One penalty on derivative k with violation v and dv/dz_k.
       auto penalise = [&](double weight, double& term, int k, double v, const MincoSnap::Row& dv) {
         if (!(v > 0)) return;
@@ -107,7 +100,8 @@ double TrajectoryCost::evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eige
         const double loss = smooth_l1(v, w.smooth_l1, slope);
         term += omega * dt * loss;
         const double scale = weight * omega * dt * slope;
-        for (int m = k; m < kN; ++m) grad_c_.row(Eigen::Index(kN * i) + m) += scale * basis_term(m, k, t) * dv;
+        for (int m = k; m < kN; ++m)
+          grad_c_.row(Eigen::Index(kN * i) + m) += scale * MincoSnap::falling_factor(m, k) * powers[m - k] * dv;
         grad_t_[Eigen::Index(i)] += weight * omega * loss / n + scale * alpha * dv.dot(z[k + 1]);
       };
       MincoSnap::Row dv = MincoSnap::Row::Zero();

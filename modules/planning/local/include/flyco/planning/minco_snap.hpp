@@ -40,6 +40,10 @@ class MincoSnap {
 
   // The `derivative`-th derivative (0..7) of piece i at t in [0, T_i].
   Row evaluate(std::size_t piece, double t, int derivative) const;
+  // Derivatives 0 .. count-1 at once (one set of powers of t), and those powers.
+  void evaluate_derivatives(std::size_t piece, double t, int count, Row* out, double* powers = nullptr) const;
+  // j! / (j - k)! for j, k in 0..7 (zero for j < k): the factor t^j gets, differentiated k times.
+  static double falling_factor(int j, int k);
 
   // Integral of the squared snap of the position channels (x, y, z; Eq. 16's J_s).
   double snap_energy() const;
