@@ -24,6 +24,7 @@ flyco_library(planning_local
     local/src/grid_astar.cpp
     local/src/trajectory_cost.cpp
     local/src/lbfgs.cpp
+    local/src/local_planner.cpp
   INCLUDE local/include
-  DEPS flyco::platform Eigen3::Eigen)
+  DEPS flyco::planning_global flyco::platform Eigen3::Eigen)
 target_compile_options(flyco_planning_local PRIVATE $<$<CONFIG:Debug>:-O1>)

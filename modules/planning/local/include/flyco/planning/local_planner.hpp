@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// One local planning step (paper, "Planning Framework Overview" and "Viewpoint-constrained
+// Trajectory Optimization"): the part of the latest global path within the horizon H ahead of
+// the drone, refined by A* wherever a leg is not free, turned into a MINCO trajectory from the
+// drone's current state that passes through every viewpoint exactly, and optimised (Eq. 19).
+// The result is checked against the hard limits before it is offered: a trajectory that breaks
+// one, like a failed search, is an error, and the caller keeps braking or hovering.
+//
+// Buffers are sized at construction for `max_points` path points; a call allocates nothing
+// beyond what the A* and the optimiser hold already.
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "flyco/planning/global_planning_stage.hpp"
+#include "flyco/planning/grid_astar.hpp"
+#include "flyco/planning/lbfgs.hpp"
+#include "flyco/planning/minco_snap.hpp"
+#include "flyco/planning/trajectory_cost.hpp"
+#include "flyco/platform/status.hpp"
+
+namespace flyco::planning {
+
+struct LocalPlannerConfig {
+  double horizon = 10.0;           // m, H (paper, Implementation Details)
+  std::size_t max_points = 48;     // path points in one horizon, A* corners included
+  TrajectoryLimits limits;         // the hard limits the result is checked against
+  double optimise_to = 0.95;       // share of each limit the soft penalties aim for
+  double clearance_margin = 0.05;  // m added to the drone radius while optimising
+  TrajectoryWeights weights;
+  LbfgsOptions lbfgs;
+  AstarOptions astar;
+  int check_samples_per_piece = 32;
+};
+
+// The aircraft and gimbal now (world ENU; angles in rad).
+struct LocalState {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(), velocity = Eigen::Vector3d::Zero(),
+                  acceleration = Eigen::Vector3d::Zero();
+  double pitch = 0, yaw = 0, pitch_rate = 0, yaw_rate = 0;
+};
+
+// Any map the local planner uses answers both questions.
+class LocalPlannerMap : public LocalMap, public ClearanceField {};
+
+struct LocalPlanStats {
+  std::size_t points = 0, viewpoints = 0, astar_legs = 0;
+  LbfgsResult optimiser;
+  double top_speed = 0, top_gimbal_rate = 0, min_clearance = 0;
+};
+
+class LocalPlanner {
+ public:
+  explicit LocalPlanner(LocalPlannerConfig config = {});
+
+  // `from` is the first point of `path` not yet passed. Errors, each with the reason: a
+  // non-finite state, nothing left in the path, a leg A* cannot free, the optimiser failing, or
+  // the result breaking a hard limit.
+  platform::Status plan(const LocalState& state, const GlobalPath& path, std::size_t from, const LocalPlannerMap& map);
+
+  const MincoSnap& trajectory() const { return cost_.trajectory(); }
+  const LocalPlanStats& stats() const { return stats_; }
+  const std::vector<LocalPathPoint>& points() const { return points_; }
+
+ private:
+  platform::Status check(const LocalPlannerMap& map);
+
+  LocalPlannerConfig config_;
+  GridAstar astar_;
+  Lbfgs lbfgs_;
+  TrajectoryCost cost_;
+  std::vector<LocalPathPoint> points_;
+  std::vector<double> durations_;
+  std::vector<Eigen::Vector3f> detour_;
+  Eigen::VectorXd x_, gradient_;
+  LocalPlanStats stats_;
+};
+
+}  // namespace flyco::planning

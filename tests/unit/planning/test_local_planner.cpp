@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: Apache-2.0
+// One local planning step end to end: horizon, A* round a wall, MINCO through the viewpoints,
+// optimised, checked against the hard limits; and the errors that make the caller brake.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include "flyco/planning/local_planner.hpp"
+
+namespace flyco::planning {
+namespace {
+
+struct Box {
+  Eigen::Vector3d lo, hi;
+};
+
+class BoxWorld final : public LocalPlannerMap {
+ public:
+  explicit BoxWorld(std::vector<Box> boxes) : boxes_(std::move(boxes)) {}
+  float clearance(const Eigen::Vector3f& p) const override {
+    Eigen::Vector3d g;
+    return float(distance(p.cast<double>(), g));
+  }
+  bool known(const Eigen::Vector3f&) const override { return true; }
+  double distance(const Eigen::Vector3d& p, Eigen::Vector3d& gradient) const override {
+    double best = 10.0;
+    gradient = Eigen::Vector3d::UnitZ();
+    for (const Box& b : boxes_) {
+      const Eigen::Vector3d d = (b.lo - p).cwiseMax(p - b.hi).cwiseMax(0.0);
+      const double r = d.norm();
+      if (r < best) {
+        best = r;
+        // Outside the box the gradient points from its nearest point to p.
+        const Eigen::Vector3d nearest = p.cwiseMax(b.lo).cwiseMin(b.hi);
+        gradient = r > 1e-9 ? Eigen::Vector3d((p - nearest) / r) : Eigen::Vector3d::UnitZ();
+      }
+    }
+    return best;
+  }
+
+ private:
+  std::vector<Box> boxes_;
+};
+
+// A wall at x in [4.5, 4.9] with a 2 x 2 m door at y in [1, 3], z in [1, 3]; the route below is
+// 9.4 m long, so all three viewpoints are inside the 10 m horizon.
+std::vector<Box> wall(bool door) {
+  if (!door) return {{{4.5, -10, -1}, {4.9, 10, 10}}};
+  return {{{4.5, -10, -1}, {4.9, 1, 10}}, {{4.5, 3, -1}, {4.9, 10, 10}}, {{4.5, 1, -1}, {4.9, 3, 1}}, {{4.5, 1, 3}, {4.9, 3, 10}}};
+}
+
+GlobalPath route() {
+  GlobalPath p;
+  const GlobalPathPoint points[] = {{3, -1, 2, -0.2F, 0.3F, 0}, {6.5F, 2, 2, -0.3F, 1.2F, 1}, {8, 1.5F, 2.3F, -0.1F, -0.4F, 2}};
+  for (const auto& q : points) p.points[p.count++] = q;
+  p.cycle = 1;
+  return p;
+}
+
+LocalState hovering_at_origin() {
+  LocalState s;
+  s.position = {0, 0, 2};
+  return s;
+}
+
+TEST(LocalPlanner, FliesThroughTheDoorAndEveryViewpointWithinTheLimits) {
+  const BoxWorld world(wall(true));
+  LocalPlanner planner;
+  const GlobalPath path = route();
+  const auto status = planner.plan(hovering_at_origin(), path, 0, world);
+  ASSERT_TRUE(status.is_ok()) << status.message();
+  const auto& st = planner.stats();
+  std::printf("local plan: %zu points (%zu viewpoints, %zu A* legs), %zu iterations (%s), %.2f s, top speed %.3f m/s, "
+              "top gimbal rate %.1f deg/s, min clearance %.3f m\n",
+              st.points, st.viewpoints, st.astar_legs, st.optimiser.iterations, to_string(st.optimiser.stop),
+              planner.trajectory().total_duration(), st.top_speed, st.top_gimbal_rate * 180 / M_PI, st.min_clearance);
+  EXPECT_EQ(st.viewpoints, 3U);
+  EXPECT_GE(st.astar_legs, 1U);
+  const TrajectoryLimits hard;
+  EXPECT_LE(st.top_speed, hard.max_speed);
+  EXPECT_LE(st.top_gimbal_rate, hard.max_gimbal_rate);
+  EXPECT_GE(st.min_clearance, hard.clearance);
+  // Each viewpoint is the end of a piece: position within 5 cm and angles within 1 degree (exact
+  // by construction).
+  const MincoSnap& traj = planner.trajectory();
+  std::size_t piece = 0, found = 0;
+  for (const auto& p : planner.points()) {
+    const MincoSnap::Row end = traj.evaluate(piece, traj.durations()[Eigen::Index(piece)], 0);
+    if (p.fixed) {
+      const GlobalPathPoint& g = path.points[found++];
+      EXPECT_LT((end.head(3) - Eigen::RowVector3d(g.x, g.y, g.z)).norm(), 0.05);
+      EXPECT_LT(std::abs(end[3] - g.pitch), M_PI / 180);
+      EXPECT_LT(std::abs(std::remainder(end[4] - g.yaw, 2 * M_PI)), M_PI / 180);
+    }
+    ++piece;
+  }
+  EXPECT_EQ(found, 3U);
+}
+
+TEST(LocalPlanner, WhatCannotBeFlownIsAnErrorThatNamesTheReason) {
+  LocalPlanner planner;
+  const GlobalPath path = route();
+  auto expect = [](const platform::Status& s, const char* words) {
+    EXPECT_FALSE(s.is_ok());
+    EXPECT_NE(s.message().find(words), std::string::npos) << s.message();
+  };
+  const BoxWorld closed(wall(false));
+  expect(planner.plan(hovering_at_origin(), path, 0, closed), "no free path");
+  const BoxWorld open(wall(true));
+  LocalState inside = hovering_at_origin();
+  inside.position = {4.7, -2, 2};
+  expect(planner.plan(inside, path, 0, open), "start");
+  LocalState nan = hovering_at_origin();
+  nan.velocity.y() = std::numeric_limits<double>::quiet_NaN();
+  expect(planner.plan(nan, path, 0, open), "not finite");
+  expect(planner.plan(hovering_at_origin(), GlobalPath{}, 0, open), "no path left");
+  expect(planner.plan(hovering_at_origin(), path, 3, open), "no path left");
+  GlobalPath bad = path;
+  bad.points[1].z = std::numeric_limits<float>::infinity();
+  expect(planner.plan(hovering_at_origin(), bad, 0, open), "not finite");
+  // And a good plan still works afterwards.
+  EXPECT_TRUE(planner.plan(hovering_at_origin(), path, 0, open).is_ok());
+}
+
+}  // namespace
+}  // namespace flyco::planning
