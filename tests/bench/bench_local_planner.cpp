@@ -4,7 +4,9 @@
 // default More-Thuente search, and its backtracking weak-Wolfe search), on the same problems
 // from the same start. Reports median and p99 time per solve, iterations, final cost relative
 // to the best of the three, and how often each stops on a failure; and whether each allocates
-// (liblbfgs mallocs its history on every call).
+// (liblbfgs mallocs its history on every call). Then whole local planning calls (horizon
+// extraction + A* + optimisation + the hard-limit check) on routes through a wall with a door and
+// a row of pillars, the per-call figure.
 //
 //   ./build/host-release/tests/bench/bench_local_planner [problems, default 200]
 #include <lbfgs.h>
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "flyco/planning/lbfgs.hpp"
+#include "flyco/planning/local_planner.hpp"
 #include "flyco/planning/trajectory_cost.hpp"
 #include "flyco/platform/clock.hpp"
 
@@ -76,6 +79,41 @@ lbfgsfloatval_t evaluate_c(void* instance, const lbfgsfloatval_t* x, lbfgsfloatv
   Eigen::Map<Eigen::VectorXd> gv(g, n);
   return cost->evaluate(xv, gv);
 }
+
+// Pillars and a wall with a door, answering both of the local planner's questions.
+class Clutter final : public LocalPlannerMap {
+ public:
+  std::vector<Eigen::Vector2d> pillars;
+  float clearance(const Eigen::Vector3f& p) const override {
+    Eigen::Vector3d g;
+    return float(distance(p.cast<double>(), g));
+  }
+  bool known(const Eigen::Vector3f&) const override { return true; }
+  double distance(const Eigen::Vector3d& p, Eigen::Vector3d& gradient) const override {
+    double best = 10;
+    gradient = Eigen::Vector3d::UnitZ();
+    for (const auto& c : pillars) {
+      const Eigen::Vector2d d = p.head<2>() - c;
+      const double r = d.norm() - 0.3;
+      if (r < best) {
+        best = r;
+        gradient << d.normalized(), 0;
+      }
+    }
+    // The wall x in [4.5, 4.9] with a door y in [1, 3], z in [1, 3], as four boxes.
+    const Eigen::Vector3d lo[4] = {{4.5, -20, -1}, {4.5, 3, -1}, {4.5, 1, -1}, {4.5, 1, 3}};
+    const Eigen::Vector3d hi[4] = {{4.9, 1, 20}, {4.9, 20, 20}, {4.9, 3, 1}, {4.9, 3, 20}};
+    for (int b = 0; b < 4; ++b) {
+      const Eigen::Vector3d nearest = p.cwiseMax(lo[b]).cwiseMin(hi[b]);
+      const double r = (p - nearest).norm();
+      if (r < best) {
+        best = r;
+        gradient = r > 1e-9 ? Eigen::Vector3d((p - nearest) / r) : Eigen::Vector3d::UnitZ();
+      }
+    }
+    return best;
+  }
+};
 
 double percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
@@ -151,5 +189,33 @@ int main(int argc, char** argv) {
     std::printf("  %-30s %10.2f %10.2f %11.0f %12.3f %12.3f %9d %s\n", r->name, percentile(r->ms, 0.5), percentile(r->ms, 0.99),
                 percentile(r->iterations, 0.5), percentile(r->cost, 0.5), percentile(r->cost, 0.99), r->failures,
                 r == &ours ? "no" : "yes (its history, every call)");
+
+  // Whole local planning calls.
+  std::vector<double> call_ms, its;
+  int failed = 0;
+  LocalPlanner planner;
+  Clutter clutter;
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int p = 0; p < problems; ++p) {
+    clutter.pillars.assign({{1.5 + 0.3 * u(rng), -1.5 + 0.3 * u(rng)}, {7.0 + 0.3 * u(rng), 0.0 + 0.3 * u(rng)}});
+    flyco::planning::GlobalPath path;
+    path.points[path.count++] = {float(2.5 + 0.3 * u(rng)), float(0.3 * u(rng)), float(2 + 0.3 * u(rng)), -0.2F, float(0.4 * u(rng)), 0};
+    path.points[path.count++] = {float(6.0 + 0.3 * u(rng)), float(2.0 + 0.3 * u(rng)), 2.0F, -0.3F, float(0.4 * u(rng)), 1};
+    path.points[path.count++] = {float(8.5 + 0.3 * u(rng)), float(1.5 + 0.5 * u(rng)), float(2.2 + 0.3 * u(rng)), -0.1F, float(0.4 * u(rng)), 2};
+    LocalState s;
+    s.position = {0, 0, 2};
+    s.velocity = {0.4 * (1 + u(rng)), 0.1 * u(rng), 0};  // within the 1 m/s limit
+    const auto t0 = flyco::platform::cpu_stopwatch_now();
+    const auto status = planner.plan(s, path, 0, clutter);
+    call_ms.push_back(double((flyco::platform::cpu_stopwatch_now() - t0).count()) * 1e-6);
+    its.push_back(double(planner.stats().optimiser.iterations));
+    if (!status.is_ok()) {
+      if (failed < 6) std::printf("  refused: %s\n", status.message().c_str());
+      ++failed;
+    }
+  }
+  std::printf("\nwhole local planning calls (horizon + A* through a door + optimisation + check), %d routes:\n", problems);
+  std::printf("  median %.2f ms, p99 %.2f ms, median iterations %.0f, refused by the hard-limit check or search: %d\n",
+              percentile(call_ms, 0.5), percentile(call_ms, 0.99), percentile(its, 0.5), failed);
   return 0;
 }

@@ -28,7 +28,7 @@ struct LocalPlannerConfig {
   std::size_t max_points = 48;     // path points in one horizon, A* corners included
   TrajectoryLimits limits;         // the hard limits the result is checked against
   double optimise_to = 0.95;       // share of each limit the soft penalties aim for
-  double clearance_margin = 0.05;  // m added to the drone radius while optimising
+  double clearance_margin = 0.25;  // m added to the drone radius while optimising
   TrajectoryWeights weights;
   LbfgsOptions lbfgs;
   AstarOptions astar;
