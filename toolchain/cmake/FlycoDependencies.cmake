@@ -5,31 +5,21 @@ find_package(Threads REQUIRED)
 
 # Header-only libraries from Debian's /usr/include, usable by host and cross builds alike. A
 # cross build cannot put the host's /usr/include on its include path (host glibc headers would
-# shadow the target's), so it gets a directory holding only a link to the library's headers.
+# shadow the target's), so it gets a directory holding only a link to the library's headers:
+# `subdir`, or for a library that is one header straight in /usr/include (subdir ""), `probe`.
 function(flyco_header_only_library target subdir probe)
+  if(subdir STREQUAL "")
+    set(entry "${probe}")
+  else()
+    set(entry "${subdir}")
+  endif()
   find_path(_flyco_dir_${target} "${subdir}/${probe}" PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
   set(dir "${_flyco_dir_${target}}")
   if(CMAKE_CROSSCOMPILING AND dir STREQUAL "/usr/include")
     set(isolated "${CMAKE_BINARY_DIR}/host-header-only/${target}")
     file(MAKE_DIRECTORY "${isolated}")
-    if(NOT EXISTS "${isolated}/${subdir}")
-      file(CREATE_LINK "/usr/include/${subdir}" "${isolated}/${subdir}" SYMBOLIC)
-    endif()
-    set(dir "${isolated}")
-  endif()
-  add_library(${target} INTERFACE)
-  target_include_directories(${target} SYSTEM INTERFACE "${dir}")
-endfunction()
-
-# The same for a library that is one header straight in /usr/include.
-function(flyco_single_header_library target header)
-  find_path(_flyco_dir_${target} "${header}" PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
-  set(dir "${_flyco_dir_${target}}")
-  if(CMAKE_CROSSCOMPILING AND dir STREQUAL "/usr/include")
-    set(isolated "${CMAKE_BINARY_DIR}/host-header-only/${target}")
-    file(MAKE_DIRECTORY "${isolated}")
-    if(NOT EXISTS "${isolated}/${header}")
-      file(CREATE_LINK "/usr/include/${header}" "${isolated}/${header}" SYMBOLIC)
+    if(NOT EXISTS "${isolated}/${entry}")
+      file(CREATE_LINK "/usr/include/${entry}" "${isolated}/${entry}" SYMBOLIC)
     endif()
     set(dir "${isolated}")
   endif()
@@ -38,7 +28,7 @@ function(flyco_single_header_library target header)
 endfunction()
 
 # nanoflann (KD-trees in the global planner): modules/planning/global/src/point_kd_tree.cpp.
-flyco_single_header_library(flyco_nanoflann nanoflann.hpp)
+flyco_header_only_library(flyco_nanoflann "" nanoflann.hpp)
 
 # toml++ (parameter files), used header-only in one translation unit: platform/src/param_file.cpp.
 flyco_header_only_library(flyco_tomlpp toml++ toml.h)

@@ -89,14 +89,15 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
   std::vector<std::uint32_t> prefix;
   if (with_history) {
     std::vector<std::uint8_t> taken(groups.size(), 0);
+    std::vector<std::vector<Eigen::Vector3f>> members(groups.size());
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      for (std::uint32_t v : groups[g].members) members[g].push_back(set.viewpoints[v].position);
     for (std::size_t k = 0; k < std::min(config_.matched_groups, history_.sequence.size()); ++k) {
       std::size_t best = groups.size();
       float best_cd = std::numeric_limits<float>::infinity();
       for (std::size_t g = 0; g < groups.size(); ++g) {
         if (taken[g] != 0) continue;
-        std::vector<Eigen::Vector3f> members;
-        for (std::uint32_t v : groups[g].members) members.push_back(set.viewpoints[v].position);
-        const float cd = chamfer_distance(history_.sequence[k], members);
+        const float cd = chamfer_distance(history_.sequence[k], members[g]);
         if (cd < best_cd) {
           best_cd = cd;
           best = g;

@@ -152,78 +152,68 @@ std::uint32_t TriangleBvh::build_range(std::uint32_t begin, std::uint32_t end, s
   return index;
 }
 
-std::size_t TriangleBvh::count_crossings(const Eigen::Vector3f& a, const Eigen::Vector3f& b) const {
-  if (nodes_.empty()) return 0;
-  const Eigen::Vector3f dir = b - a;
-  const Eigen::Vector3f inv = dir.cwiseInverse();
-  std::size_t count = 0;
+// Depth-first over the nodes whose box `enter` accepts; `leaf` sees each triangle slot of an
+// accepted leaf and returns true to end the search.
+template <class Enter, class Leaf>
+void TriangleBvh::traverse(Enter enter, Leaf leaf) const {
+  if (nodes_.empty()) return;
   std::array<std::uint32_t, kStackDepth> stack{};
   int top = 0;
   stack[top++] = 0;
   while (top > 0) {
     const Node& n = nodes_[stack[--top]];
-    if (!segment_meets_box(a, inv, 1.0F, n.lo, n.hi)) continue;
+    if (!enter(n.lo, n.hi)) continue;
     if (n.count > 0) {
-      for (std::uint32_t s = n.first; s < n.first + n.count; ++s) {
-        const float t = crossing(a, dir, corners_[s].a, corners_[s].ab, corners_[s].ac);
-        if (t > 0 && t < 1) ++count;
-      }
+      for (std::uint32_t s = n.first; s < n.first + n.count; ++s)
+        if (leaf(s)) return;
     } else {
       stack[top++] = n.first;
       stack[top++] = std::uint32_t(&n - nodes_.data()) + 1;
     }
   }
+}
+
+std::size_t TriangleBvh::count_crossings(const Eigen::Vector3f& a, const Eigen::Vector3f& b) const {
+  const Eigen::Vector3f dir = b - a;
+  const Eigen::Vector3f inv = dir.cwiseInverse();
+  std::size_t count = 0;
+  traverse([&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) { return segment_meets_box(a, inv, 1.0F, lo, hi); },
+           [&](std::uint32_t s) {
+             const float t = crossing(a, dir, corners_[s].a, corners_[s].ab, corners_[s].ac);
+             if (t > 0 && t < 1) ++count;
+             return false;
+           });
   return count;
 }
 
 float TriangleBvh::first_crossing(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float min_t) const {
   float best = 2;
-  if (nodes_.empty()) return best;
   const Eigen::Vector3f dir = b - a;
   const Eigen::Vector3f inv = dir.cwiseInverse();
-  std::array<std::uint32_t, kStackDepth> stack{};
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& n = nodes_[stack[--top]];
-    if (!segment_meets_box(a, inv, std::min(best, 1.0F), n.lo, n.hi)) continue;
-    if (n.count > 0) {
-      for (std::uint32_t s = n.first; s < n.first + n.count; ++s) {
+  traverse(
+      [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) { return segment_meets_box(a, inv, std::min(best, 1.0F), lo, hi); },
+      [&](std::uint32_t s) {
         const float t = crossing(a, dir, corners_[s].a, corners_[s].ab, corners_[s].ac);
         if (t > min_t && t < 1 && t < best) best = t;
-      }
-    } else {
-      stack[top++] = n.first;
-      stack[top++] = std::uint32_t(&n - nodes_.data()) + 1;
-    }
-  }
+        return false;
+      });
   return best;
 }
 
 bool TriangleBvh::segment_blocked(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float end_margin) const {
-  if (nodes_.empty()) return false;
   const Eigen::Vector3f dir = b - a;
   const float length = dir.norm();
   if (length <= end_margin) return false;
   const float t_max = 1.0F - end_margin / length;
   const Eigen::Vector3f inv = dir.cwiseInverse();
-  std::array<std::uint32_t, kStackDepth> stack{};
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& n = nodes_[stack[--top]];
-    if (!segment_meets_box(a, inv, t_max, n.lo, n.hi)) continue;
-    if (n.count > 0) {
-      for (std::uint32_t s = n.first; s < n.first + n.count; ++s) {
-        const float t = crossing(a, dir, corners_[s].a, corners_[s].ab, corners_[s].ac);
-        if (t > 1e-6F && t < t_max) return true;
-      }
-    } else {
-      stack[top++] = n.first;
-      stack[top++] = std::uint32_t(&n - nodes_.data()) + 1;
-    }
-  }
-  return false;
+  bool blocked = false;
+  traverse([&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) { return segment_meets_box(a, inv, t_max, lo, hi); },
+           [&](std::uint32_t s) {
+             const float t = crossing(a, dir, corners_[s].a, corners_[s].ab, corners_[s].ac);
+             blocked = t > 1e-6F && t < t_max;
+             return blocked;
+           });
+  return blocked;
 }
 
 ClosestPoint TriangleBvh::closest(const Eigen::Vector3f& p, float max_distance) const {
@@ -259,25 +249,14 @@ ClosestPoint TriangleBvh::closest(const Eigen::Vector3f& p, float max_distance) 
 }
 
 bool TriangleBvh::any_within(const Eigen::Vector3f& p, float radius) const {
-  if (nodes_.empty()) return false;
   const float r_sq = radius * radius;
-  std::array<std::uint32_t, kStackDepth> stack{};
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& n = nodes_[stack[--top]];
-    if (box_distance_sq(p, n.lo, n.hi) > r_sq) continue;
-    if (n.count > 0) {
-      for (std::uint32_t s = n.first; s < n.first + n.count; ++s) {
-        const ClosestPoint c = closest_on_triangle(p, corners_[s].a, corners_[s].ab, corners_[s].ac);
-        if (c.distance <= radius) return true;
-      }
-    } else {
-      stack[top++] = n.first;
-      stack[top++] = std::uint32_t(&n - nodes_.data()) + 1;
-    }
-  }
-  return false;
+  bool found = false;
+  traverse([&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) { return box_distance_sq(p, lo, hi) <= r_sq; },
+           [&](std::uint32_t s) {
+             found = closest_on_triangle(p, corners_[s].a, corners_[s].ab, corners_[s].ac).distance <= radius;
+             return found;
+           });
+  return found;
 }
 
 }  // namespace flyco::planning

@@ -48,6 +48,13 @@ constexpr std::size_t continuity_row(std::size_t joint, int k) {
 }
 constexpr std::size_t value_row(std::size_t joint) { return kN * joint + 7; }
 
+// The weight of c_a . c_b in the integral of the squared snap over [0, t]: the 4th derivative
+// is sum_{j>=4} falling(j,4) c_j t^(j-4), squared and integrated term by term.
+double snap_weight(int a, int b, double t) {
+  const int power = a + b - 7;
+  return falling(a, 4) * falling(b, 4) * std::pow(t, power) / double(power);
+}
+
 }  // namespace
 
 void MincoSnap::reset(const BoundaryState& head, const BoundaryState& tail, std::size_t pieces) {
@@ -122,18 +129,13 @@ MincoSnap::Row MincoSnap::evaluate(std::size_t piece, double t, int derivative) 
 }
 
 double MincoSnap::snap_energy() const {
-  // p''''(t) = sum_{j>=4} falling(j,4) c_j t^(j-4); its square integrates term by term.
   double total = 0;
   for (std::size_t i = 0; i < pieces_; ++i) {
     const double t = durations_[Eigen::Index(i)];
     for (int a = 4; a < kN; ++a)
-      for (int b = 4; b < kN; ++b) {
-        const int power = a + b - 7;
-        const double w = falling(a, 4) * falling(b, 4) * std::pow(t, power) / double(power);
-        const auto ca = coefficients_.row(Eigen::Index(kN * i) + a).head<3>();
-        const auto cb = coefficients_.row(Eigen::Index(kN * i) + b).head<3>();
-        total += w * ca.dot(cb);
-      }
+      for (int b = 4; b < kN; ++b)
+        total += snap_weight(a, b, t) * coefficients_.row(Eigen::Index(kN * i) + a).head<3>().dot(
+                                            coefficients_.row(Eigen::Index(kN * i) + b).head<3>());
   }
   return total;
 }
@@ -143,12 +145,9 @@ void MincoSnap::add_snap_energy_gradient(Eigen::Ref<Eigen::MatrixXd> grad_coeffi
   for (std::size_t i = 0; i < pieces_; ++i) {
     const double t = durations_[Eigen::Index(i)];
     for (int a = 4; a < kN; ++a)
-      for (int b = 4; b < kN; ++b) {
-        const int power = a + b - 7;
-        const double w = falling(a, 4) * falling(b, 4) * std::pow(t, power) / double(power);
+      for (int b = 4; b < kN; ++b)
         grad_coefficients.row(Eigen::Index(kN * i) + a).head<3>() +=
-            2.0 * w * coefficients_.row(Eigen::Index(kN * i) + b).head<3>();
-      }
+            2.0 * snap_weight(a, b, t) * coefficients_.row(Eigen::Index(kN * i) + b).head<3>();
     // d/dT of the integral is the integrand at T.
     grad_durations[Eigen::Index(i)] += evaluate(i, t, 4).head<3>().squaredNorm();
   }

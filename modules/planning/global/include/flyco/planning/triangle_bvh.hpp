@@ -68,6 +68,8 @@ class TriangleBvh {
     Eigen::Vector3f centroid;
   };
   std::uint32_t build_range(std::uint32_t begin, std::uint32_t end, std::vector<BuildItem>& items);
+  template <class Enter, class Leaf>
+  void traverse(Enter enter, Leaf leaf) const;
 
   std::vector<Node> nodes_;
   std::vector<Corners> corners_;          // in tree order
