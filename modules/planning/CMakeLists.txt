@@ -25,6 +25,8 @@ flyco_library(planning_local
     local/src/trajectory_cost.cpp
     local/src/lbfgs.cpp
     local/src/local_planner.cpp
+    local/src/local_trajectory.cpp
+    local/src/local_planning_stage.cpp
   INCLUDE local/include
   DEPS flyco::planning_global flyco::platform Eigen3::Eigen)
 target_compile_options(flyco_planning_local PRIVATE $<$<CONFIG:Debug>:-O1>)

@@ -53,16 +53,17 @@ void VehicleSim::step(double dt, const World* world) {
     const double k = config_.max_speed / speed;
     want = {want.x * k, want.y * k, want.z * k};
   }
-  // Wind gusts: an Ornstein-Uhlenbeck process per axis (horizontal only).
+  // Wind: the mean plus gusts, an Ornstein-Uhlenbeck process per axis (horizontal only).
   if (config_.gust_sigma > 0) {
     const double a = dt / config_.gust_time_constant;
     const double b = config_.gust_sigma * std::sqrt(2 * a);
-    wind_.x += -a * wind_.x + b * unit_(rng_);
-    wind_.y += -a * wind_.y + b * unit_(rng_);
+    gust_.x += -a * gust_.x + b * unit_(rng_);
+    gust_.y += -a * gust_.y + b * unit_(rng_);
   }
+  const Vec3 wind{config_.mean_wind.x + gust_.x, config_.mean_wind.y + gust_.y, 0.0};
   // First-order tracking of the command relative to the air, with an acceleration limit and
   // quadratic drag that the controller does not cancel instantly.
-  const Vec3 air{s.velocity.x - wind_.x, s.velocity.y - wind_.y, s.velocity.z};
+  const Vec3 air{s.velocity.x - wind.x, s.velocity.y - wind.y, s.velocity.z};
   const double air_speed = std::sqrt(air.x * air.x + air.y * air.y + air.z * air.z);
   Vec3 acc{(want.x - s.velocity.x) / config_.velocity_time_constant - config_.drag * air_speed * air.x,
            (want.y - s.velocity.y) / config_.velocity_time_constant - config_.drag * air_speed * air.y,

@@ -8,49 +8,14 @@
 #include <limits>
 #include <vector>
 
+#include "box_world.hpp"
 #include "flyco/planning/local_planner.hpp"
 
 namespace flyco::planning {
 namespace {
 
-struct Box {
-  Eigen::Vector3d lo, hi;
-};
-
-class BoxWorld final : public LocalPlannerMap {
- public:
-  explicit BoxWorld(std::vector<Box> boxes) : boxes_(std::move(boxes)) {}
-  float clearance(const Eigen::Vector3f& p) const override {
-    Eigen::Vector3d g;
-    return float(distance(p.cast<double>(), g));
-  }
-  bool known(const Eigen::Vector3f&) const override { return true; }
-  double distance(const Eigen::Vector3d& p, Eigen::Vector3d& gradient) const override {
-    double best = 10.0;
-    gradient = Eigen::Vector3d::UnitZ();
-    for (const Box& b : boxes_) {
-      const Eigen::Vector3d d = (b.lo - p).cwiseMax(p - b.hi).cwiseMax(0.0);
-      const double r = d.norm();
-      if (r < best) {
-        best = r;
-        // Outside the box the gradient points from its nearest point to p.
-        const Eigen::Vector3d nearest = p.cwiseMax(b.lo).cwiseMin(b.hi);
-        gradient = r > 1e-9 ? Eigen::Vector3d((p - nearest) / r) : Eigen::Vector3d::UnitZ();
-      }
-    }
-    return best;
-  }
-
- private:
-  std::vector<Box> boxes_;
-};
-
-// A wall at x in [4.5, 4.9] with a 2 x 2 m door at y in [1, 3], z in [1, 3]; the route below is
-// 9.4 m long, so all three viewpoints are inside the 10 m horizon.
-std::vector<Box> wall(bool door) {
-  if (!door) return {{{4.5, -10, -1}, {4.9, 10, 10}}};
-  return {{{4.5, -10, -1}, {4.9, 1, 10}}, {{4.5, 3, -1}, {4.9, 10, 10}}, {{4.5, 1, -1}, {4.9, 3, 1}}, {{4.5, 1, 3}, {4.9, 3, 10}}};
-}
+using test::BoxWorld;
+std::vector<test::Box> wall(bool door) { return test::wall_with_door(door); }
 
 GlobalPath route() {
   GlobalPath p;

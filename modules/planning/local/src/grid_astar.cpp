@@ -29,17 +29,25 @@ GridAstar::GridAstar(AstarOptions options) : options_(options) {
   raw_.reserve(1 << 12);
 }
 
-bool GridAstar::passable(const LocalMap& map, const Eigen::Vector3f& p) const {
+bool GridAstar::passable(const LocalMap& map, const Eigen::Vector3f& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b) const {
   if (!p.allFinite()) return false;
   if (!options_.unknown_is_free && !map.known(p)) return false;
-  return map.clearance(p) >= options_.safe_radius;
+  const float clearance = map.clearance(p);
+  if (clearance >= options_.safe_radius) return true;
+  const float escape = options_.escape_distance * options_.escape_distance;
+  return clearance >= options_.min_radius && ((p - a).squaredNorm() <= escape || (p - b).squaredNorm() <= escape);
 }
 
 bool GridAstar::segment_free(const LocalMap& map, const Eigen::Vector3f& a, const Eigen::Vector3f& b) const {
+  return segment_clear(map, a, b, a, b);
+}
+
+bool GridAstar::segment_clear(const LocalMap& map, const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& from,
+                              const Eigen::Vector3f& to) const {
   const float length = (b - a).norm();
   const int steps = std::max(1, int(std::ceil(length / (0.5F * options_.resolution))));
   for (int s = 0; s <= steps; ++s)
-    if (!passable(map, a + (b - a) * (float(s) / float(steps)))) return false;
+    if (!passable(map, a + (b - a) * (float(s) / float(steps)), from, to)) return false;
   return true;
 }
 
@@ -48,8 +56,8 @@ platform::Status GridAstar::search(const LocalMap& map, const Eigen::Vector3f& s
   path.clear();
   expanded_ = 0;
   if (!start.allFinite() || !goal.allFinite()) return platform::Status::error("astar: start or goal is not finite");
-  if (!passable(map, start)) return platform::Status::error("astar: start " + show(start) + " is not in free space");
-  if (!passable(map, goal)) return platform::Status::error("astar: goal " + show(goal) + " is not in free space");
+  if (!passable(map, start, start, goal)) return platform::Status::error("astar: start " + show(start) + " is not in free space");
+  if (!passable(map, goal, start, goal)) return platform::Status::error("astar: goal " + show(goal) + " is not in free space");
   const float res = options_.resolution;
   const Eigen::Vector3f lo = start.cwiseMin(goal) - Eigen::Vector3f::Constant(options_.box_margin);
   const Eigen::Vector3f span = (start.cwiseMax(goal) - start.cwiseMin(goal)) + Eigen::Vector3f::Constant(2 * options_.box_margin);
@@ -101,7 +109,7 @@ platform::Status GridAstar::search(const LocalMap& map, const Eigen::Vector3f& s
           const Eigen::Vector3f pv = centre(v);
           if (state_[v] == kUnseen) {
             touch(v);
-            if (v != g && !passable(map, pv)) {
+            if (v != g && !passable(map, pv, start, goal)) {
               state_[v] = kBlocked;
               continue;
             }
@@ -129,7 +137,7 @@ platform::Status GridAstar::search(const LocalMap& map, const Eigen::Vector3f& s
     while (at + 1 < raw_.size()) {
       std::size_t next = at + 1;
       for (std::size_t j = raw_.size() - 1; j > at + 1; --j)
-        if (segment_free(map, raw_[at], raw_[j])) {
+        if (segment_clear(map, raw_[at], raw_[j], start, goal)) {
           next = j;
           break;
         }

@@ -14,10 +14,11 @@ std::string where(const Eigen::Vector3d& p) {
   return buf;
 }
 
-LocalPathPoint make_point(const Eigen::Vector3d& p, double pitch, double yaw, bool fixed) {
+LocalPathPoint make_point(const Eigen::Vector3d& p, double pitch, double yaw, bool fixed, std::int32_t source) {
   LocalPathPoint out;
   out.q << p.x(), p.y(), p.z(), pitch, yaw;
   out.fixed = fixed;
+  out.source = source;
   return out;
 }
 
@@ -28,6 +29,7 @@ LocalPlanner::LocalPlanner(LocalPlannerConfig config)
   points_.reserve(config.max_points);
   durations_.reserve(config.max_points);
   detour_.reserve(config.max_points);
+  hints_.reserve(config.max_points);
   x_.setZero(Eigen::Index(6 * config.max_points));
   gradient_.setZero(x_.size());
 }
@@ -36,7 +38,7 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
   stats_ = {};
   points_.clear();
   durations_.clear();
-  const bool finite = s.position.allFinite() && s.velocity.allFinite() && s.acceleration.allFinite() &&
+  const bool finite = s.position.allFinite() && s.velocity.allFinite() && s.acceleration.allFinite() && s.jerk.allFinite() && s.angle_acceleration.allFinite() && s.angle_jerk.allFinite() &&
                       std::isfinite(s.pitch) && std::isfinite(s.yaw) && std::isfinite(s.pitch_rate) && std::isfinite(s.yaw_rate);
   if (!finite) return platform::Status::error("local planner: the drone state is not finite");
   if (from >= path.count) return platform::Status::error("local planner: no path left (point " + std::to_string(from) +
@@ -57,6 +59,7 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
     if (!q.allFinite() || !std::isfinite(pitch) || !std::isfinite(yaw))
       return platform::Status::error("local planner: path point " + std::to_string(k) + " is not finite");
     bool fixed = g.viewpoint >= 0;
+    auto source = std::int32_t(k);
     const double leg = (q - at).norm();
     if (leg < 1e-3) continue;  // already there
     if (travelled + leg > config_.horizon) {  // cut at the horizon: a free end point
@@ -65,6 +68,7 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
       pitch = at_pitch + f * (pitch - at_pitch);
       yaw = at_yaw + f * (yaw - at_yaw);
       fixed = false;
+      source = -1;
     }
     if (!astar_.segment_free(map, at.cast<float>(), q.cast<float>())) {
       if (auto status = astar_.search(map, at.cast<float>(), q.cast<float>(), detour_); !status.is_ok())
@@ -73,12 +77,12 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
       for (std::size_t c = 1; c + 1 < detour_.size(); ++c) {
         const double f = double(c) / double(detour_.size() - 1);
         if (points_.size() >= config_.max_points) break;
-        points_.push_back(make_point(detour_[c].cast<double>(), at_pitch + f * (pitch - at_pitch), at_yaw + f * (yaw - at_yaw), false));
+        points_.push_back(make_point(detour_[c].cast<double>(), at_pitch + f * (pitch - at_pitch), at_yaw + f * (yaw - at_yaw), false, -1));
       }
     }
     if (points_.size() >= config_.max_points)
       return platform::Status::error("local planner: more than " + std::to_string(config_.max_points) + " points in the horizon");
-    points_.push_back(make_point(q, pitch, yaw, fixed));
+    points_.push_back(make_point(q, pitch, yaw, fixed, source));
     travelled += leg;
     at = q;
     at_pitch = pitch;
@@ -98,10 +102,12 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
     durations_.push_back(std::max({travel, turn, 0.3}));
     previous = p.q;
   }
+  apply_arrival_hints();
   MincoSnap::BoundaryState head = MincoSnap::BoundaryState::Zero(), tail = MincoSnap::BoundaryState::Zero();
   head.row(0) << s.position.x(), s.position.y(), s.position.z(), s.pitch, s.yaw;
   head.row(1) << s.velocity.x(), s.velocity.y(), s.velocity.z(), s.pitch_rate, s.yaw_rate;
-  head.row(2) << s.acceleration.x(), s.acceleration.y(), s.acceleration.z(), 0, 0;
+  head.row(2) << s.acceleration.x(), s.acceleration.y(), s.acceleration.z(), s.angle_acceleration.x(), s.angle_acceleration.y();
+  head.row(3) << s.jerk.x(), s.jerk.y(), s.jerk.z(), s.angle_jerk.x(), s.angle_jerk.y();
   TrajectoryLimits soft = hard;
   soft.max_speed *= config_.optimise_to;
   soft.max_acceleration *= config_.optimise_to;
@@ -115,13 +121,52 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
   stats_.optimiser = lbfgs_.minimise(cost_, x);
   if (stats_.optimiser.stop == LbfgsStop::kNotFinite || !std::isfinite(cost_.evaluate(x, gradient_.head(n))))
     return platform::Status::error("local planner: the optimiser found no finite trajectory");
-  return check(map);
+  // The soft penalties leave the odd sample a little over a hard dynamic limit. The same path
+  // flown slower keeps them all (the head state is kept, so the shape moves slightly and is
+  // checked again): stretch the durations by the worst ratio, at most twice.
+  for (int attempt = 0;; ++attempt) {
+    platform::Status status = check(map);
+    const bool dynamic_only = stats_.min_clearance >= config_.limits.clearance && stats_.time_ratio > 1;
+    if (status.is_ok() || !dynamic_only || attempt == 2) return status;
+    if (!cost_.stretch_time(1.02 * stats_.time_ratio)) return status;
+    ++stats_.stretches;
+  }
+}
+
+void LocalPlanner::hint_arrival(std::int32_t source, double seconds) {
+  if (hints_.size() < hints_.capacity() && std::isfinite(seconds)) hints_.push_back({source, seconds});
+}
+
+void LocalPlanner::apply_arrival_hints() {
+  // Between two hinted points (or the start and the first), the pieces keep their proportions
+  // and take the hinted time between them; pieces after the last hint keep their defaults.
+  std::size_t anchor = 0;  // first piece after the last anchor
+  double anchor_time = 0, hinted_sum = 0;
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    hinted_sum += durations_[i];
+    const std::int32_t source = points_[i].source;
+    if (source < 0) continue;
+    for (const auto& [hinted, t] : hints_) {
+      if (hinted != source || t - anchor_time < 0.05) continue;
+      const double scale = (t - anchor_time) / hinted_sum;
+      for (std::size_t k = anchor; k <= i; ++k) durations_[k] *= scale;
+      anchor = i + 1;
+      anchor_time = t;
+      hinted_sum = 0;
+      break;
+    }
+  }
+  hints_.clear();
 }
 
 platform::Status LocalPlanner::check(const LocalPlannerMap& map) {
   const MincoSnap& traj = cost_.trajectory();
   const TrajectoryLimits& hard = config_.limits;
   stats_.min_clearance = 1e9;
+  stats_.top_speed = stats_.top_gimbal_rate = stats_.time_ratio = 0;
+  // The worst sample of each kind, so a breach is reported where it is worst.
+  Eigen::Vector3d clearance_at = Eigen::Vector3d::Zero(), dynamic_at = Eigen::Vector3d::Zero();
+  const char* dynamic_kind = "";
   const int n = config_.check_samples_per_piece;
   for (std::size_t i = 0; i < traj.pieces(); ++i)
     for (int k = 0; k <= n; ++k) {
@@ -134,15 +179,31 @@ platform::Status LocalPlanner::check(const LocalPlannerMap& map) {
       const double rate = std::max(std::abs(z[1][3]), std::abs(z[1][4]));
       stats_.top_speed = std::max(stats_.top_speed, speed);
       stats_.top_gimbal_rate = std::max(stats_.top_gimbal_rate, rate);
-      stats_.min_clearance = std::min(stats_.min_clearance, clearance);
-      const std::string at = " at " + where(p) + ", " + std::to_string(t) + " s into piece " + std::to_string(i);
-      if (clearance < hard.clearance)
-        return platform::Status::error("local planner: clearance " + std::to_string(clearance) + " m below the drone radius" + at);
-      if (speed > hard.max_speed) return platform::Status::error("local planner: speed " + std::to_string(speed) + " m/s" + at);
-      if (rate > hard.max_gimbal_rate) return platform::Status::error("local planner: gimbal rate " + std::to_string(rate) + " rad/s" + at);
-      if (z[2].head(3).norm() > hard.max_acceleration) return platform::Status::error("local planner: acceleration limit broken" + at);
-      if (z[3].head(3).norm() > hard.max_jerk) return platform::Status::error("local planner: jerk limit broken" + at);
+      if (clearance < stats_.min_clearance) {
+        stats_.min_clearance = clearance;
+        clearance_at = p;
+      }
+      // How much slower the trajectory would have to be flown for this sample to keep every
+      // dynamic limit: speed and gimbal rate scale with 1/k, acceleration 1/k^2, jerk 1/k^3.
+      const std::pair<double, const char*> ratios[] = {
+          {speed / hard.max_speed, "speed"},
+          {rate / hard.max_gimbal_rate, "gimbal rate"},
+          {std::sqrt(z[2].head(3).norm() / hard.max_acceleration), "acceleration"},
+          {std::cbrt(z[3].head(3).norm() / hard.max_jerk), "jerk"}};
+      for (const auto& [ratio, kind] : ratios)
+        if (ratio > stats_.time_ratio) {
+          stats_.time_ratio = ratio;
+          dynamic_kind = kind;
+          dynamic_at = p;
+        }
     }
+  // Strings only on the failure path: the check runs every cycle.
+  if (stats_.min_clearance < hard.clearance)
+    return platform::Status::error("local planner: clearance " + std::to_string(stats_.min_clearance) +
+                                   " m below the drone radius at " + where(clearance_at));
+  if (stats_.time_ratio > 1)
+    return platform::Status::error("local planner: " + std::string(dynamic_kind) + " limit broken by " +
+                                   std::to_string(100 * (stats_.time_ratio - 1)) + "% (in time) at " + where(dynamic_at));
   return platform::Status::ok();
 }
 

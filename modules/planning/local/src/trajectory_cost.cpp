@@ -55,6 +55,12 @@ void TrajectoryCost::setup(const MincoSnap::BoundaryState& head, const MincoSnap
   grad_t_total_.setZero(Eigen::Index(pieces_));
 }
 
+bool TrajectoryCost::stretch_time(double factor) {
+  if (!(factor > 0) || pieces_ == 0) return false;
+  durations_ *= factor;
+  return minco_.generate(points_, durations_);
+}
+
 void TrajectoryCost::initial(Eigen::Ref<Eigen::VectorXd> x) const {
   for (std::size_t k = 0; k < free_.size(); ++k) x.segment(Eigen::Index(5 * k), 5) = path_[free_[k]].q.transpose();
   for (std::size_t i = 0; i < pieces_; ++i) x[Eigen::Index(5 * free_.size() + i)] = tau_of(initial_durations_[i]);
@@ -130,22 +136,29 @@ double TrajectoryCost::evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eige
     }
   }
 
-  // Cov(T): the durations' variance.
-  const double mean = durations_.mean();
-  terms_.timing = (durations_.array() - mean).square().mean();
-  grad_t_.array() += w.timing * 2.0 / double(pieces_) * (durations_.array() - mean);
+  // Cov(T): the durations' variance, leaving out the first piece. That one starts wherever the
+  // drone happens to be and shrinks as it flies towards the next point; pulling it towards the
+  // others' length would push the arrival back at every replan, and the drone would approach
+  // the point forever (replans at 20 Hz make that visible at once).
+  if (pieces_ >= 3) {
+    const auto rest = durations_.tail(Eigen::Index(pieces_ - 1));
+    const double mean = rest.mean();
+    terms_.timing = (rest.array() - mean).square().mean();
+    grad_t_.tail(rest.size()).array() += w.timing * 2.0 / double(rest.size()) * (rest.array() - mean);
+  }
 
   // Through the coefficient map to the points and the durations.
   minco_.propagate(grad_c_, grad_t_, grad_points_, grad_t_total_);
 
-  // Cov(Q_w): squared second differences of the positions along start, points..., end.
+  // Cov(Q_w): squared second differences of the positions along the path points to the end;
+  // like Cov(T), not the drone's own position, which is wherever the last cycle left it.
   const std::size_t count = pieces_ + 1;  // the start and every path point
   auto position = [&](std::size_t s) -> Eigen::Vector3d {
     if (s == 0) return head_.row(0).head(3).transpose();
     if (s < pieces_) return points_.row(Eigen::Index(s - 1)).head(3).transpose();
     return tail_.row(0).head(3).transpose();
   };
-  for (std::size_t s = 1; s + 1 < count; ++s) {
+  for (std::size_t s = 2; s + 1 < count; ++s) {
     const Eigen::Vector3d d = position(s - 1) - 2 * position(s) + position(s + 1);
     terms_.spacing += d.squaredNorm();
     // Point s is points_ row s - 1; only rows below pieces_ - 1 exist (the last is the tail).

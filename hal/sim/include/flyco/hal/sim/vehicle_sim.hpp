@@ -23,7 +23,8 @@ struct VehicleConfig {
   double vertical_speed = 1.0;          // m/s during take-off and landing
   double radius = 0.55;                 // m, for collisions
   double endurance_s = 24 * 60.0;       // full battery to empty
-  double gust_sigma = 0.0;              // m/s, wind gust strength (0 = calm)
+  Vec3 mean_wind;                       // m/s, world ENU, the steady wind (horizontal)
+  double gust_sigma = 0.0;              // m/s, wind gust strength around the mean (0 = steady)
   double gust_time_constant = 2.0;      // s
   std::uint64_t seed = 1;
 };
@@ -58,7 +59,7 @@ class VehicleSim {
   VehicleState state_;
   VelocityCommand command_;
   double ground_z_ = 0;
-  Vec3 wind_;
+  Vec3 gust_;  // the gusts' deviation from the mean wind
   std::mt19937_64 rng_;
   std::normal_distribution<double> unit_{0.0, 1.0};
 };

@@ -30,6 +30,11 @@ class LocalMap {
 struct AstarOptions {
   float resolution = 0.2F;      // m, grid step
   float safe_radius = 0.75F;    // m, the drone radius (0.55 m) plus a margin
+  // Within escape_distance of the start or the goal a cell needs only min_radius (the drone's
+  // own radius): a drone that drifted into the margin, or a viewpoint close to a wall, can still
+  // be left or reached, while the rest of the path keeps the margin.
+  float min_radius = 0.55F;     // m
+  float escape_distance = 1.0F; // m
   bool unknown_is_free = true;  // treat unobserved space as passable (optimistic, replanned as it is seen)
   float box_margin = 3.0F;      // m, how far the search may leave the start-goal box
   std::size_t max_cells = 1u << 20;  // grid cells the box may hold
@@ -39,7 +44,9 @@ class GridAstar {
  public:
   explicit GridAstar(AstarOptions options = {});
 
-  bool passable(const LocalMap& map, const Eigen::Vector3f& p) const;
+  // Clearance >= safe_radius (or >= min_radius within escape_distance of `a` or `b`, the ends
+  // of the segment or search it is asked for), and known unless unknown_is_free.
+  bool passable(const LocalMap& map, const Eigen::Vector3f& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b) const;
   // Whether the straight segment is passable along its length (sampled every half resolution).
   bool segment_free(const LocalMap& map, const Eigen::Vector3f& a, const Eigen::Vector3f& b) const;
 
@@ -52,6 +59,10 @@ class GridAstar {
   std::size_t expanded() const { return expanded_; }  // cells expanded by the last search
 
  private:
+  // The segment a-b checked with the escape zones around `from` and `to`.
+  bool segment_clear(const LocalMap& map, const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& from,
+                     const Eigen::Vector3f& to) const;
+
   AstarOptions options_;
   std::vector<float> g_;
   std::vector<std::uint32_t> parent_;

@@ -35,11 +35,14 @@ struct LocalPlannerConfig {
   int check_samples_per_piece = 32;
 };
 
-// The aircraft and gimbal now (world ENU; angles in rad).
+// The aircraft and gimbal now (world ENU; angles in rad). Replanning from the trajectory in use
+// carries the jerk too (of the angles as well): a replan that zeroed the jerk 20 times a second would never let the
+// acceleration build up.
 struct LocalState {
   Eigen::Vector3d position = Eigen::Vector3d::Zero(), velocity = Eigen::Vector3d::Zero(),
-                  acceleration = Eigen::Vector3d::Zero();
+                  acceleration = Eigen::Vector3d::Zero(), jerk = Eigen::Vector3d::Zero();
   double pitch = 0, yaw = 0, pitch_rate = 0, yaw_rate = 0;
+  Eigen::Vector2d angle_acceleration = Eigen::Vector2d::Zero(), angle_jerk = Eigen::Vector2d::Zero();  // pitch, yaw
 };
 
 // Any map the local planner uses answers both questions.
@@ -49,6 +52,8 @@ struct LocalPlanStats {
   std::size_t points = 0, viewpoints = 0, astar_legs = 0;
   LbfgsResult optimiser;
   double top_speed = 0, top_gimbal_rate = 0, min_clearance = 0;
+  double time_ratio = 0;     // how much slower it must fly to keep every dynamic limit (<= 1: none broken)
+  std::uint32_t stretches = 0;  // times the durations were stretched to keep them
 };
 
 class LocalPlanner {
@@ -60,12 +65,20 @@ class LocalPlanner {
   // the result breaking a hard limit.
   platform::Status plan(const LocalState& state, const GlobalPath& path, std::size_t from, const LocalPlannerMap& map);
 
+  // Before plan(): when the trajectory in use reaches global path point `source`, in seconds
+  // from the new plan's start. plan() starts its durations from these (warm start), so a replan
+  // carries on the motion the last one began instead of deciding it afresh: from rest, a
+  // minimum-snap plan barely moves in its first tenths of a second, and re-deciding that 20
+  // times a second would never get the drone going. plan() uses and clears them.
+  void hint_arrival(std::int32_t source, double seconds);
+
   const MincoSnap& trajectory() const { return cost_.trajectory(); }
   const LocalPlanStats& stats() const { return stats_; }
   const std::vector<LocalPathPoint>& points() const { return points_; }
 
  private:
   platform::Status check(const LocalPlannerMap& map);
+  void apply_arrival_hints();
 
   LocalPlannerConfig config_;
   GridAstar astar_;
@@ -73,6 +86,7 @@ class LocalPlanner {
   TrajectoryCost cost_;
   std::vector<LocalPathPoint> points_;
   std::vector<double> durations_;
+  std::vector<std::pair<std::int32_t, double>> hints_;
   std::vector<Eigen::Vector3f> detour_;
   Eigen::VectorXd x_, gradient_;
   LocalPlanStats stats_;

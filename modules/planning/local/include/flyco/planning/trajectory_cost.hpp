@@ -53,6 +53,7 @@ double tau_of(double t);  // the inverse, for initial values
 struct LocalPathPoint {
   MincoSnap::Row q;    // x, y, z (m), pitch, yaw (rad)
   bool fixed = false;  // a viewpoint: kept exactly
+  std::int32_t source = -1;  // the global path point it stands for; -1 for an A* corner or a horizon cut
 };
 
 class TrajectoryCost final : public DifferentiableObjective {
@@ -70,6 +71,9 @@ class TrajectoryCost final : public DifferentiableObjective {
   double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> gradient) override;
   // The trajectory of the last evaluate().
   const MincoSnap& trajectory() const { return minco_; }
+  // After evaluate(): the same points with every duration multiplied by `factor`, the
+  // trajectory regenerated. False if it could not be.
+  bool stretch_time(double factor);
 
   struct Terms {
     double smoothness = 0, time = 0, dynamics = 0, collision = 0, spacing = 0, timing = 0;

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The local planner's runtime wrapper, run by the 20 Hz thread (paper, "Planning Framework
+// Overview"): each cycle it advances along the newest global path, replans from where the
+// trajectory in use says the drone is now (so position, velocity and acceleration stay
+// continuous across replans), and publishes the result for the controller.
+//
+// What happens when a cycle fails (paper's framework leaves it to the implementation; these are
+// the rules an integrator can rely on):
+//   - the trajectory in use stays valid until a new one replaces it: a failed replan keeps it,
+//     as long as the current map shows no collision on it within the stopping distance;
+//   - every cycle publishes (the new trajectory, or the one in use again), so the controller's
+//     watchdog sees a live planner;
+//   - otherwise (no feasible trajectory and none in use, or an obstacle within stopping
+//     distance) the stage publishes a brake: the controller stops the aircraft and hovers, and
+//     the log says why. The stage keeps trying to plan from the measured state and resumes.
+// Progress: a global path point counts as passed when the trajectory in use has passed the time
+// at which it goes through that point. A new route (new cycle) starts again from its first
+// point. Within commit_time of the next path point the trajectory in use is flown into it
+// without replanning (while the map shows that stretch clear), so every point is flown through
+// exactly, not approached forever by ever-fresh optimisations.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "flyco/planning/local_planner.hpp"
+#include "flyco/planning/local_trajectory.hpp"
+#include "flyco/platform/latest_value.hpp"
+#include "flyco/platform/log.hpp"
+
+namespace flyco::planning {
+
+struct LocalStageConfig {
+  LocalPlannerConfig planner;
+  double max_tracking_error = 1.0;   // m: further from the reference, replan from the measured state
+  double brake_deceleration = 1.0;   // m/s^2 the stopping distance assumes
+  double reaction_time = 0.25;       // s of travel before braking starts (a cycle, the command path)
+  double check_step = 0.05;          // s between samples of the trajectory in use when it is re-checked
+  // s: when the trajectory in use reaches the next path point within this time, and the map
+  // shows the way there clear, it is flown into that point without replanning.
+  double commit_time = 1.0;
+  platform::Nanos budget = std::chrono::milliseconds(50);  // the 20 Hz period
+};
+
+struct LocalStageStats {
+  std::uint64_t cycles = 0, plans = 0, failures = 0, overruns = 0;
+  std::uint64_t kept = 0;    // failed replans flown on with the trajectory in use
+  std::uint64_t held = 0;    // cycles not replanned: the next path point is within commit_time, the way clear
+  std::uint64_t brakes = 0;  // times braking started
+  double last_ms = 0, max_ms = 0;  // compute time per cycle
+  std::uint32_t next_point = 0;    // first point of the current route not yet passed
+  std::uint32_t viewpoints_passed = 0;
+  bool braking = false;
+  bool route_complete = false;
+};
+
+class LocalPlanningStage {
+ public:
+  explicit LocalPlanningStage(LocalStageConfig config = {});
+
+  // `measured`: the aircraft and gimbal now (telemetry); `path`: the newest global route (count
+  // 0 when there is none). Returns the planner's error when this cycle's replan failed (the
+  // published message then says whether the old trajectory is kept or the drone brakes).
+  platform::Status run_cycle(const LocalState& measured, const GlobalPath& path, const LocalPlannerMap& map,
+                             platform::Nanos now);
+
+  const platform::LatestValue<LocalTrajectory>& output() const { return output_; }
+  const LocalStageStats& stats() const { return stats_; }
+  const LocalPlanner& planner() const { return planner_; }
+  const std::string& last_error() const { return last_error_; }
+
+ private:
+  void advance_progress(const GlobalPath& path, platform::Nanos now);
+  // Seconds until the trajectory in use reaches the next path point (negative: none).
+  double next_point_due(platform::Nanos now) const;
+  // Whether the trajectory in use keeps the drone radius for the next `until` seconds.
+  bool clear_until(const LocalPlannerMap& map, platform::Nanos now, double until) const;
+  LocalState start_state(const LocalState& measured, platform::Nanos now) const;
+  // Whether the trajectory in use meets an obstacle within the stopping distance from `now`.
+  bool collision_ahead(const LocalPlannerMap& map, const LocalState& measured, platform::Nanos now) const;
+  void publish(platform::Nanos now);
+  void brake(const char* why);  // to the message; published at the cycle's end
+
+  LocalStageConfig config_;
+  LocalPlanner planner_;
+  LocalTrajectory message_;  // the last published message; while following, the trajectory in use
+  platform::LatestValue<LocalTrajectory> output_;
+  std::uint64_t route_cycle_ = 0;     // the route the progress counts on
+  std::uint64_t in_use_cycle_ = 0;    // the route the trajectory in use was planned on
+  std::vector<std::int32_t> in_use_sources_;  // per point of the trajectory in use
+  std::vector<double> in_use_times_;          // s from t_start at which it passes that point
+  LocalStageStats stats_;
+  std::string last_error_;
+  platform::LogThrottle failure_log_{std::chrono::seconds(1)};
+};
+
+}  // namespace flyco::planning

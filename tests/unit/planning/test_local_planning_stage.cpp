@@ -1,0 +1,239 @@
+// SPDX-License-Identifier: Apache-2.0
+// The 20 Hz local planning stage with an ideal aircraft (it is exactly where the reference
+// says): replans keep position, velocity and acceleration continuous, every viewpoint of a
+// route longer than the horizon is passed, and the failure rules hold: a failed replan keeps the
+// trajectory in use while the map shows it clear beyond the stopping distance, and brakes when
+// it does not; a route through a wall, an empty route, a start in an obstacle or a NaN state
+// brake with the reason given.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "box_world.hpp"
+#include "flyco/planning/local_planning_stage.hpp"
+
+namespace flyco::planning {
+namespace {
+
+using namespace std::chrono_literals;
+using test::Box;
+using test::BoxWorld;
+
+constexpr platform::Nanos kPeriod = 50ms;
+
+double seconds(platform::Nanos d) { return double(d.count()) * 1e-9; }
+
+GlobalPath make_route(std::initializer_list<GlobalPathPoint> points) {
+  GlobalPath p;
+  for (const auto& q : points) p.points[p.count++] = q;
+  p.cycle = 1;
+  return p;
+}
+
+// Through the door (x = 4.5..4.9), then on for 25 m: longer than the 10 m horizon.
+GlobalPath door_route() {
+  return make_route({{3, -1, 2, -0.2F, 0.3F, 0},
+                     {6.5F, 2, 2, -0.3F, 1.2F, 1},
+                     {8, 1.5F, 2.3F, -0.1F, -0.4F, 2},
+                     {12, 0, 2, -0.2F, 0, -1},
+                     {16, 2, 2.5F, -0.4F, 0.8F, 3},
+                     {20, 0, 2, -0.2F, -0.5F, 4}});
+}
+
+LocalState state_of(const TrajectorySample& r) {
+  LocalState s;
+  s.position = r.position;
+  s.velocity = r.velocity;
+  s.acceleration = r.acceleration;
+  s.jerk = r.jerk;
+  s.angle_acceleration = r.angle_acceleration;
+  s.angle_jerk = r.angle_jerk;
+  s.pitch = r.pitch;
+  s.yaw = r.heading;
+  s.pitch_rate = r.pitch_rate;
+  s.yaw_rate = r.heading_rate;
+  return s;
+}
+
+LocalState hovering(double x, double y, double z) {
+  LocalState s;
+  s.position = {x, y, z};
+  return s;
+}
+
+// Runs the stage at 20 Hz with the aircraft exactly on the reference, from `start`, for at
+// most `limit`. `each(now, message)` sees every cycle's published message.
+template <class Each>
+platform::Nanos fly_ideal(LocalPlanningStage& stage, const GlobalPath& path, const LocalPlannerMap& map, LocalState start,
+                          platform::Nanos limit, Each&& each) {
+  LocalState now_state = start;
+  platform::Nanos now{0};
+  for (; now < limit; now += kPeriod) {
+    LocalTrajectory in_use;
+    const bool had = stage.output().read(in_use) && in_use.mode == TrajectoryMode::kFollow;
+    if (had) {
+      now_state = state_of(sample_trajectory(in_use, seconds(now - in_use.t_start)));
+    } else {  // braked or nothing yet: at rest where it is
+      now_state.velocity.setZero();
+      now_state.acceleration.setZero();
+      now_state.jerk.setZero();
+      now_state.pitch_rate = now_state.yaw_rate = 0;
+      now_state.angle_acceleration.setZero();
+      now_state.angle_jerk.setZero();
+    }
+    (void)stage.run_cycle(now_state, path, map, now);
+    LocalTrajectory out;
+    EXPECT_TRUE(stage.output().read(out));
+    if (!each(now, out, had ? &in_use : nullptr)) break;
+  }
+  return now;
+}
+
+TEST(LocalPlanningStage, FliesARouteLongerThanTheHorizonContinuouslyThroughEveryViewpoint) {
+  const BoxWorld world(test::wall_with_door(true));
+  LocalPlanningStage stage;
+  const GlobalPath path = door_route();
+  const TrajectoryLimits hard;
+  double worst_jump = 0, top_speed = 0, min_clearance = 1e9;
+  std::uint64_t last_sequence = 0;
+  std::vector<double> closest(path.count, 1e9);  // reference's closest approach to each point
+  fly_ideal(stage, path, world, hovering(0, 0, 2), 120s, [&](platform::Nanos now, const LocalTrajectory& out,
+                                                               const LocalTrajectory* before) {
+    EXPECT_EQ(out.sequence, last_sequence + 1) << "one message per cycle";
+    last_sequence = out.sequence;
+    EXPECT_EQ(out.mode, TrajectoryMode::kFollow) << stage.last_error();
+    if (before != nullptr && out.t_start == now) {  // a replan: it starts where the old one is now
+      const TrajectorySample a = sample_trajectory(*before, seconds(now - before->t_start));
+      const TrajectorySample b = sample_trajectory(out, 0);
+      worst_jump = std::max({worst_jump, (a.position - b.position).norm(), (a.velocity - b.velocity).norm(),
+                             (a.acceleration - b.acceleration).norm(), (a.jerk - b.jerk).norm(), std::abs(a.pitch - b.pitch)});
+    }
+    for (int k = 0; k < 10; ++k) {  // the reference between this cycle and the next
+      const TrajectorySample r = sample_trajectory(out, seconds(now - out.t_start) + 0.005 * k);
+      Eigen::Vector3d g;
+      top_speed = std::max(top_speed, r.velocity.norm());
+      min_clearance = std::min(min_clearance, world.distance(r.position, g));
+      for (std::uint32_t i = 0; i < path.count; ++i)
+        closest[i] = std::min(closest[i], (r.position - Eigen::Vector3d(path.points[i].x, path.points[i].y, path.points[i].z)).norm());
+    }
+    return !stage.stats().route_complete;
+  });
+  const LocalStageStats& st = stage.stats();
+  std::printf("route flown: %llu cycles, %llu plans, %llu failures, max %.2f ms per cycle, worst jump at a replan %.2e\n",
+              (unsigned long long)st.cycles, (unsigned long long)st.plans, (unsigned long long)st.failures, st.max_ms, worst_jump);
+  EXPECT_TRUE(st.route_complete);
+  EXPECT_EQ(st.viewpoints_passed, 5U);
+  EXPECT_EQ(st.failures, 0U) << stage.last_error();
+  EXPECT_EQ(st.brakes, 0U);
+  EXPECT_LT(worst_jump, 1e-6) << "position, velocity and acceleration continuous across replans";
+  EXPECT_LE(top_speed, hard.max_speed);
+  EXPECT_GE(min_clearance, hard.clearance);
+  for (std::uint32_t i = 0; i < path.count; ++i) {
+    if (path.points[i].viewpoint >= 0) EXPECT_LT(closest[i], 0.05) << "viewpoint " << i;
+  }
+  // At the end the reference rests on the last point.
+  LocalTrajectory last;
+  ASSERT_TRUE(stage.output().read(last));
+  const TrajectorySample end = sample_trajectory(last, 1e6);
+  EXPECT_TRUE(end.finished);
+  EXPECT_LT((end.position - Eigen::Vector3d(20, 0, 2)).norm(), 1e-6);
+  EXPECT_EQ(end.velocity.norm(), 0.0);
+}
+
+TEST(LocalPlanningStage, AFailedReplanKeepsTheTrajectoryUntilTheObstacleIsWithinStoppingDistance) {
+  BoxWorld world;
+  LocalPlanningStage stage;
+  const GlobalPath path = make_route({{4, 0, 2, -0.2F, 0, 0}, {8, 0, 2, -0.2F, 0, 1}, {12, 0, 2, -0.2F, 0, 2},
+                                      {16, 0, 2, -0.2F, 0, 3}, {20, 0, 2, -0.2F, 0, 4}});
+  bool wall_added = false;
+  double braked_at = -1, speed_at_brake = 0;
+  std::uint64_t kept_before_brake = 0;
+  fly_ideal(stage, path, world, hovering(0, 0, 2), 60s, [&](platform::Nanos now, const LocalTrajectory& out, const LocalTrajectory* before) {
+    if (!wall_added && stage.stats().next_point >= 1) {
+      // A wall nobody predicted, with no way round, 6 m ahead: no replan can succeed.
+      world.add({{10, -30, -5}, {10.4, 30, 30}});
+      wall_added = true;
+    }
+    if (out.mode != TrajectoryMode::kBrake) return true;
+    kept_before_brake = stage.stats().kept;
+    if (before != nullptr) {
+      const TrajectorySample r = sample_trajectory(*before, seconds(now - before->t_start));
+      braked_at = r.position.x();
+      speed_at_brake = r.velocity.norm();
+    }
+    return false;
+  });
+  ASSERT_TRUE(wall_added);
+  const LocalStageStats& st = stage.stats();
+  EXPECT_TRUE(st.braking);
+  EXPECT_EQ(st.brakes, 1U);
+  EXPECT_GT(kept_before_brake, 20U) << "the trajectory in use was flown on while the wall was far";
+  EXPECT_NE(stage.last_error().find("no free path"), std::string::npos) << stage.last_error();
+  // The drone's edge touches the wall at x = 10 - 0.55. It braked with at least the stopping
+  // distance left (reaction 0.25 s plus a cycle, then 1 m/s^2), and not much more: the
+  // trajectory in use was flown until then.
+  const LocalStageConfig config;
+  const double v = speed_at_brake;
+  const double stopping = v * (config.reaction_time + 0.05) + v * v / (2 * config.brake_deceleration);
+  std::printf("braked at x = %.2f m at %.2f m/s, %.2f m before the drone would touch the wall (stopping distance %.2f m)\n",
+              braked_at, v, 9.45 - braked_at, stopping);
+  EXPECT_GT(v, 0.5);
+  EXPECT_GE(9.45 - braked_at, stopping);
+  EXPECT_LE(9.45 - braked_at, stopping + 0.15);
+}
+
+TEST(LocalPlanningStage, WhatCannotBeFlownBrakesWithTheReason) {
+  auto first_cycle = [](const GlobalPath& path, const LocalPlannerMap& map, const LocalState& s, const char* words) {
+    LocalPlanningStage stage;
+    const platform::Status status = stage.run_cycle(s, path, map, 0ns);
+    EXPECT_FALSE(status.is_ok());
+    EXPECT_NE(status.message().find(words), std::string::npos) << status.message();
+    LocalTrajectory out;
+    ASSERT_TRUE(stage.output().read(out));
+    EXPECT_EQ(out.mode, TrajectoryMode::kBrake);
+    EXPECT_TRUE(stage.stats().braking);
+  };
+  const BoxWorld closed(test::wall_with_door(false)), open(test::wall_with_door(true));
+  first_cycle(door_route(), closed, hovering(0, 0, 2), "no free path");
+  first_cycle(GlobalPath{}, open, hovering(0, 0, 2), "no route");
+  first_cycle(door_route(), open, hovering(4.7, -2, 2), "start");
+  LocalState nan = hovering(0, 0, 2);
+  nan.position.x() = std::numeric_limits<double>::quiet_NaN();
+  first_cycle(door_route(), open, nan, "not finite");
+}
+
+TEST(LocalPlanningStage, ANonFiniteStateWhileFlyingBrakesInsteadOfKeepingTheTrajectory) {
+  const BoxWorld open(test::wall_with_door(true));
+  LocalPlanningStage stage;
+  const GlobalPath path = door_route();
+  ASSERT_TRUE(stage.run_cycle(hovering(0, 0, 2), path, open, 0ns).is_ok());
+  LocalState nan = hovering(0.1, 0, 2);
+  nan.velocity.z() = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(stage.run_cycle(nan, path, open, kPeriod).is_ok());
+  LocalTrajectory out;
+  ASSERT_TRUE(stage.output().read(out));
+  EXPECT_EQ(out.mode, TrajectoryMode::kBrake);
+  // The next good state resumes the route.
+  EXPECT_TRUE(stage.run_cycle(hovering(0.1, 0, 2), path, open, 2 * kPeriod).is_ok());
+  ASSERT_TRUE(stage.output().read(out));
+  EXPECT_EQ(out.mode, TrajectoryMode::kFollow);
+  EXPECT_FALSE(stage.stats().braking);
+}
+
+TEST(LocalPlanningStage, ANewRouteStartsItsProgressAgain) {
+  const BoxWorld open;
+  LocalPlanningStage stage;
+  GlobalPath path = make_route({{2, 0, 2, 0, 0, 0}, {4, 0, 2, 0, 0, 1}});
+  fly_ideal(stage, path, open, hovering(0, 0, 2), 30s,
+            [&](platform::Nanos, const LocalTrajectory&, const LocalTrajectory*) { return !stage.stats().route_complete; });
+  EXPECT_EQ(stage.stats().next_point, 2U);
+  path = make_route({{4, 2, 2, 0, 0, 0}, {2, 2, 2, 0, 0, 1}, {0, 2, 2, 0, 0, 2}});
+  path.cycle = 2;
+  ASSERT_TRUE(stage.run_cycle(hovering(4, 0, 2), path, open, 40s).is_ok());
+  EXPECT_EQ(stage.stats().next_point, 0U);
+  EXPECT_FALSE(stage.stats().route_complete);
+}
+
+}  // namespace
+}  // namespace flyco::planning
