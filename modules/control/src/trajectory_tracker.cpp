@@ -15,7 +15,6 @@ void TrajectoryTracker::reset(const Eigen::Vector3d& position) {
   for (int a = 0; a < 3; ++a) {
     pid_[a].reset();
     eso_[a].reset(position[a]);
-    saturated_[a] = 0;
   }
   applied_.setZero();
 }
@@ -27,11 +26,11 @@ Eigen::Vector3d TrajectoryTracker::disturbance() const {
 
 ControlCommand TrajectoryTracker::update(const planning::TrajectorySample& ref, const Eigen::Vector3d& position,
                                          const Eigen::Vector3d& velocity, double yaw, double dt) {
-  Eigen::Vector3d wanted;
+  Eigen::Vector3d wanted, error = ref.position - position;
   for (int a = 0; a < 3; ++a) {
     if (config_.use_observer) eso_[a].update(position[a], applied_[a], dt);
     wanted[a] = ref.velocity[a] + config_.lag_feedforward * ref.acceleration[a] +
-                pid_[a].update(ref.position[a] - position[a], ref.velocity[a] - velocity[a], dt, saturated_[a]);
+                pid_[a].output(error[a], ref.velocity[a] - velocity[a]);
     if (config_.use_observer) wanted[a] -= eso_[a].disturbance();
   }
   // Saturation: climb rate first, then the whole speed, keeping the direction.
@@ -42,8 +41,9 @@ ControlCommand TrajectoryTracker::update(const planning::TrajectorySample& ref, 
   ControlCommand out;
   for (int a = 0; a < 3; ++a) {
     const double clipped = wanted[a] - command[a];
-    saturated_[a] = std::abs(clipped) > 1e-9 ? (clipped > 0 ? 1 : -1) : 0;
-    out.saturated = out.saturated || saturated_[a] != 0;
+    const int side = std::abs(clipped) > 1e-9 ? (clipped > 0 ? 1 : -1) : 0;
+    pid_[a].integrate(error[a], dt, side);
+    out.saturated = out.saturated || side != 0;
   }
   applied_ = command;
   out.velocity.velocity = {command.x(), command.y(), command.z()};

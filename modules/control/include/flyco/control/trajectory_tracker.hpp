@@ -23,7 +23,10 @@ namespace flyco::control {
 struct TrackerConfig {
   PidGains position;
   bool use_observer = true;          // false: plain PID (the baseline of the wind test)
-  double observer_bandwidth = 3.0;   // rad/s, both ESO poles
+  // rad/s, both ESO poles. Higher cancels gusts faster (6 rad/s halves the simulator's gust
+  // error against PID alone) but passes more position noise into the command; the simulator's
+  // telemetry has none, a real GNSS/VIO position has, so this stays moderate.
+  double observer_bandwidth = 4.0;
   double lag_feedforward = 0.3;      // s, the flight controller's velocity time constant
   // m/s: the command's largest norm. The trajectory itself stays within 1 m/s; the margin lets
   // the controller catch up after a gust without ever asking the aircraft for more than this.
@@ -59,7 +62,6 @@ class TrajectoryTracker {
   std::array<PidAxis, 3> pid_;
   std::array<LinearEso, 3> eso_;
   Eigen::Vector3d applied_ = Eigen::Vector3d::Zero();  // the last command, what the observer saw applied
-  std::array<int, 3> saturated_{};                     // per axis: which side the last command was clipped at
 };
 
 }  // namespace flyco::control
