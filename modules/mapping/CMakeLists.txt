@@ -10,7 +10,8 @@ flyco_library(mapping
     src/pose_history.cpp
     src/scan_assembler.cpp
     src/mapping_stage.cpp
-  DEPS Eigen3::Eigen flyco::platform flyco::hal)
+    src/clearance_export.cpp
+  DEPS Eigen3::Eigen flyco::platform flyco::hal flyco::common_topics)
 # Voxel loops over Eigen types are ~100x slower unoptimised; build them with -O1 even in Debug
 # (as ASan recommends anyway) so the tests, sanitizer runs and qemu runs stay quick.
 target_compile_options(flyco_mapping PRIVATE $<$<CONFIG:Debug>:-O1>)

@@ -28,5 +28,5 @@ flyco_library(planning_local
     local/src/local_trajectory.cpp
     local/src/local_planning_stage.cpp
   INCLUDE local/include
-  DEPS flyco::planning_global flyco::platform Eigen3::Eigen)
+  DEPS flyco::planning_global flyco::platform flyco::common_topics Eigen3::Eigen)
 target_compile_options(flyco_planning_local PRIVATE $<$<CONFIG:Debug>:-O1>)

@@ -130,7 +130,9 @@ TEST(LocalPlanningStage, FliesARouteLongerThanTheHorizonContinuouslyThroughEvery
   EXPECT_LE(top_speed, hard.max_speed);
   EXPECT_GE(min_clearance, hard.clearance);
   for (std::uint32_t i = 0; i < path.count; ++i) {
-    if (path.points[i].viewpoint >= 0) EXPECT_LT(closest[i], 0.05) << "viewpoint " << i;
+    if (path.points[i].viewpoint >= 0) {
+      EXPECT_LT(closest[i], 0.05) << "viewpoint " << i;
+    }
   }
   // At the end the reference rests on the last point.
   LocalTrajectory last;

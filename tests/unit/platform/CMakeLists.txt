@@ -6,6 +6,7 @@ flyco_test(platform_unit_tests
     test_monotonic_clock.cpp
     test_rate_loop.cpp
     test_latest_value.cpp
+    test_triple_buffer.cpp
     test_spsc_ring.cpp
     test_bounded_mpsc_queue.cpp
     test_realtime.cpp
