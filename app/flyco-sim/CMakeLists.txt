@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 # flyco-sim: the onboard drivers against a simulated scene in lockstep (hal/sim).
-flyco_library(sim_stack SOURCES check_flight.cpp INCLUDE . DEPS flyco::hal_sim flyco::hal_socketcan flyco::mapping flyco::perception_sim)
+flyco_library(sim_stack SOURCES check_flight.cpp INCLUDE . DEPS flyco::hal_sim flyco::hal_socketcan flyco::mapping flyco::perception_sim flyco::planning_local flyco::control)
 flyco_executable(flyco-sim SOURCES main.cpp
   DEPS flyco::sim_stack flyco::mapping_octomap flyco::opencv_imgcodecs flyco::opencv_imgproc flyco::opencv_core)
 target_compile_definitions(flyco-sim PRIVATE

@@ -19,6 +19,7 @@
 #include "flyco/platform/spsc_ring.hpp"
 #include "flyco/platform/sim_clock.hpp"
 #include "flyco/platform/thread_group.hpp"
+#include "local_flight.hpp"
 #include "sim_perception.hpp"
 
 namespace flyco::sim_app {
@@ -72,6 +73,16 @@ class LockstepStack {
     pose_ring_ = std::make_unique<PoseRing>();
   }
 
+  // After enable_mapping(), before start(): the local planner on a 20 Hz thread on the mapping
+  // thread's clearance grid and the newest of `routes`, and the control stage on the control
+  // thread after the control callback. The mission hands over with local_flight()->control().
+  void enable_local_flight(planning::LocalStageConfig planner, control::ControlStageConfig control,
+                           const platform::LatestValue<planning::GlobalPath>& routes) {
+    local_ = std::make_unique<LocalFlight>(planner, control, fc(), gimbal_, routes);
+  }
+  LocalFlight* local_flight() { return local_.get(); }
+  platform::LoopStats local_loop_stats() const { return local_loop_.stats(); }
+
   platform::Status start(std::function<void(platform::Nanos)> control) {
     control_ = std::move(control);
     if (auto s = sim_.open(); !s) return s;
@@ -116,7 +127,12 @@ class LockstepStack {
                  });
     threads_.add({"control", SchedPolicy::kOther, 0, CpuSet::of({0}), 20ms, "", 256 * 1024, 5ms},
                  [this](const std::atomic<bool>& stop) {
-                   control_loop_.run([this](platform::LoopContext& ctx) { control_(ctx.now()); }, stop);
+                   control_loop_.run(
+                       [this](platform::LoopContext& ctx) {
+                         control_(ctx.now());
+                         if (local_) local_->control_cycle(ctx.now());
+                       },
+                       stop);
                  });
     if (mapping_) {
       threads_.add({"mapping", SchedPolicy::kOther, 0, CpuSet::of({0}), 100ms, "", 256 * 1024, 10ms},
@@ -129,11 +145,18 @@ class LockstepStack {
                            mapping::Pose pose;
                            while (pose_ring_->try_pop(pose)) mapping_->add_pose(pose);
                            while (packet_ring_->try_pop(packet_)) mapping_->add_packet(packet_);
+                           if (local_) local_->after_mapping(*mapping_);
                            const std::int64_t cpu = (platform::cpu_stopwatch_now() - cpu0).count();
                            if (cpu > mapping_cpu_max_ns_.load()) mapping_cpu_max_ns_.store(cpu);
                            mapping_cpu_sum_ns_.fetch_add(cpu);
                          },
                          stop);
+                   });
+    }
+    if (local_) {
+      threads_.add({"local", SchedPolicy::kOther, 0, CpuSet::of({0}), 50ms, "", 512 * 1024, 10ms},
+                   [this](const std::atomic<bool>& stop) {
+                     local_loop_.run([this](platform::LoopContext& ctx) { local_->plan_cycle(ctx.now()); }, stop);
                    });
     }
     if (auto t = threads_.start(); !t) return t;
@@ -218,6 +241,7 @@ class LockstepStack {
   platform::RateLoop gimbal_loop_{clock_, 20ms, 5ms};
   platform::RateLoop control_loop_{clock_, 20ms, 5ms};
   platform::RateLoop mapping_loop_{clock_, 100ms, 10ms};  // 10 Hz, within the 10 ms budget
+  platform::RateLoop local_loop_{clock_, 50ms, 10ms};    // 20 Hz
   std::unique_ptr<mapping::MappingStage> mapping_;
   std::unique_ptr<PacketRing> packet_ring_;
   std::unique_ptr<PoseRing> pose_ring_;
@@ -229,6 +253,7 @@ class LockstepStack {
   hal::Vec3 lidar_offset_;   // where the simulator mounts the Mid-360 on the body
   hal::Vec3 camera_offset_;  // and the gimbal
   std::unique_ptr<SimPerception> perception_;
+  std::unique_ptr<LocalFlight> local_;
   std::function<void(platform::Nanos)> control_;
   std::atomic<std::uint64_t> packets_{0}, imu_samples_{0};
   platform::Nanos now_{0};

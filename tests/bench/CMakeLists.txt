@@ -6,7 +6,7 @@ flyco_bench(bench_channels SOURCES bench_channels.cpp DEPS flyco::platform)
 flyco_bench(bench_rate_jitter SOURCES bench_rate_jitter.cpp DEPS flyco::platform)
 if(FLYCO_BUILD_SIM)
   #   ./build/host-release/tests/bench/bench_sim
-  flyco_bench(bench_sim SOURCES bench_sim.cpp DEPS flyco::hal_sim flyco::mapping flyco::perception_sim)
+  flyco_bench(bench_sim SOURCES bench_sim.cpp DEPS flyco::hal_sim flyco::mapping flyco::perception_sim flyco::planning_local flyco::control)
   target_include_directories(bench_sim PRIVATE ${PROJECT_SOURCE_DIR}/app/flyco-sim)
   target_compile_definitions(bench_sim PRIVATE FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

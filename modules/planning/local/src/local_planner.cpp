@@ -63,7 +63,12 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
     const double leg = (q - at).norm();
     if (leg < 1e-3) continue;  // already there
     if (travelled + leg > config_.horizon) {  // cut at the horizon: a free end point
-      const double f = (config_.horizon - travelled) / leg;
+      // Where the cut falls inside an obstacle (a tree on the leg), it moves back along the leg
+      // to free space: the horizon may end short, never inside something.
+      double f = (config_.horizon - travelled) / leg;
+      while (f > 0 && !astar_.passable(map, (at + f * (q - at)).cast<float>(), at.cast<float>(), at.cast<float>()))
+        f -= 0.25 / leg;
+      if (f <= 0) break;  // nothing free on this leg within the horizon: end at the last point
       q = at + f * (q - at);
       pitch = at_pitch + f * (pitch - at_pitch);
       yaw = at_yaw + f * (yaw - at_yaw);
@@ -121,12 +126,27 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
   stats_.optimiser = lbfgs_.minimise(cost_, x);
   if (stats_.optimiser.stop == LbfgsStop::kNotFinite || !std::isfinite(cost_.evaluate(x, gradient_.head(n))))
     return platform::Status::error("local planner: the optimiser found no finite trajectory");
-  // The soft penalties leave the odd sample a little over a hard dynamic limit. The same path
-  // flown slower keeps them all (the head state is kept, so the shape moves slightly and is
-  // checked again): stretch the durations by the worst ratio, at most twice.
+  // The soft penalties leave the odd sample a little over a hard dynamic limit. First the same
+  // problem again from this solution with the soft limits tightened by what was broken (the
+  // optimiser reshapes the whole horizon); then, as a last resort, the same path flown slower
+  // (the head state is kept, so the shape moves slightly and is checked again).
+  platform::Status status = check(map);
+  if (status.is_ok() || stats_.min_clearance < hard.clearance) return status;
+  const double tighten = 1.0 / (stats_.time_ratio * stats_.time_ratio);
+  soft.max_speed *= tighten;
+  soft.max_acceleration *= tighten;
+  soft.max_jerk *= tighten;
+  soft.max_gimbal_rate *= tighten;
+  cost_.set_limits(soft);
+  const LbfgsResult again = lbfgs_.minimise(cost_, x);
+  stats_.optimiser.iterations += again.iterations;
+  stats_.optimiser.evaluations += again.evaluations;
+  ++stats_.reoptimised;
+  if (again.stop == LbfgsStop::kNotFinite || !std::isfinite(cost_.evaluate(x, gradient_.head(n))))
+    return platform::Status::error("local planner: the optimiser found no finite trajectory");
   for (int attempt = 0;; ++attempt) {
-    platform::Status status = check(map);
-    const bool dynamic_only = stats_.min_clearance >= config_.limits.clearance && stats_.time_ratio > 1;
+    status = check(map);
+    const bool dynamic_only = stats_.min_clearance >= hard.clearance && stats_.time_ratio > 1;
     if (status.is_ok() || !dynamic_only || attempt == 2) return status;
     if (!cost_.stretch_time(1.02 * stats_.time_ratio)) return status;
     ++stats_.stretches;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace flyco::planning {
 namespace {
@@ -184,6 +185,7 @@ platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const
   stats_.last_ms = seconds(took) * 1e3;
   stats_.max_ms = std::max(stats_.max_ms, stats_.last_ms);
   if (took > config_.budget) ++stats_.overruns;
+  stats_out_.publish(stats_);
   return status;
 }
 

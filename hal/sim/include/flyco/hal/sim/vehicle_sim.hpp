@@ -23,7 +23,7 @@ struct VehicleConfig {
   double vertical_speed = 1.0;          // m/s during take-off and landing
   double radius = 0.55;                 // m, for collisions
   double endurance_s = 24 * 60.0;       // full battery to empty
-  Vec3 mean_wind;                       // m/s, world ENU, the steady wind (horizontal)
+  Vec3 mean_wind{};                     // m/s, world ENU, the steady wind (horizontal)
   double gust_sigma = 0.0;              // m/s, wind gust strength around the mean (0 = steady)
   double gust_time_constant = 2.0;      // s
   std::uint64_t seed = 1;

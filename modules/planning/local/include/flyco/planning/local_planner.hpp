@@ -53,7 +53,8 @@ struct LocalPlanStats {
   LbfgsResult optimiser;
   double top_speed = 0, top_gimbal_rate = 0, min_clearance = 0;
   double time_ratio = 0;     // how much slower it must fly to keep every dynamic limit (<= 1: none broken)
-  std::uint32_t stretches = 0;  // times the durations were stretched to keep them
+  std::uint32_t reoptimised = 0;  // optimised again with tighter soft limits after a breach
+  std::uint32_t stretches = 0;    // times the durations were stretched to keep them
 };
 
 class LocalPlanner {

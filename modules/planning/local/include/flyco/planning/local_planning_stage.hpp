@@ -65,7 +65,9 @@ class LocalPlanningStage {
                              platform::Nanos now);
 
   const platform::LatestValue<LocalTrajectory>& output() const { return output_; }
-  const LocalStageStats& stats() const { return stats_; }
+  const LocalStageStats& stats() const { return stats_; }  // the planning thread's
+  // Any thread: the statistics as of the last cycle's end.
+  const platform::LatestValue<LocalStageStats>& published_stats() const { return stats_out_; }
   const LocalPlanner& planner() const { return planner_; }
   const std::string& last_error() const { return last_error_; }
 
@@ -90,6 +92,7 @@ class LocalPlanningStage {
   std::vector<std::int32_t> in_use_sources_;  // per point of the trajectory in use
   std::vector<double> in_use_times_;          // s from t_start at which it passes that point
   LocalStageStats stats_;
+  platform::LatestValue<LocalStageStats> stats_out_;
   std::string last_error_;
   platform::LogThrottle failure_log_{std::chrono::seconds(1)};
 };

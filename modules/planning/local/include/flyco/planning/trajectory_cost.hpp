@@ -71,6 +71,8 @@ class TrajectoryCost final : public DifferentiableObjective {
   double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> gradient) override;
   // The trajectory of the last evaluate().
   const MincoSnap& trajectory() const { return minco_; }
+  // The limits the penalties aim for, changed between optimisations of the same problem.
+  void set_limits(const TrajectoryLimits& limits) { limits_ = limits; }
   // After evaluate(): the same points with every duration multiplied by `factor`, the
   // trajectory regenerated. False if it could not be.
   bool stretch_time(double factor);

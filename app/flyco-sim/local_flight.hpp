@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The local flight chain as the onboard stack composes it: the mapping thread exports its
+// clearance grid after each scan (through a triple buffer), the 20 Hz local planning thread
+// plans on the newest grid and the newest global route, and the control thread's 50 Hz stage
+// tracks the result through the FlightController and Gimbal. LockstepStack wires one in with
+// enable_local_flight(); the mission hands control over with control().set_active(true).
+#include <atomic>
+#include <memory>
+
+#include "flyco/control/control_stage.hpp"
+#include "flyco/hal/flight_controller.hpp"
+#include "flyco/hal/gimbal.hpp"
+#include "flyco/mapping/clearance_export.hpp"
+#include "flyco/mapping/mapping_stage.hpp"
+#include "flyco/planning/clearance_grid_map.hpp"
+#include "flyco/planning/local_planning_stage.hpp"
+#include "flyco/platform/triple_buffer.hpp"
+
+namespace flyco::sim_app {
+
+class LocalFlight {
+ public:
+  LocalFlight(planning::LocalStageConfig planner, control::ControlStageConfig control, hal::FlightController& fc,
+              hal::Gimbal& gimbal, const platform::LatestValue<planning::GlobalPath>& routes)
+      : fc_(fc), gimbal_(gimbal), routes_(routes), planner_(planner), control_(control, fc, &gimbal, planner_.output()) {}
+
+  // Mapping thread, after the packets of a cycle: a new scan's map goes out as a grid around
+  // the drone.
+  void after_mapping(const mapping::MappingStage& mapping) {
+    if (mapping.counters().scans == exported_scans_) return;
+    exported_scans_ = mapping.counters().scans;
+    const hal::FcTelemetry t = fc_.telemetry();
+    if (!t.valid || !t.position.finite()) return;
+    const platform::Nanos cpu0 = platform::cpu_stopwatch_now();
+    topics::ClearanceGrid& grid = grids_.back();
+    mapping::export_clearance(mapping.map(), mapping.field(), Eigen::Vector3f(float(t.position.x), float(t.position.y), float(t.position.z)), grid);
+    grid.scan = exported_scans_;
+    grid.t_sample_ns = t.t_sample.count();
+    grids_.publish();
+    const std::int64_t cpu = (platform::cpu_stopwatch_now() - cpu0).count();
+    if (cpu > export_cpu_max_ns_.load()) export_cpu_max_ns_.store(cpu);
+  }
+
+  // Local planning thread, at 20 Hz.
+  void plan_cycle(platform::Nanos now) {
+    map_.use(grids_.acquire());
+    routes_.read(route_);
+    const hal::FcTelemetry t = fc_.telemetry();
+    const hal::GimbalAttitude g = gimbal_.attitude();
+    planning::LocalState measured;
+    measured.position = {t.position.x, t.position.y, t.position.z};
+    measured.velocity = {t.velocity.x, t.velocity.y, t.velocity.z};
+    const double yaw = std::atan2(2 * (t.attitude.w * t.attitude.z + t.attitude.x * t.attitude.y),
+                                  1 - 2 * (t.attitude.y * t.attitude.y + t.attitude.z * t.attitude.z));
+    measured.pitch = g.valid ? g.pitch : 0.0;
+    measured.yaw = yaw + (g.valid ? g.yaw : 0.0);
+    (void)planner_.run_cycle(measured, route_, map_, now);
+  }
+
+  // Control thread, every cycle.
+  void control_cycle(platform::Nanos now) { control_.step(now); }
+
+  control::ControlStage& control() { return control_; }
+  // After the threads stopped.
+  const planning::LocalPlanningStage& planner() const { return planner_; }
+  std::int64_t export_cpu_max_ns() const { return export_cpu_max_ns_.load(); }
+
+ private:
+  hal::FlightController& fc_;
+  hal::Gimbal& gimbal_;
+  const platform::LatestValue<planning::GlobalPath>& routes_;
+  platform::TripleBuffer<topics::ClearanceGrid> grids_{topics::ClearanceGridConfig{}};
+  planning::ClearanceGridMap map_;
+  planning::GlobalPath route_;
+  planning::LocalPlanningStage planner_;
+  control::ControlStage control_;
+  std::uint64_t exported_scans_ = 0;  // mapping thread
+  std::atomic<std::int64_t> export_cpu_max_ns_{0};
+};
+
+}  // namespace flyco::sim_app

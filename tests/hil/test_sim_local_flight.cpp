@@ -1,0 +1,144 @@
+// SPDX-License-Identifier: Apache-2.0
+// HIL: the onboard local flight chain flies a given route round a building with trees on its
+// legs, in lockstep with the simulator. The real drivers bring in LiDAR packets (UDP) and move
+// the gimbal (CAN); the mapping stage builds the map and exports its clearance grid; the local
+// planner (20 Hz) plans on it with nothing known in advance; the control stage (50 Hz) flies
+// the simulated aircraft. No collision, every viewpoint passed, the camera pointed as asked.
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "lockstep_stack.hpp"
+
+namespace flyco::test {
+namespace {
+
+using namespace std::chrono_literals;
+const std::string kSceneDir = std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/default";
+
+// The fire station (21 x 12 m, 11 m tall) centred at (25, 0); a pine (1.6 m radius at the foot,
+// 5 m tall) on three of the route's legs and an oak (10 m canopy) beside another.
+platform::Status build_orchard(hal::sim::World& world) {
+  world.add_ground(200);
+  std::uint32_t id = 0;
+  const hal::sim::Rgb brick{150, 62, 45};
+  if (auto s = world.load_mesh(kSceneDir + "/fire_station.obj", "fire_station", hal::sim::ObjectRole::kTarget, {{25, 0, 0}, 0, 1}, id, &brick);
+      !s)
+    return s;
+  const struct {
+    const char* mesh;
+    double x, y;
+  } trees[] = {{"pine_tree", 7.5, -4.5}, {"pine_tree", 22.5, -11}, {"pine_tree", 38, -6.5}, {"oak_tree", 14, -19}};
+  for (const auto& t : trees)
+    if (auto s = world.load_mesh(kSceneDir + "/" + t.mesh + ".obj", t.mesh, hal::sim::ObjectRole::kClutter, {{t.x, t.y, 0}, 0, 1}, id); !s)
+      return s;
+  return world.commit();
+}
+
+// Round the south-west corner and along the south face, 5 m off the wall at 3 m height; each
+// point a viewpoint looking at the building.
+planning::GlobalPath route_round_the_station() {
+  planning::GlobalPath p;
+  const planning::GlobalPathPoint points[] = {
+      {6, 0, 3, -0.15F, 0.0F, 0},    {9, -9, 3, -0.2F, 0.6F, 1},      {18, -11, 3, -0.1F, 1.5708F, 2},
+      {27, -11, 3, -0.1F, 1.5708F, 3}, {36, -11, 3, -0.2F, 2.0F, 4}, {40, -2, 3, -0.15F, 3.1416F, 5}};
+  for (const auto& q : points) p.points[p.count++] = q;
+  p.cycle = 1;
+  return p;
+}
+
+TEST(SimLocalFlight, FliesARouteThroughTreesWithNoCollisionAndEveryViewpointPassed) {
+  hal::sim::World world;
+  ASSERT_TRUE(build_orchard(world));
+  sim_app::LockstepStack rig(world);
+  rig.enable_mapping({});
+  platform::LatestValue<planning::GlobalPath> routes;
+  const planning::GlobalPath route = route_round_the_station();
+  routes.publish(route);
+  rig.enable_local_flight({}, {}, routes);
+  sim_app::LocalFlight& flight = *rig.local_flight();
+
+  enum class Phase { kAuthority, kTakeOff, kClimb, kFly, kLand, kDone, kFailed } phase = Phase::kAuthority;
+  std::string failure;
+  ASSERT_TRUE(rig.start([&](platform::Nanos) {
+    switch (phase) {
+      case Phase::kAuthority:
+        if (auto s = rig.fc().request_authority(); !s) {
+          failure = s.message();
+          phase = Phase::kFailed;
+        } else {
+          phase = Phase::kTakeOff;
+        }
+        return;
+      case Phase::kTakeOff:
+        if (rig.fc().take_off()) phase = Phase::kClimb;
+        return;
+      case Phase::kClimb:
+        if (rig.fc().telemetry().state == hal::FlightState::kInAir) {
+          flight.control().set_active(true);
+          phase = Phase::kFly;
+        }
+        return;
+      default: return;
+    }
+  }));
+  // Driven on the simulator's thread: the truth about where the aircraft is.
+  std::vector<double> closest(route.count, 1e9);
+  std::vector<double> pitch_error(route.count, 0), heading_error(route.count, 0);
+  double min_clearance = 1e9;
+  bool complete = false;
+  const platform::Nanos end = rig.run_until(
+      [&] {
+        const hal::sim::VehicleState& v = rig.sim().vehicle();
+        if (v.flight == hal::FlightState::kInAir)
+          min_clearance = std::min(min_clearance, world.clearance(v.position, 5.0));
+        const hal::sim::SimGimbalState g = rig.sim().gimbal();
+        for (std::uint32_t i = 0; i < route.count; ++i) {
+          const auto& q = route.points[i];
+          const double d = std::hypot(v.position.x - q.x, v.position.y - q.y, v.position.z - q.z);
+          if (d < closest[i]) {
+            closest[i] = d;
+            pitch_error[i] = std::abs(g.pitch_deg - q.pitch * 180 / M_PI);
+            heading_error[i] = std::abs(std::remainder(v.yaw + g.yaw_deg * M_PI / 180 - q.yaw, 2 * M_PI)) * 180 / M_PI;
+          }
+        }
+        // Done once the planner has flown the route and the aircraft has settled at its end.
+        complete = flight.planner().published_stats().latest().route_complete && std::hypot(v.velocity.x, v.velocity.y) < 0.05;
+        return complete || v.collided;
+      },
+      240s);
+  rig.stop();
+
+  const hal::sim::VehicleState& v = rig.sim().vehicle();
+  const planning::LocalStageStats& ls = flight.planner().stats();
+  const control::ControlStats& cs = flight.control().stats();
+  const platform::LoopStats local_loop = rig.local_loop_stats();
+  std::printf("local flight: %.1f s simulated; %llu planning cycles (%llu plans, %llu held, %llu failed, %llu kept, %llu brakes), "
+              "planning cycle max %.2f ms, grid export max %.2f ms; control rms %.3f m, max %.3f m, %llu watchdog trips; "
+              "closest to clutter or building %.2f m\n",
+              1e-9 * double(end.count()), (unsigned long long)ls.cycles, (unsigned long long)ls.plans,
+              (unsigned long long)ls.held, (unsigned long long)ls.failures, (unsigned long long)ls.kept,
+              (unsigned long long)ls.brakes, ls.max_ms, 1e-6 * double(flight.export_cpu_max_ns()), cs.rms_error(), cs.max_error,
+              (unsigned long long)cs.watchdog_trips, min_clearance);
+  for (std::uint32_t i = 0; i < route.count; ++i)
+    std::printf("  viewpoint %u: passed within %.3f m, gimbal pitch off by %.1f deg, camera heading off by %.1f deg\n", i, closest[i],
+                pitch_error[i], heading_error[i]);
+  if (ls.failures > 0) std::printf("  last planning error: %s\n", flight.planner().last_error().c_str());
+  EXPECT_TRUE(failure.empty()) << failure;
+  EXPECT_FALSE(v.collided) << "hit object " << v.collided_with;
+  EXPECT_TRUE(complete);
+  EXPECT_GE(min_clearance, 0.55);
+  EXPECT_EQ(ls.viewpoints_passed, route.count);
+  for (std::uint32_t i = 0; i < route.count; ++i) {
+    EXPECT_LT(closest[i], 0.3) << "viewpoint " << i;
+    EXPECT_LT(pitch_error[i], 3.0) << "viewpoint " << i;
+    EXPECT_LT(heading_error[i], 5.0) << "viewpoint " << i;
+  }
+  EXPECT_EQ(cs.watchdog_trips, 0U);
+  EXPECT_EQ(cs.non_finite, 0U);
+  EXPECT_EQ(local_loop.cycles > 0, true);
+}
+
+}  // namespace
+}  // namespace flyco::test
