@@ -37,7 +37,9 @@ if(FLYCO_BUILD_SIM)
 endif()
 # liblbfgs only for the comparison; the onboard optimiser is modules/planning/local/src/lbfgs.cpp.
 find_library(FLYCO_LIBLBFGS lbfgs)
-if(FLYCO_LIBLBFGS)
+if(FLYCO_LIBLBFGS AND FLYCO_BUILD_SIM)
   #   ./build/host-release/tests/bench/bench_local_planner
-  flyco_bench(bench_local_planner SOURCES bench_local_planner.cpp DEPS flyco::planning_local ${FLYCO_LIBLBFGS})
+  flyco_bench(bench_local_planner SOURCES bench_local_planner.cpp DEPS flyco::planning_local flyco::hal_sim ${FLYCO_LIBLBFGS})
+  target_include_directories(bench_local_planner PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_definitions(bench_local_planner PRIVATE FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

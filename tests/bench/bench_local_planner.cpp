@@ -6,7 +6,9 @@
 // to the best of the three, and how often each stops on a failure; and whether each allocates
 // (liblbfgs mallocs its history on every call). Then whole local planning calls (horizon
 // extraction + A* + optimisation + the hard-limit check) on routes through a wall with a door and
-// a row of pillars, the per-call figure.
+// a row of pillars, the per-call figure. Last, whole planning calls in the clearance grid
+// of a simulated scene (the local flight HIL test's fire station with trees on the route's
+// legs), from random states along that route, through the runtime's own map adapter.
 //
 //   ./build/host-release/tests/bench/bench_local_planner [problems, default 200]
 #include <lbfgs.h>
@@ -19,9 +21,11 @@
 #include <vector>
 
 #include "flyco/planning/lbfgs.hpp"
+#include "flyco/planning/clearance_grid_map.hpp"
 #include "flyco/planning/local_planner.hpp"
 #include "flyco/planning/trajectory_cost.hpp"
 #include "flyco/platform/clock.hpp"
+#include "orchard_scene.hpp"
 
 namespace {
 
@@ -114,6 +118,22 @@ class Clutter final : public LocalPlannerMap {
     return best;
   }
 };
+
+// The orchard's clearance grid from the scene's true surfaces (ground included), over the whole
+// route at once: 52 x 36 x 8 m at 0.2 m.
+bool orchard_grid(flyco::topics::ClearanceGrid& grid) {
+  flyco::hal::sim::World world;
+  if (!flyco::test::build_orchard(world, std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/default")) return false;
+  grid.place({20, -7, 4});
+  const Eigen::Vector3i& n = grid.size();
+  for (int z = 0; z < n.z(); ++z)
+    for (int y = 0; y < n.y(); ++y)
+      for (int x = 0; x < n.x(); ++x) {
+        const Eigen::Vector3f c = grid.cell_centre(x, y, z);
+        grid.set(x, y, z, float(world.clearance({c.x(), c.y(), c.z()}, 1.5, true)), true);
+      }
+  return true;
+}
 
 double percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
@@ -217,5 +237,51 @@ int main(int argc, char** argv) {
   std::printf("\nwhole local planning calls (horizon + A* through a door + optimisation + check), %d routes:\n", problems);
   std::printf("  median %.2f ms, p99 %.2f ms, median iterations %.0f, refused by the hard-limit check or search: %d\n",
               percentile(call_ms, 0.5), percentile(call_ms, 0.99), percentile(its, 0.5), failed);
+
+  // Whole planning calls in the simulated orchard's clearance grid.
+  flyco::topics::ClearanceGrid grid({.resolution = 0.2F, .size_cells = {260, 180, 40}});
+  if (!orchard_grid(grid)) {
+    std::printf("orchard scene not found\n");
+    return 1;
+  }
+  ClearanceGridMap orchard;
+  orchard.use(&grid);
+  const flyco::planning::GlobalPath route = flyco::test::route_round_the_station();
+  std::vector<double> orchard_ms, orchard_its, orchard_cost;
+  int orchard_failed = 0, sampled = 0;
+  std::uint32_t reoptimised = 0, stretched = 0;
+  while (sampled < problems) {
+    // A random point on a random leg (the take-off point to the first viewpoint included),
+    // moving along it at up to 0.9 m/s.
+    const std::size_t leg = std::size_t(double(route.count) * 0.5 * (1 + u(rng))) % route.count;
+    const Eigen::Vector3d to(route.points[leg].x, route.points[leg].y, route.points[leg].z);
+    const Eigen::Vector3d from = leg == 0 ? Eigen::Vector3d(0, 0, 3)
+                                          : Eigen::Vector3d(route.points[leg - 1].x, route.points[leg - 1].y, route.points[leg - 1].z);
+    LocalState s;
+    s.position = from + 0.5 * (1 + u(rng)) * (to - from) + Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), 0.2 * u(rng));
+    Eigen::Vector3d unused;
+    if (orchard.distance(s.position, unused) < 0.8) continue;  // the drone would not be there
+    s.velocity = 0.45 * (1 + u(rng)) * (to - from).normalized();
+    s.yaw = leg == 0 ? 0.0 : route.points[leg - 1].yaw;
+    s.pitch = -0.15;
+    ++sampled;
+    const auto t0 = flyco::platform::cpu_stopwatch_now();
+    const auto status = planner.plan(s, route, leg, orchard);
+    orchard_ms.push_back(double((flyco::platform::cpu_stopwatch_now() - t0).count()) * 1e-6);
+    orchard_its.push_back(double(planner.stats().optimiser.iterations));
+    orchard_cost.push_back(planner.stats().optimiser.cost);
+    reoptimised += planner.stats().reoptimised;
+    stretched += planner.stats().stretches;
+    if (!status.is_ok()) {
+      if (orchard_failed < 6) std::printf("  refused: %s\n", status.message().c_str());
+      ++orchard_failed;
+    }
+  }
+  std::printf("\nwhole local planning calls in the simulated orchard's clearance grid (fire station, three pines on the route's legs), "
+              "%d random states along the route:\n", problems);
+  std::printf("  median %.2f ms, p99 %.2f ms, median iterations %.0f (p99 %.0f), median final cost %.1f; re-optimised %u, "
+              "time-stretched %u; refused: %d\n",
+              percentile(orchard_ms, 0.5), percentile(orchard_ms, 0.99), percentile(orchard_its, 0.5), percentile(orchard_its, 0.99),
+              percentile(orchard_cost, 0.5), reoptimised, stretched, orchard_failed);
   return 0;
 }

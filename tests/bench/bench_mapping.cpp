@@ -16,6 +16,7 @@
 
 #include "flyco/hal/sim/lidar_sim.hpp"
 #include "flyco/hal/sim/scene.hpp"
+#include "flyco/mapping/clearance_export.hpp"
 #include "flyco/mapping/distance_field.hpp"
 #include "flyco/mapping/occupancy_map.hpp"
 #include "pcd_points.hpp"
@@ -267,5 +268,30 @@ void BM_OctomapInsert(benchmark::State& state) {
 BENCHMARK(BM_OctomapInsert)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(8);
 
 }  // namespace
+
+// Exporting the local planner's clearance grid (22.4 x 22.4 x 9.6 m at 0.2 m, 602k cells) from
+// the steady-state map of the simulated scans: what the mapping thread adds per scan once
+// local planning runs.
+void BM_ClearanceExport(benchmark::State& state) {
+  const auto& scans = simulated_scans();
+  if (scans.empty()) {
+    state.SkipWithError("no scan data");
+    return;
+  }
+  auto map = std::make_unique<mapping::OccupancyMap>(mapping::OccupancyMapConfig{});
+  map->recenter(scans.front().origin);
+  auto field = std::make_unique<mapping::DistanceField>(*map);
+  for (const Scan& scan : scans) {
+    map->integrate(scan.points, scan.origin);
+    field->update();
+  }
+  topics::ClearanceGrid grid;
+  for (auto _ : state) {
+    mapping::export_clearance(*map, *field, scans.front().origin, grid);
+    benchmark::DoNotOptimize(grid);
+  }
+  state.SetLabel("602k cells round the drone, simulated Mid-360 map of the default scene");
+}
+BENCHMARK(BM_ClearanceExport)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 BENCHMARK_MAIN();

@@ -6,4 +6,4 @@ flyco_test(hil_tests
   LABELS hil
   TIMEOUT 300)
 target_compile_definitions(hil_tests PRIVATE FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_include_directories(hil_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/flyco-sim)
+target_include_directories(hil_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/flyco-sim ${PROJECT_SOURCE_DIR}/tests/support)

@@ -226,8 +226,7 @@ IntegrationStats OccupancyMap::integrate(std::span<const LabeledPoint> points, c
   return stats;
 }
 
-VoxelState OccupancyMap::state(const Eigen::Vector3f& p) const {
-  const Eigen::Vector3i v = voxel_of(p);
+VoxelState OccupancyMap::voxel_state(const Eigen::Vector3i& v) const {
   if (!contains(v)) return VoxelState::kUnknown;
   const std::int8_t lo = log_odds_[slot(v)];
   if (lo == kNeverSeen) return VoxelState::kUnknown;

@@ -130,13 +130,23 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
   // problem again from this solution with the soft limits tightened by what was broken (the
   // optimiser reshapes the whole horizon); then, as a last resort, the same path flown slower
   // (the head state is kept, so the shape moves slightly and is checked again).
+  // A trajectory that cuts into an obstacle (the optimiser settled in a local minimum with a
+  // corner through a tree) gets the same second chance with the clearance it broke added to the
+  // margin and the collision penalty four times as heavy.
   platform::Status status = check(map);
-  if (status.is_ok() || stats_.min_clearance < hard.clearance) return status;
-  const double tighten = 1.0 / (stats_.time_ratio * stats_.time_ratio);
-  soft.max_speed *= tighten;
-  soft.max_acceleration *= tighten;
-  soft.max_jerk *= tighten;
-  soft.max_gimbal_rate *= tighten;
+  if (status.is_ok()) return status;
+  if (stats_.min_clearance < hard.clearance) {
+    soft.clearance += hard.clearance - stats_.min_clearance;
+    TrajectoryWeights heavier = config_.weights;
+    heavier.collision *= 4;
+    cost_.set_weights(heavier);
+  } else {
+    const double tighten = 1.0 / (stats_.time_ratio * stats_.time_ratio);
+    soft.max_speed *= tighten;
+    soft.max_acceleration *= tighten;
+    soft.max_jerk *= tighten;
+    soft.max_gimbal_rate *= tighten;
+  }
   cost_.set_limits(soft);
   const LbfgsResult again = lbfgs_.minimise(cost_, x);
   stats_.optimiser.iterations += again.iterations;

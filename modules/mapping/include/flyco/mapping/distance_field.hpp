@@ -47,6 +47,10 @@ class DistanceField {
   // Distance and its gradient by central differences (unit-free direction of increase).
   float distance_and_gradient(const Eigen::Vector3f& p, Eigen::Vector3f& gradient) const;
 
+  // The same for the centre of voxel `v` (global voxel coordinates), without the float-to-voxel
+  // conversion: for sweeps over many voxels.
+  float voxel_distance(const Eigen::Vector3i& v) const;
+
   float max_distance() const { return config_.max_distance; }
 
  private:
@@ -58,7 +62,6 @@ class DistanceField {
   struct Voxel {
     int x, y, z;
   };
-  float voxel_distance(const Eigen::Vector3i& v) const;
   bool has_obstacle(const Offset& o) const { return o.x != kNone; }
   // A FIFO over preallocated storage; push() reports overflow instead of growing.
   class VoxelQueue {

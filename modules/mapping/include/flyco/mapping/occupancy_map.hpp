@@ -85,7 +85,8 @@ class OccupancyMap {
   // and skipped. A voxel is updated at most once per scan, and a hit wins over a pass-through.
   IntegrationStats integrate(std::span<const LabeledPoint> points, const Eigen::Vector3f& sensor_origin);
 
-  VoxelState state(const Eigen::Vector3f& p) const;
+  VoxelState state(const Eigen::Vector3f& p) const { return voxel_state(voxel_of(p)); }
+  VoxelState voxel_state(const Eigen::Vector3i& v) const;  // global voxel coordinates
   bool occupied(const Eigen::Vector3i& v) const { return occupied(v.x(), v.y(), v.z()); }
   Eigen::Vector3i voxel_of(const Eigen::Vector3f& p) const;
   Eigen::Vector3f centre_of(const Eigen::Vector3i& v) const {

@@ -73,6 +73,7 @@ class TrajectoryCost final : public DifferentiableObjective {
   const MincoSnap& trajectory() const { return minco_; }
   // The limits the penalties aim for, changed between optimisations of the same problem.
   void set_limits(const TrajectoryLimits& limits) { limits_ = limits; }
+  void set_weights(const TrajectoryWeights& weights) { weights_ = weights; }
   // After evaluate(): the same points with every duration multiplied by `factor`, the
   // trajectory regenerated. False if it could not be.
   bool stretch_time(double factor);
