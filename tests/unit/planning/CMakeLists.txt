@@ -6,3 +6,10 @@ if(TARGET planning_unit_tests)
   target_compile_options(planning_unit_tests PRIVATE $<$<CONFIG:Debug>:-O1>)
   target_include_directories(planning_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 endif()
+# Its own binary: it replaces the global operator new to count allocations. Not under the
+# sanitizers, which bring their own allocator.
+if(NOT FLYCO_SANITIZE)
+  flyco_test(local_planning_allocation_tests SOURCES test_local_planning_allocations.cpp
+             DEPS flyco::planning_local LABELS cross planning)
+  target_include_directories(local_planning_allocation_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+endif()

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "flyco/planning/local_planner.hpp"
+#include "flyco/planning/local_trajectory.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -22,15 +23,21 @@ LocalPathPoint make_point(const Eigen::Vector3d& p, double pitch, double yaw, bo
   return out;
 }
 
+// The message to the controller holds LocalTrajectory::kMaxPieces pieces, one per point.
+LocalPlannerConfig clamped(LocalPlannerConfig c) {
+  c.max_points = std::min(c.max_points, LocalTrajectory::kMaxPieces);
+  return c;
+}
+
 }  // namespace
 
 LocalPlanner::LocalPlanner(LocalPlannerConfig config)
-    : config_(config), astar_(config.astar), lbfgs_(6 * config.max_points, config.lbfgs) {
+    : config_(clamped(config)), astar_(config.astar), lbfgs_(6 * config_.max_points, config.lbfgs) {
   points_.reserve(config.max_points);
   durations_.reserve(config.max_points);
   detour_.reserve(config.max_points);
   hints_.reserve(config.max_points);
-  x_.setZero(Eigen::Index(6 * config.max_points));
+  x_.setZero(Eigen::Index(6 * config_.max_points));
   gradient_.setZero(x_.size());
 }
 
@@ -133,8 +140,7 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
   // A trajectory that cuts into an obstacle (the optimiser settled in a local minimum with a
   // corner through a tree) gets the same second chance with the clearance it broke added to the
   // margin and the collision penalty four times as heavy.
-  platform::Status status = check(map);
-  if (status.is_ok()) return status;
+  if (check(map)) return platform::Status::ok();
   if (stats_.min_clearance < hard.clearance) {
     soft.clearance += hard.clearance - stats_.min_clearance;
     TrajectoryWeights heavier = config_.weights;
@@ -155,10 +161,9 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
   if (again.stop == LbfgsStop::kNotFinite || !std::isfinite(cost_.evaluate(x, gradient_.head(n))))
     return platform::Status::error("local planner: the optimiser found no finite trajectory");
   for (int attempt = 0;; ++attempt) {
-    status = check(map);
-    const bool dynamic_only = stats_.min_clearance >= hard.clearance && stats_.time_ratio > 1;
-    if (status.is_ok() || !dynamic_only || attempt == 2) return status;
-    if (!cost_.stretch_time(1.02 * stats_.time_ratio)) return status;
+    if (check(map)) return platform::Status::ok();
+    const bool dynamic_only = stats_.min_clearance >= hard.clearance;
+    if (!dynamic_only || attempt == 2 || !cost_.stretch_time(1.02 * stats_.time_ratio)) return breach();
     ++stats_.stretches;
   }
 }
@@ -189,14 +194,13 @@ void LocalPlanner::apply_arrival_hints() {
   hints_.clear();
 }
 
-platform::Status LocalPlanner::check(const LocalPlannerMap& map) {
+bool LocalPlanner::check(const LocalPlannerMap& map) {
   const MincoSnap& traj = cost_.trajectory();
   const TrajectoryLimits& hard = config_.limits;
   stats_.min_clearance = 1e9;
   stats_.top_speed = stats_.top_gimbal_rate = stats_.time_ratio = 0;
   // The worst sample of each kind, so a breach is reported where it is worst.
-  Eigen::Vector3d clearance_at = Eigen::Vector3d::Zero(), dynamic_at = Eigen::Vector3d::Zero();
-  const char* dynamic_kind = "";
+  worst_ = {};
   const int n = config_.check_samples_per_piece;
   for (std::size_t i = 0; i < traj.pieces(); ++i)
     for (int k = 0; k <= n; ++k) {
@@ -211,7 +215,7 @@ platform::Status LocalPlanner::check(const LocalPlannerMap& map) {
       stats_.top_gimbal_rate = std::max(stats_.top_gimbal_rate, rate);
       if (clearance < stats_.min_clearance) {
         stats_.min_clearance = clearance;
-        clearance_at = p;
+        worst_.clearance_at = p;
       }
       // How much slower the trajectory would have to be flown for this sample to keep every
       // dynamic limit: speed and gimbal rate scale with 1/k, acceleration 1/k^2, jerk 1/k^3.
@@ -223,18 +227,21 @@ platform::Status LocalPlanner::check(const LocalPlannerMap& map) {
       for (const auto& [ratio, kind] : ratios)
         if (ratio > stats_.time_ratio) {
           stats_.time_ratio = ratio;
-          dynamic_kind = kind;
-          dynamic_at = p;
+          worst_.dynamic_kind = kind;
+          worst_.dynamic_at = p;
         }
     }
-  // Strings only on the failure path: the check runs every cycle.
-  if (stats_.min_clearance < hard.clearance)
+  return stats_.min_clearance >= hard.clearance && stats_.time_ratio <= 1;
+}
+
+platform::Status LocalPlanner::breach() const {
+  // Strings only on the failure path: the check runs every cycle, and a breach it retries is
+  // not reported.
+  if (stats_.min_clearance < config_.limits.clearance)
     return platform::Status::error("local planner: clearance " + std::to_string(stats_.min_clearance) +
-                                   " m below the drone radius at " + where(clearance_at));
-  if (stats_.time_ratio > 1)
-    return platform::Status::error("local planner: " + std::string(dynamic_kind) + " limit broken by " +
-                                   std::to_string(100 * (stats_.time_ratio - 1)) + "% (in time) at " + where(dynamic_at));
-  return platform::Status::ok();
+                                   " m below the drone radius at " + where(worst_.clearance_at));
+  return platform::Status::error("local planner: " + std::string(worst_.dynamic_kind) + " limit broken by " +
+                                 std::to_string(100 * (stats_.time_ratio - 1)) + "% (in time) at " + where(worst_.dynamic_at));
 }
 
 }  // namespace flyco::planning

@@ -17,7 +17,7 @@ bool store_trajectory(const MincoSnap& trajectory, platform::Nanos t_start, Loca
   out.mode = TrajectoryMode::kFollow;
   out.t_start = t_start;
   out.pieces = std::uint32_t(pieces);
-  const Eigen::MatrixXd& c = trajectory.coefficients();
+  const auto& c = trajectory.coefficients();
   for (std::size_t i = 0; i < pieces; ++i) {
     out.durations[i] = trajectory.durations()[Eigen::Index(i)];
     for (int j = 0; j < MincoSnap::kCoefficients; ++j)

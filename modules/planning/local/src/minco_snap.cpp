@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "flyco/planning/minco_snap.hpp"
 
+#include <cassert>
+
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -57,7 +60,11 @@ double snap_weight(int a, int b, double t) {
 
 }  // namespace
 
+MincoSnap::MincoSnap() { system_.reserve(std::size_t(kN) * kMaxPieces, kLower, kUpper); }
+
 void MincoSnap::reset(const BoundaryState& head, const BoundaryState& tail, std::size_t pieces) {
+  assert(pieces <= kMaxPieces);
+  pieces = std::min(pieces, kMaxPieces);
   head_ = head;
   tail_ = tail;
   pieces_ = pieces;
@@ -157,7 +164,7 @@ void MincoSnap::propagate(Eigen::Ref<Eigen::MatrixXd> grad_coefficients, const E
                           Eigen::Ref<Eigen::MatrixXd> grad_points, Eigen::Ref<Eigen::VectorXd> grad_durations_total) const {
   // lambda = M^-T dJ/dc, in place.
   system_.solve_transposed(grad_coefficients);
-  const Eigen::MatrixXd& lambda = grad_coefficients;
+  const auto& lambda = grad_coefficients;  // a view: binding it to a MatrixXd would copy
   grad_durations_total = grad_durations;
   for (std::size_t i = 0; i + 1 < pieces_; ++i) {
     grad_points.row(Eigen::Index(i)) = lambda.row(Eigen::Index(value_row(i)));

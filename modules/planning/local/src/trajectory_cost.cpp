@@ -31,6 +31,12 @@ double time_derivative(double tau) {
 
 double tau_of(double t) { return t >= 1 ? -1 + std::sqrt(2 * t - 1) : 1 - std::sqrt(2 / t - 1); }
 
+TrajectoryCost::TrajectoryCost() {
+  path_.reserve(MincoSnap::kMaxPieces);
+  free_.reserve(MincoSnap::kMaxPieces);
+  initial_durations_.reserve(MincoSnap::kMaxPieces);
+}
+
 void TrajectoryCost::setup(const MincoSnap::BoundaryState& head, const MincoSnap::BoundaryState& tail,
                            const std::vector<LocalPathPoint>& points, const std::vector<double>& durations,
                            const ClearanceField* field, const TrajectoryLimits& limits, const TrajectoryWeights& weights) {

@@ -3,7 +3,8 @@
 // LU factorisation of a square banded matrix without pivoting, and solves with it and with its
 // transpose. MINCO's coefficient system (paper, Eq. 15) is banded and, for positive durations,
 // solvable without pivoting; a dense LU would cost O(n^3) per optimiser iteration instead of
-// O(n * lower * upper). Storage is allocated in reset() and reused: no allocation per solve.
+// O(n * lower * upper). Storage is allocated in reserve() (or the first reset() that needs more)
+// and reused: no allocation per reset or solve.
 #include <Eigen/Core>
 #include <cstddef>
 #include <vector>
@@ -12,6 +13,8 @@ namespace flyco::planning {
 
 class BandedLu {
  public:
+  // Room for an n x n matrix with the same band, so that later resets do not allocate.
+  void reserve(std::size_t n, std::size_t lower, std::size_t upper) { band_.reserve(n * (lower + upper + 1)); }
   // An n x n matrix with `lower` sub- and `upper` super-diagonals, all zero.
   void reset(std::size_t n, std::size_t lower, std::size_t upper);
   void set_zero();

@@ -25,7 +25,7 @@ namespace flyco::planning {
 
 struct LocalPlannerConfig {
   double horizon = 10.0;           // m, H (paper, Implementation Details)
-  std::size_t max_points = 48;     // path points in one horizon, A* corners included
+  std::size_t max_points = 48;     // path points in one horizon, A* corners included (at most 48)
   TrajectoryLimits limits;         // the hard limits the result is checked against
   double optimise_to = 0.95;       // share of each limit the soft penalties aim for
   double clearance_margin = 0.25;  // m added to the drone radius while optimising
@@ -78,7 +78,10 @@ class LocalPlanner {
   const std::vector<LocalPathPoint>& points() const { return points_; }
 
  private:
-  platform::Status check(const LocalPlannerMap& map);
+  // Samples the trajectory against the hard limits into stats_ and worst_; true when it keeps
+  // them all. breach() says which it broke, and where.
+  bool check(const LocalPlannerMap& map);
+  platform::Status breach() const;
   void apply_arrival_hints();
 
   LocalPlannerConfig config_;
@@ -91,6 +94,10 @@ class LocalPlanner {
   std::vector<Eigen::Vector3f> detour_;
   Eigen::VectorXd x_, gradient_;
   LocalPlanStats stats_;
+  struct {
+    Eigen::Vector3d clearance_at = Eigen::Vector3d::Zero(), dynamic_at = Eigen::Vector3d::Zero();
+    const char* dynamic_kind = "";
+  } worst_;
 };
 
 }  // namespace flyco::planning

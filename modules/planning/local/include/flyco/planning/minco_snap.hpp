@@ -11,7 +11,9 @@
 // dJ/dq_i is lambda's row of the equation p_i(T_i) = q_i, and the durations get
 // -lambda^T (dM/dT_i) c on top of their explicit partials (propagate()).
 //
-// Buffers are sized in reset(); generate() and the gradient calls do not allocate.
+// Storage for up to kMaxPieces pieces is part of the object (fixed-capacity Eigen matrices) and
+// the banded system's is reserved at construction: reset(), generate() and the gradient calls
+// do not allocate.
 #include <Eigen/Core>
 #include <cstddef>
 
@@ -23,9 +25,17 @@ class MincoSnap {
  public:
   static constexpr int kCoefficients = 8;  // degree 7
   static constexpr int kDim = 5;           // x, y, z, pitch, yaw
+  static constexpr std::size_t kMaxPieces = 64;
   using Row = Eigen::Matrix<double, 1, kDim>;
+  // Up to 8 kMaxPieces rows of kDim, and up to kMaxPieces durations, stored in place.
+  using Coefficients = Eigen::Matrix<double, Eigen::Dynamic, kDim, Eigen::ColMajor, kCoefficients * int(kMaxPieces), kDim>;
+  using PieceVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, int(kMaxPieces), 1>;
+  using PointMatrix = Eigen::Matrix<double, Eigen::Dynamic, kDim, Eigen::ColMajor, int(kMaxPieces), kDim>;
+
+  MincoSnap();
   using BoundaryState = Eigen::Matrix<double, 4, kDim>;  // rows: value, 1st, 2nd, 3rd derivative
 
+  // `pieces` at most kMaxPieces.
   void reset(const BoundaryState& head, const BoundaryState& tail, std::size_t pieces);
   std::size_t pieces() const { return pieces_; }
 
@@ -34,8 +44,8 @@ class MincoSnap {
   bool generate(const Eigen::Ref<const Eigen::MatrixXd>& points, const Eigen::Ref<const Eigen::VectorXd>& durations);
 
   // Rows 8 i .. 8 i + 7 are piece i's coefficients of t^0 .. t^7.
-  const Eigen::MatrixXd& coefficients() const { return coefficients_; }
-  const Eigen::VectorXd& durations() const { return durations_; }
+  const Coefficients& coefficients() const { return coefficients_; }
+  const PieceVector& durations() const { return durations_; }
   double total_duration() const { return durations_.sum(); }
 
   // The `derivative`-th derivative (0..7) of piece i at t in [0, T_i].
@@ -60,8 +70,8 @@ class MincoSnap {
   BoundaryState head_ = BoundaryState::Zero(), tail_ = BoundaryState::Zero();
   std::size_t pieces_ = 0;
   BandedLu system_;
-  Eigen::MatrixXd coefficients_;
-  Eigen::VectorXd durations_;
+  Coefficients coefficients_;
+  PieceVector durations_;
 };
 
 }  // namespace flyco::planning

@@ -58,8 +58,11 @@ struct LocalPathPoint {
 
 class TrajectoryCost final : public DifferentiableObjective {
  public:
+  // Room for MincoSnap::kMaxPieces points, so setup() and evaluate() do not allocate.
+  TrajectoryCost();
   // `points` are the path after the start (the head state's position); the last one is the end
   // of the horizon, where the trajectory arrives with the tail state. `durations` initial T_i.
+  // At most MincoSnap::kMaxPieces points.
   void setup(const MincoSnap::BoundaryState& head, const MincoSnap::BoundaryState& tail,
              const std::vector<LocalPathPoint>& points, const std::vector<double>& durations,
              const ClearanceField* field, const TrajectoryLimits& limits, const TrajectoryWeights& weights);
@@ -95,8 +98,9 @@ class TrajectoryCost final : public DifferentiableObjective {
   TrajectoryLimits limits_;
   TrajectoryWeights weights_;
   std::vector<double> initial_durations_;
-  Eigen::MatrixXd points_, grad_c_, grad_points_;
-  Eigen::VectorXd durations_, grad_t_, grad_t_total_;
+  MincoSnap::PointMatrix points_, grad_points_;
+  MincoSnap::Coefficients grad_c_;
+  MincoSnap::PieceVector durations_, grad_t_, grad_t_total_;
   Terms terms_;
 };
 
