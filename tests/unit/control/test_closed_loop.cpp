@@ -28,6 +28,10 @@ class VehicleLink final : public hal::FlightController {
   platform::Status take_off() override { return vehicle_.take_off() ? platform::Status::ok() : platform::Status::error("not on the ground"); }
   platform::Status land() override { return vehicle_.land() ? platform::Status::ok() : platform::Status::error("not in the air"); }
   platform::Status command_velocity(const hal::VelocityCommand& c) override {
+    if (!c.velocity.finite() || !std::isfinite(c.yaw_rate)) ++non_finite;
+    top_speed = std::max(top_speed, std::hypot(c.velocity.x, c.velocity.y, c.velocity.z));
+    top_climb = std::max(top_climb, std::abs(c.velocity.z));
+    top_yaw_rate = std::max(top_yaw_rate, std::abs(c.yaw_rate));
     vehicle_.command(c);
     return platform::Status::ok();
   }
@@ -48,6 +52,9 @@ class VehicleLink final : public hal::FlightController {
     return t;
   }
   platform::Nanos now{0};
+  // What reached the "flight controller".
+  double top_speed = 0, top_climb = 0, top_yaw_rate = 0;
+  int non_finite = 0;
 
  private:
   hal::sim::VehicleSim& vehicle_;
@@ -65,21 +72,25 @@ planning::GlobalPath zigzag() {
 
 struct FlightResult {
   double rms = 0, max = 0;
+  double top_speed = 0, top_climb = 0, top_yaw_rate = 0;  // commanded
+  int non_finite = 0;
+  hal::Vec3 end_position, end_velocity;
+  bool braking = false;
+  ControlHold hold = ControlHold::kInactive;
   std::uint32_t viewpoints_passed = 0;
   double worst_viewpoint_miss = 0;  // m, the aircraft's closest approach to its worst viewpoint
   bool complete = false;
   std::uint64_t brakes = 0;
 };
 
-FlightResult fly(hal::sim::VehicleConfig vehicle_config, bool use_observer) {
+FlightResult fly(hal::sim::VehicleConfig vehicle_config, bool use_observer, const planning::LocalPlannerMap& map,
+                 const planning::GlobalPath& route, platform::Nanos limit = std::chrono::seconds(90)) {
   hal::sim::VehicleSim vehicle(vehicle_config, {0, 0, 0}, 0);
   VehicleLink fc(vehicle);
   planning::LocalPlanningStage planner;
   ControlStageConfig control_config;
   control_config.tracker.use_observer = use_observer;
   ControlStage control(control_config, fc, nullptr, planner.output());
-  const test::BoxWorld open;
-  const planning::GlobalPath route = zigzag();
   std::vector<double> closest(route.count, 1e9);
 
   vehicle.take_off();
@@ -90,7 +101,7 @@ FlightResult fly(hal::sim::VehicleConfig vehicle_config, bool use_observer) {
     now += step;
   }
   control.set_active(true);
-  const platform::Nanos end = now + 90s;
+  const platform::Nanos end = now + limit;
   for (; now < end && !(planner.stats().route_complete && now.count() % 1000000000 == 0 &&
                         vehicle.state().velocity.x * vehicle.state().velocity.x < 1e-4);
        now += step) {
@@ -101,7 +112,7 @@ FlightResult fly(hal::sim::VehicleConfig vehicle_config, bool use_observer) {
       measured.position = {s.position.x, s.position.y, s.position.z};
       measured.velocity = {s.velocity.x, s.velocity.y, s.velocity.z};
       measured.yaw = s.yaw;
-      (void)planner.run_cycle(measured, route, open, now);
+      (void)planner.run_cycle(measured, route, map, now);
     }
     if (now.count() % 20'000'000 == 0) control.step(now);
     vehicle.step(1e-9 * double(step.count()), nullptr);
@@ -116,11 +127,19 @@ FlightResult fly(hal::sim::VehicleConfig vehicle_config, bool use_observer) {
   r.complete = planner.stats().route_complete;
   r.brakes = planner.stats().brakes;
   for (double c : closest) r.worst_viewpoint_miss = std::max(r.worst_viewpoint_miss, c);
+  r.top_speed = fc.top_speed;
+  r.top_climb = fc.top_climb;
+  r.top_yaw_rate = fc.top_yaw_rate;
+  r.non_finite = fc.non_finite;
+  r.end_position = vehicle.state().position;
+  r.end_velocity = vehicle.state().velocity;
+  r.braking = planner.stats().braking;
+  r.hold = control.stats().hold;
   return r;
 }
 
 TEST(ClosedLoop, CalmAirPassesEveryViewpoint) {
-  const FlightResult r = fly({}, true);
+  const FlightResult r = fly({}, true, test::BoxWorld{}, zigzag());
   std::printf("calm: tracking error rms %.3f m, max %.3f m; worst viewpoint miss %.3f m\n", r.rms, r.max, r.worst_viewpoint_miss);
   EXPECT_TRUE(r.complete);
   EXPECT_EQ(r.viewpoints_passed, 5U);
@@ -135,7 +154,8 @@ TEST(ClosedLoop, TheObserverReducesTrackingErrorInGustyWind) {
   windy.gust_sigma = 1.5;
   windy.gust_time_constant = 2.0;
   windy.seed = 7;
-  const FlightResult pid = fly(windy, false), eso = fly(windy, true);
+  const test::BoxWorld open;
+  const FlightResult pid = fly(windy, false, open, zigzag()), eso = fly(windy, true, open, zigzag());
   std::printf("gusty wind (4 m/s mean, 1.5 m/s gusts): tracking error rms %.3f m with PID, %.3f m with PID + ESO (%.0f%% less); "
               "max %.3f m vs %.3f m; worst viewpoint miss %.3f m vs %.3f m\n",
               pid.rms, eso.rms, 100 * (1 - eso.rms / pid.rms), pid.max, eso.max, pid.worst_viewpoint_miss, eso.worst_viewpoint_miss);
@@ -143,6 +163,28 @@ TEST(ClosedLoop, TheObserverReducesTrackingErrorInGustyWind) {
   EXPECT_TRUE(eso.complete);
   EXPECT_LT(eso.rms, 0.7 * pid.rms);
   EXPECT_LT(eso.max, pid.max);
+}
+
+// A wall with no way round across the route, seen from the start: the planner cannot pass it, so
+// the aircraft flies what it can and then brakes and hovers short of the wall; nothing the
+// flight controller receives breaks a limit or is non-finite.
+TEST(ClosedLoop, AWallAcrossTheRouteEndsInABrakeShortOfItWithEveryCommandWithinLimits) {
+  const test::BoxWorld walled({{{12, -30, -5}, {12.4, 30, 30}}});
+  const FlightResult r = fly({}, true, walled, zigzag(), 30s);
+  const TrackerConfig limits;
+  std::printf("wall: stopped at x = %.2f m (the wall at 12 m), %.3f m/s; commands: top speed %.2f m/s, climb %.2f m/s, "
+              "yaw rate %.1f deg/s\n",
+              r.end_position.x, std::hypot(r.end_velocity.x, r.end_velocity.y, r.end_velocity.z), r.top_speed, r.top_climb,
+              r.top_yaw_rate * 180 / M_PI);
+  EXPECT_TRUE(r.braking);
+  EXPECT_EQ(r.hold, ControlHold::kPlannerBrake);
+  EXPECT_LT(r.end_position.x, 12 - 0.55);
+  EXPECT_GT(r.end_position.x, 8.0) << "it flew the part of the route it could";
+  EXPECT_LT(std::hypot(r.end_velocity.x, r.end_velocity.y, r.end_velocity.z), 0.05) << "hovering";
+  EXPECT_LE(r.top_speed, limits.max_speed + 1e-9);
+  EXPECT_LE(r.top_climb, limits.max_climb_rate + 1e-9);
+  EXPECT_LE(r.top_yaw_rate, limits.max_yaw_rate + 1e-9);
+  EXPECT_EQ(r.non_finite, 0);
 }
 
 }  // namespace
