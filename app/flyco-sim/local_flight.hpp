@@ -44,6 +44,10 @@ class LocalFlight {
 
   // Local planning thread, at 20 Hz.
   void plan_cycle(platform::Nanos now) {
+    // Until the mission hands control over (after take-off) the flight controller flies alone:
+    // a plan from its climb would leave a reference the controller must then catch up with.
+    // The first plan starts from where the aircraft is when control begins.
+    if (!control_.active()) return;
     map_.use(grids_.acquire());
     routes_.read(route_);
     const hal::FcTelemetry t = fc_.telemetry();

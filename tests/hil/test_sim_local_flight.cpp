@@ -115,6 +115,8 @@ TEST(SimLocalFlight, FliesARouteThroughTreesWithNoCollisionAndEveryViewpointPass
     EXPECT_LT(pitch_error[i], 3.0) << "viewpoint " << i;
     EXPECT_LT(heading_error[i], 5.0) << "viewpoint " << i;
   }
+  EXPECT_LT(cs.max_error, 0.3) << "tracking error, control handed over after take-off";
+  EXPECT_EQ(ls.brakes, 0U);
   EXPECT_EQ(cs.watchdog_trips, 0U);
   EXPECT_EQ(cs.non_finite, 0U);
   EXPECT_EQ(local_loop.cycles > 0, true);

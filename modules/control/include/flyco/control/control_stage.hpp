@@ -58,6 +58,7 @@ class ControlStage {
 
   // Mission thread: hand control to the stage (true) or take it back (false).
   void set_active(bool active) { active_.store(active, std::memory_order_release); }
+  bool active() const { return active_.load(std::memory_order_acquire); }
 
   // Control thread, every period.
   void step(platform::Nanos now);
