@@ -2,18 +2,18 @@
 #pragma once
 // The local planner's runtime wrapper, run by the 20 Hz thread (paper, "Planning Framework
 // Overview"): each cycle it advances along the newest global path, replans from where the
-// trajectory in use says the drone is now (so position, velocity and acceleration stay
-// continuous across replans), and publishes the result for the controller.
+// trajectory in use says the drone is now (position through jerk, and the angles' derivatives,
+// stay continuous across replans), and publishes the result for the controller.
 //
-// What happens when a cycle fails (paper's framework leaves it to the implementation; these are
-// the rules an integrator can rely on):
+// What happens when a cycle fails (the paper's framework leaves it to the implementation; these
+// are the rules an integrator can rely on):
 //   - the trajectory in use stays valid until a new one replaces it: a failed replan keeps it,
 //     as long as the current map shows no collision on it within the stopping distance;
-//   - every cycle publishes (the new trajectory, or the one in use again), so the controller's
-//     watchdog sees a live planner;
 //   - otherwise (no feasible trajectory and none in use, or an obstacle within stopping
 //     distance) the stage publishes a brake: the controller stops the aircraft and hovers, and
-//     the log says why. The stage keeps trying to plan from the measured state and resumes.
+//     the log says why. The stage keeps trying to plan from the measured state and resumes;
+//   - every cycle publishes (the new trajectory, the one in use again, or the brake), so the
+//     controller's watchdog sees a live planner.
 // Progress: a global path point counts as passed when the trajectory in use has passed the time
 // at which it goes through that point. A new route (new cycle) starts again from its first
 // point. Within commit_time of the next path point the trajectory in use is flown into it
