@@ -55,8 +55,7 @@ class LocalFlight {
     planning::LocalState measured;
     measured.position = {t.position.x, t.position.y, t.position.z};
     measured.velocity = {t.velocity.x, t.velocity.y, t.velocity.z};
-    const double yaw = std::atan2(2 * (t.attitude.w * t.attitude.z + t.attitude.x * t.attitude.y),
-                                  1 - 2 * (t.attitude.y * t.attitude.y + t.attitude.z * t.attitude.z));
+    const double yaw = hal::yaw_of(t.attitude);
     measured.pitch = g.valid ? g.pitch : 0.0;
     measured.yaw = yaw + (g.valid ? g.yaw : 0.0);
     (void)planner_.run_cycle(measured, route_, map_, now);

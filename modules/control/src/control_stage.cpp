@@ -7,11 +7,6 @@
 namespace flyco::control {
 namespace {
 
-double seconds(platform::Nanos d) { return double(d.count()) * 1e-9; }
-
-// Heading (rad, CCW from east) of the body x axis of a body FLU -> world ENU quaternion.
-double yaw_of(const hal::Quat& q) { return std::atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z)); }
-
 bool finite(const ControlCommand& c) {
   return c.velocity.velocity.finite() && std::isfinite(c.velocity.yaw_rate) && std::isfinite(c.gimbal_pitch) &&
          std::isfinite(c.gimbal_yaw);
@@ -47,7 +42,7 @@ void ControlStage::hold(ControlHold why) {
 void ControlStage::step(platform::Nanos now) {
   const platform::Nanos cpu0 = platform::cpu_stopwatch_now();
   ++stats_.cycles;
-  const double dt = last_step_.count() > 0 ? std::clamp(seconds(now - last_step_), 1e-3, 0.1) : 0.02;
+  const double dt = last_step_.count() > 0 ? std::clamp(platform::to_seconds(now - last_step_), 1e-3, 0.1) : 0.02;
   last_step_ = now;
   std::uint64_t version = 0;
   if (trajectories_.version() != trajectory_version_ && trajectories_.read(trajectory_, version))
@@ -72,8 +67,8 @@ void ControlStage::step(platform::Nanos now) {
       const Eigen::Vector3d position(t.position.x, t.position.y, t.position.z);
       const Eigen::Vector3d velocity(t.velocity.x, t.velocity.y, t.velocity.z);
       if (!tracking_) tracker_.reset(position);
-      const planning::TrajectorySample ref = planning::sample_trajectory(trajectory_, seconds(now - trajectory_.t_start));
-      const ControlCommand c = tracker_.update(ref, position, velocity, yaw_of(t.attitude), dt);
+      const planning::TrajectorySample ref = planning::sample_trajectory(trajectory_, platform::to_seconds(now - trajectory_.t_start));
+      const ControlCommand c = tracker_.update(ref, position, velocity, hal::yaw_of(t.attitude), dt);
       if (!finite(c)) {
         ++stats_.non_finite;
         hold(ControlHold::kNonFiniteCommand);
@@ -92,7 +87,7 @@ void ControlStage::step(platform::Nanos now) {
     }
   }
   const platform::Nanos took = platform::cpu_stopwatch_now() - cpu0;
-  stats_.max_ms = std::max(stats_.max_ms, seconds(took) * 1e3);
+  stats_.max_ms = std::max(stats_.max_ms, platform::to_seconds(took) * 1e3);
   if (took > config_.budget) ++stats_.overruns;
 }
 

@@ -22,8 +22,13 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
+// The replacement new takes its memory from malloc, so free is the matching release; GCC cannot
+// see that pairing across the replaced operators.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace flyco::planning {
 namespace {
@@ -44,17 +49,7 @@ TEST(LocalPlanningAllocations, ACycleAllocatesNothingOnceRunning) {
   for (platform::Nanos now{0}; now < 60s && !stage.stats().route_complete; now += 50ms) {
     LocalTrajectory in_use;
     if (stage.output().read(in_use) && in_use.mode == TrajectoryMode::kFollow) {
-      const TrajectorySample r = sample_trajectory(in_use, 1e-9 * double((now - in_use.t_start).count()));
-      state.position = r.position;
-      state.velocity = r.velocity;
-      state.acceleration = r.acceleration;
-      state.jerk = r.jerk;
-      state.pitch = r.pitch;
-      state.yaw = r.heading;
-      state.pitch_rate = r.pitch_rate;
-      state.yaw_rate = r.heading_rate;
-      state.angle_acceleration = r.angle_acceleration;
-      state.angle_jerk = r.angle_jerk;
+      state = state_on(sample_trajectory(in_use, 1e-9 * double((now - in_use.t_start).count())));
     }
     const bool warm = now >= 1s;  // the first cycles may size what is sized lazily
     const std::uint64_t before = allocations.load();

@@ -22,7 +22,7 @@ using test::BoxWorld;
 
 constexpr platform::Nanos kPeriod = 50ms;
 
-double seconds(platform::Nanos d) { return double(d.count()) * 1e-9; }
+using platform::to_seconds;
 
 GlobalPath make_route(std::initializer_list<GlobalPathPoint> points) {
   GlobalPath p;
@@ -39,21 +39,6 @@ GlobalPath door_route() {
                      {12, 0, 2, -0.2F, 0, -1},
                      {16, 2, 2.5F, -0.4F, 0.8F, 3},
                      {20, 0, 2, -0.2F, -0.5F, 4}});
-}
-
-LocalState state_of(const TrajectorySample& r) {
-  LocalState s;
-  s.position = r.position;
-  s.velocity = r.velocity;
-  s.acceleration = r.acceleration;
-  s.jerk = r.jerk;
-  s.angle_acceleration = r.angle_acceleration;
-  s.angle_jerk = r.angle_jerk;
-  s.pitch = r.pitch;
-  s.yaw = r.heading;
-  s.pitch_rate = r.pitch_rate;
-  s.yaw_rate = r.heading_rate;
-  return s;
 }
 
 LocalState hovering(double x, double y, double z) {
@@ -73,7 +58,7 @@ platform::Nanos fly_ideal(LocalPlanningStage& stage, const GlobalPath& path, con
     LocalTrajectory in_use;
     const bool had = stage.output().read(in_use) && in_use.mode == TrajectoryMode::kFollow;
     if (had) {
-      now_state = state_of(sample_trajectory(in_use, seconds(now - in_use.t_start)));
+      now_state = state_on(sample_trajectory(in_use, to_seconds(now - in_use.t_start)));
     } else {  // braked or nothing yet: at rest where it is
       now_state.velocity.setZero();
       now_state.acceleration.setZero();
@@ -104,13 +89,13 @@ TEST(LocalPlanningStage, FliesARouteLongerThanTheHorizonContinuouslyThroughEvery
     last_sequence = out.sequence;
     EXPECT_EQ(out.mode, TrajectoryMode::kFollow) << stage.last_error();
     if (before != nullptr && out.t_start == now) {  // a replan: it starts where the old one is now
-      const TrajectorySample a = sample_trajectory(*before, seconds(now - before->t_start));
+      const TrajectorySample a = sample_trajectory(*before, to_seconds(now - before->t_start));
       const TrajectorySample b = sample_trajectory(out, 0);
       worst_jump = std::max({worst_jump, (a.position - b.position).norm(), (a.velocity - b.velocity).norm(),
                              (a.acceleration - b.acceleration).norm(), (a.jerk - b.jerk).norm(), std::abs(a.pitch - b.pitch)});
     }
     for (int k = 0; k < 10; ++k) {  // the reference between this cycle and the next
-      const TrajectorySample r = sample_trajectory(out, seconds(now - out.t_start) + 0.005 * k);
+      const TrajectorySample r = sample_trajectory(out, to_seconds(now - out.t_start) + 0.005 * k);
       Eigen::Vector3d g;
       top_speed = std::max(top_speed, r.velocity.norm());
       min_clearance = std::min(min_clearance, world.distance(r.position, g));
@@ -160,7 +145,7 @@ TEST(LocalPlanningStage, AFailedReplanKeepsTheTrajectoryUntilTheObstacleIsWithin
     if (out.mode != TrajectoryMode::kBrake) return true;
     kept_before_brake = stage.stats().kept;
     if (before != nullptr) {
-      const TrajectorySample r = sample_trajectory(*before, seconds(now - before->t_start));
+      const TrajectorySample r = sample_trajectory(*before, to_seconds(now - before->t_start));
       braked_at = r.position.x();
       speed_at_brake = r.velocity.norm();
     }

@@ -19,4 +19,8 @@ struct Quat {
   }
 };
 
+// Heading (rad, counter-clockwise from east) of the body x axis of a body FLU -> world ENU
+// rotation.
+inline double yaw_of(const Quat& q) { return std::atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z)); }
+
 }  // namespace flyco::hal

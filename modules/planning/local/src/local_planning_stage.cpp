@@ -8,7 +8,7 @@
 namespace flyco::planning {
 namespace {
 
-double seconds(platform::Nanos d) { return double(d.count()) * 1e-9; }
+using platform::to_seconds;
 
 bool finite(const LocalState& s) {
   return s.position.allFinite() && s.velocity.allFinite() && s.acceleration.allFinite() && s.jerk.allFinite() && s.angle_acceleration.allFinite() && s.angle_jerk.allFinite() && std::isfinite(s.pitch) &&
@@ -24,7 +24,7 @@ LocalPlanningStage::LocalPlanningStage(LocalStageConfig config) : config_(config
 
 void LocalPlanningStage::advance_progress(const GlobalPath& path, platform::Nanos now) {
   if (message_.mode != TrajectoryMode::kFollow || in_use_cycle_ != route_cycle_) return;
-  const double elapsed = seconds(now - message_.t_start);
+  const double elapsed = to_seconds(now - message_.t_start);
   for (std::size_t i = 0; i < in_use_sources_.size() && in_use_times_[i] <= elapsed; ++i) {
     const std::int32_t source = in_use_sources_[i];
     if (source < 0 || std::uint32_t(source) < stats_.next_point || std::uint32_t(source) >= path.count) continue;
@@ -35,14 +35,14 @@ void LocalPlanningStage::advance_progress(const GlobalPath& path, platform::Nano
 
 double LocalPlanningStage::next_point_due(platform::Nanos now) const {
   if (message_.mode != TrajectoryMode::kFollow || in_use_cycle_ != route_cycle_) return -1;
-  const double elapsed = seconds(now - message_.t_start);
+  const double elapsed = to_seconds(now - message_.t_start);
   for (std::size_t i = 0; i < in_use_sources_.size(); ++i)
     if (in_use_sources_[i] >= 0 && std::uint32_t(in_use_sources_[i]) >= stats_.next_point) return in_use_times_[i] - elapsed;
   return -1;
 }
 
 bool LocalPlanningStage::clear_until(const LocalPlannerMap& map, platform::Nanos now, double until) const {
-  const double elapsed = seconds(now - message_.t_start);
+  const double elapsed = to_seconds(now - message_.t_start);
   Eigen::Vector3d unused;
   for (double t = elapsed; t <= elapsed + until + config_.check_step; t += config_.check_step)
     if (map.distance(sample_trajectory(message_, std::min(t, elapsed + until)).position, unused) < config_.planner.limits.clearance)
@@ -50,12 +50,7 @@ bool LocalPlanningStage::clear_until(const LocalPlannerMap& map, platform::Nanos
   return true;
 }
 
-LocalState LocalPlanningStage::start_state(const LocalState& measured, platform::Nanos now) const {
-  if (message_.mode != TrajectoryMode::kFollow) return measured;
-  const TrajectorySample r = sample_trajectory(message_, seconds(now - message_.t_start));
-  // Far from the reference (a gust, a brake that was not planned), planning from it would ask
-  // the controller for a jump: start from where the aircraft is instead.
-  if (!((r.position - measured.position).norm() <= config_.max_tracking_error)) return measured;
+LocalState state_on(const TrajectorySample& r) {
   LocalState s;
   s.position = r.position;
   s.velocity = r.velocity;
@@ -70,14 +65,25 @@ LocalState LocalPlanningStage::start_state(const LocalState& measured, platform:
   return s;
 }
 
+LocalState LocalPlanningStage::start_state(const LocalState& measured, platform::Nanos now, bool& on_reference) const {
+  on_reference = false;
+  if (message_.mode != TrajectoryMode::kFollow) return measured;
+  const TrajectorySample r = sample_trajectory(message_, to_seconds(now - message_.t_start));
+  // Far from the reference (a gust, a brake that was not planned), planning from it would ask
+  // the controller for a jump: start from where the aircraft is instead.
+  if (!((r.position - measured.position).norm() <= config_.max_tracking_error)) return measured;
+  on_reference = true;
+  return state_on(r);
+}
+
 bool LocalPlanningStage::collision_ahead(const LocalPlannerMap& map, const LocalState& measured, platform::Nanos now) const {
   const double speed = measured.velocity.allFinite() ? measured.velocity.norm() : 0.0;
   // The next check is a cycle away: what is clear now must stay clear for one more cycle of travel.
   // And the samples are a check_step apart: one more step of travel covers the gap between them.
-  const double stopping = speed * (config_.reaction_time + seconds(config_.budget) + config_.check_step) +
+  const double stopping = speed * (config_.reaction_time + to_seconds(config_.budget) + config_.check_step) +
                           speed * speed / (2 * config_.brake_deceleration);
   const double radius = config_.planner.limits.clearance;
-  const double elapsed = seconds(now - message_.t_start);
+  const double elapsed = to_seconds(now - message_.t_start);
   TrajectorySample previous = sample_trajectory(message_, elapsed);
   double travelled = 0;
   // Sampled until the stopping distance is covered (at least the point the aircraft is at).
@@ -134,10 +140,11 @@ platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const
     // fresh optimisation each time, and could put the arrival off forever.
     ++stats_.held;
   } else {
-    const LocalState start = start_state(measured, now);
-    if (message_.mode == TrajectoryMode::kFollow && start.position == sample_trajectory(message_, seconds(now - message_.t_start)).position)
+    bool on_reference = false;
+    const LocalState start = start_state(measured, now, on_reference);
+    if (on_reference)
       for (std::size_t i = 0; i < in_use_sources_.size(); ++i)  // warm start from the trajectory in use
-        if (in_use_sources_[i] >= 0) planner_.hint_arrival(in_use_sources_[i], in_use_times_[i] - seconds(now - message_.t_start));
+        if (in_use_sources_[i] >= 0) planner_.hint_arrival(in_use_sources_[i], in_use_times_[i] - to_seconds(now - message_.t_start));
     status = planner_.plan(start, path, stats_.next_point, map);
     if (status.is_ok()) {
       if (!store_trajectory(planner_.trajectory(), now, message_)) {
@@ -166,7 +173,7 @@ platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const
     if (failure_log_.allow(now, suppressed))
       FLYCO_LOG_WARN("local", "%s (%llu similar failures held back)", last_error_.c_str(), (unsigned long long)suppressed);
     const bool usable = message_.mode == TrajectoryMode::kFollow && finite(measured) && path.count > 0 &&
-                        !sample_trajectory(message_, seconds(now - message_.t_start)).finished;
+                        !sample_trajectory(message_, to_seconds(now - message_.t_start)).finished;
     if (usable && !collision_ahead(map, measured, now)) {
       ++stats_.kept;  // the trajectory in use stays until a new one replaces it
     } else if (usable) {
@@ -182,7 +189,7 @@ platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const
   // tells a live planner from a dead one by the message time.
   publish(now);
   const platform::Nanos took = platform::cpu_stopwatch_now() - cpu0;
-  stats_.last_ms = seconds(took) * 1e3;
+  stats_.last_ms = to_seconds(took) * 1e3;
   stats_.max_ms = std::max(stats_.max_ms, stats_.last_ms);
   if (took > config_.budget) ++stats_.overruns;
   stats_out_.publish(stats_);

@@ -12,6 +12,9 @@ namespace flyco::platform {
 // the run for the simulated one), in nanoseconds.
 using Nanos = std::chrono::nanoseconds;
 
+// For arithmetic in seconds (trajectory time, control steps).
+inline double to_seconds(Nanos d) noexcept { return double(d.count()) * 1e-9; }
+
 class Clock {
  public:
   virtual ~Clock() = default;

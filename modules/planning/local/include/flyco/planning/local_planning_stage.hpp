@@ -54,6 +54,9 @@ struct LocalStageStats {
   bool route_complete = false;
 };
 
+// The state a replan starts from when the aircraft is on the reference `r`.
+LocalState state_on(const TrajectorySample& r);
+
 class LocalPlanningStage {
  public:
   explicit LocalPlanningStage(LocalStageConfig config = {});
@@ -77,7 +80,9 @@ class LocalPlanningStage {
   double next_point_due(platform::Nanos now) const;
   // Whether the trajectory in use keeps the drone radius for the next `until` seconds.
   bool clear_until(const LocalPlannerMap& map, platform::Nanos now, double until) const;
-  LocalState start_state(const LocalState& measured, platform::Nanos now) const;
+  // The reference now, or `measured` when there is none or the aircraft is too far from it;
+  // `on_reference` says which.
+  LocalState start_state(const LocalState& measured, platform::Nanos now, bool& on_reference) const;
   // Whether the trajectory in use meets an obstacle within the stopping distance from `now`.
   bool collision_ahead(const LocalPlannerMap& map, const LocalState& measured, platform::Nanos now) const;
   void publish(platform::Nanos now);
