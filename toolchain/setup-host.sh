@@ -26,6 +26,8 @@ library_packages=(
   liblzf-dev            # binary_compressed PCD files in tests/bench/pcd_points.hpp
   liblbfgs-dev          # the L-BFGS baseline in tests/bench/bench_local_planner (not linked onboard)
   libcgal-dev           # closed test meshes by alpha wrapping (tests/tools/make_closed_mesh), host only
+  libzstd-dev           # the prediction link's wire format (modules/prediction)
+  cyclonedds-dev cyclonedds-tools  # the 4G link to the ground station over DDS (platform/dds); idlc
 )
 # Cross toolchain for the Jetson Orin NX and the emulator that runs its tests here.
 cross_packages=(

@@ -69,6 +69,20 @@ if(NOT CMAKE_CROSSCOMPILING)
   flyco_find_opencv_modules(core imgproc imgcodecs videoio video dnn)
 endif()
 
+# zstd (the prediction link's wire format, modules/prediction/src/wire_codec.cpp) and Cyclone
+# DDS (the link itself, platform/dds). Host only until the Jetson sysroot carries them, like
+# OpenCV: the prediction client is not in the cross build yet.
+if(NOT CMAKE_CROSSCOMPILING)
+  find_path(FLYCO_ZSTD_INCLUDE_DIR zstd.h)
+  find_library(FLYCO_ZSTD_LIBRARY zstd)
+  if(FLYCO_ZSTD_INCLUDE_DIR AND FLYCO_ZSTD_LIBRARY)
+    add_library(flyco::zstd UNKNOWN IMPORTED GLOBAL)
+    set_target_properties(flyco::zstd PROPERTIES IMPORTED_LOCATION "${FLYCO_ZSTD_LIBRARY}"
+                          INTERFACE_INCLUDE_DIRECTORIES "${FLYCO_ZSTD_INCLUDE_DIR}")
+  endif()
+  find_package(CycloneDDS QUIET)
+endif()
+
 if(FLYCO_BUILD_TESTS)
   if(CMAKE_CROSSCOMPILING)
     # Debian ships GoogleTest's sources; build them with the cross compiler.

@@ -1,0 +1,15 @@
+# SPDX-License-Identifier: Apache-2.0
+# prediction: the target surface completion the ground station runs (and the drone, when the
+# link is down): the request built from the target map and segmented frames (paper Eq. 5), its
+# compact wire format, the Predictor interface with the geometric back end, and the onboard
+# client. Host only until the Jetson sysroot provides OpenCV and zstd.
+if(TARGET flyco_perception AND TARGET flyco::zstd AND TARGET flyco::opencv_imgcodecs)
+  flyco_library(prediction
+    SOURCES
+      src/wire_codec.cpp
+      src/request_builder.cpp
+    DEPS flyco::perception flyco::common_geometry flyco::platform flyco::opencv_core
+    PRIVATE_DEPS flyco::zstd flyco::opencv_imgcodecs flyco::opencv_imgproc)
+elseif(NOT CMAKE_CROSSCOMPILING)
+  message(WARNING "perception, zstd or OpenCV imgcodecs missing: modules/prediction is not built")
+endif()

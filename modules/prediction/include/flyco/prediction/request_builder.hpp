@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// Builds a PredictionRequest from what perception and mapping hold (paper, "Multi-modal Inputs
+// and Preprocessing"): the target voxels farthest-point-sampled to N_i points; the segmented
+// frame in which the largest fraction of those points projects inside the mask; its camera;
+// the prompt text; then the Eq. 5 normalisation. The frame goes as its masked crop, resized so
+// that its long side is `crop_side` px (the paper's DINO input is 18 x 18 patches of 14 px).
+#include <span>
+#include <vector>
+
+#include "flyco/perception/segmented_frame_buffer.hpp"
+#include "flyco/platform/status.hpp"
+#include "flyco/prediction/prediction_request.hpp"
+
+namespace flyco::prediction {
+
+struct RequestBuilderConfig {
+  std::size_t sample_count = 2048;  // N_i
+  int crop_side = 252;              // px, long side of the crop as sent
+  double crop_margin = 0.08;        // of the mask's box, each side
+  std::size_t max_observers = 16;   // LiDAR positions kept, farthest-point sampled
+  std::size_t min_points = 32;      // fewer target points: nothing to predict from
+};
+
+struct RequestInputs {
+  std::span<const Eigen::Vector3f> target_points;          // world, the target map's voxels
+  std::span<const perception::SegmentedFrame> frames;      // the shared buffer's snapshot
+  std::span<const Eigen::Vector3f> observers;              // world, where the LiDAR saw from
+  double ground_z = std::numeric_limits<double>::quiet_NaN();  // m, world; NaN when unknown
+  const std::string* text = nullptr;
+  std::uint64_t request_id = 0;
+  std::int64_t t_sample_ns = 0;
+};
+
+struct RequestChoice {
+  int frame_index = -1;       // into inputs.frames; -1 when no frame saw the target
+  double mask_fraction = 0;   // of the sampled points that project inside its mask
+};
+
+class RequestBuilder {
+ public:
+  explicit RequestBuilder(RequestBuilderConfig config = {});
+  // Fills `out`. Fails (out untouched) with fewer than min_points target points or a
+  // non-finite point. Without a frame that sees the target the request goes without an image.
+  platform::Status build(const RequestInputs& in, PredictionRequest& out, RequestChoice* choice = nullptr);
+
+  const RequestBuilderConfig& config() const { return config_; }
+
+ private:
+  RequestBuilderConfig config_;
+  std::vector<std::size_t> chosen_;
+  std::vector<float> scratch_;
+  std::vector<Eigen::Vector3f> sampled_;
+};
+
+// The fraction of `points` (world) whose projection lands inside the frame's mask.
+double mask_fraction(const perception::SegmentedFrame& frame, std::span<const Eigen::Vector3f> points);
+
+}  // namespace flyco::prediction

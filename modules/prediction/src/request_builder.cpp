@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "flyco/prediction/request_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "flyco/geometry/farthest_point_sampling.hpp"
+
+namespace flyco::prediction {
+
+using platform::Status;
+
+RequestBuilder::RequestBuilder(RequestBuilderConfig config) : config_(config) {}
+
+double mask_fraction(const perception::SegmentedFrame& frame, std::span<const Eigen::Vector3f> points) {
+  if (points.empty() || frame.mask.empty()) return 0;
+  const auto projector = frame.view.projector();
+  std::size_t inside = 0;
+  for (const auto& p : points) {
+    cv::Point2f px;
+    float depth = 0;
+    if (!projector.project(p, px, depth)) continue;
+    const int x = std::min(int(px.x), frame.mask.cols - 1), y = std::min(int(px.y), frame.mask.rows - 1);
+    if (frame.mask(y, x) != 0) ++inside;
+  }
+  return double(inside) / double(points.size());
+}
+
+namespace {
+
+// The masked crop around the mask's bounding box, long side `side` px, and the intrinsics
+// that go with it.
+void crop_frame(const perception::SegmentedFrame& f, const RequestBuilderConfig& c, PredictionRequest& out,
+                const Normalisation& n) {
+  std::vector<cv::Point> on;
+  cv::findNonZero(f.mask, on);
+  if (on.empty()) return;
+  cv::Rect box = cv::boundingRect(on);
+  const int mx = int(std::ceil(box.width * c.crop_margin)), my = int(std::ceil(box.height * c.crop_margin));
+  box = cv::Rect(box.x - mx, box.y - my, box.width + 2 * mx, box.height + 2 * my) & cv::Rect(0, 0, f.mask.cols, f.mask.rows);
+  const double s = double(c.crop_side) / std::max(box.width, box.height);
+  const cv::Size size(std::max(1, int(std::lround(box.width * s))), std::max(1, int(std::lround(box.height * s))));
+  cv::Mat3b image;
+  cv::Mat1b mask;
+  cv::resize(f.image(box), image, size, 0, 0, s < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::resize(f.mask(box), mask, size, 0, 0, cv::INTER_NEAREST);
+  image.setTo(cv::Scalar::all(0), mask == 0);
+  // Pixel centres move with the resize: u' = (u - x0) * s' where s' is the exact ratio per axis.
+  const double sx = double(size.width) / box.width, sy = double(size.height) / box.height;
+  const auto& k = f.view.intrinsics;
+  out.camera.intrinsics = {size.width, size.height, k.fx * sx, k.fy * sy, (k.cx - box.x) * sx, (k.cy - box.y) * sy};
+  out.camera.local_from_camera = n.to_local(f.view.world_from_camera);
+  out.image = image;
+  out.mask = mask;
+}
+
+}  // namespace
+
+Status RequestBuilder::build(const RequestInputs& in, PredictionRequest& out, RequestChoice* choice) {
+  if (in.target_points.size() < config_.min_points) {
+    return Status::error("prediction request: " + std::to_string(in.target_points.size()) + " target points, fewer than " +
+                         std::to_string(config_.min_points));
+  }
+  for (const auto& p : in.target_points) {
+    if (!p.allFinite()) return Status::error("prediction request: a target point is not finite");
+  }
+  geometry::farthest_point_sample(in.target_points, config_.sample_count, chosen_, scratch_);
+  sampled_.clear();
+  for (std::size_t i : chosen_) sampled_.push_back(in.target_points[i]);
+
+  PredictionRequest req;
+  req.request_id = in.request_id;
+  req.t_sample_ns = in.t_sample_ns;
+  if (in.text != nullptr) req.text = in.text->substr(0, RequestLimits::kMaxTextBytes);
+
+  // Eq. 5: centroid and scale (radius about the centroid) of the sampled target.
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : sampled_) c += p.cast<double>();
+  c /= double(sampled_.size());
+  double r = 0;
+  for (const auto& p : sampled_) r = std::max(r, (p.cast<double>() - c).norm());
+  req.normalisation = {c, std::max(r, 0.05)};
+  req.points.reserve(sampled_.size());
+  for (const auto& p : sampled_) {
+    // The farthest point lands exactly on the unit sphere; rounding must not push it past.
+    Eigen::Vector3f l = req.normalisation.to_local(p.cast<double>());
+    if (l.norm() > 1.0F) l /= l.norm();
+    req.points.push_back(l);
+  }
+  if (std::isfinite(in.ground_z)) req.ground_z = float((in.ground_z - c.z()) / req.normalisation.scale);
+
+  std::vector<Eigen::Vector3f> observers;
+  for (const auto& o : in.observers) {
+    if (o.allFinite()) observers.push_back(o);
+  }
+  if (observers.size() > config_.max_observers) {
+    std::vector<std::size_t> keep;
+    std::vector<float> scratch;
+    geometry::farthest_point_sample(observers, config_.max_observers, keep, scratch);
+    std::vector<Eigen::Vector3f> kept;
+    for (std::size_t i : keep) kept.push_back(observers[i]);
+    observers.swap(kept);
+  }
+  for (const auto& o : observers) req.observers.push_back(req.normalisation.to_local(o.cast<double>()));
+
+  RequestChoice best;
+  for (std::size_t i = 0; i < in.frames.size(); ++i) {
+    const double f = mask_fraction(in.frames[i], sampled_);
+    if (f > best.mask_fraction) best = {int(i), f};
+  }
+  if (best.frame_index >= 0) crop_frame(in.frames[std::size_t(best.frame_index)], config_, req, req.normalisation);
+  if (choice != nullptr) *choice = best;
+  out = std::move(req);
+  return Status::ok();
+}
+
+}  // namespace flyco::prediction

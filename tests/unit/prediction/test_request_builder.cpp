@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: Apache-2.0
+// The request builder: sampling to N_i, the frame that shows the most target, the masked crop
+// with its intrinsics, and the Eq. 5 normalisation.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "flyco/prediction/request_builder.hpp"
+
+namespace flyco::prediction {
+namespace {
+
+// A 10 m cube's surface centred at (20, 0, 5), seen by a camera at the origin looking along +x.
+std::vector<Eigen::Vector3f> cube_points(std::size_t n) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-5, 5);
+  std::vector<Eigen::Vector3f> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Vector3f p(u(rng), u(rng), u(rng));
+    p[int(i % 3)] = (i % 2 == 0) ? 5.0F : -5.0F;
+    out.push_back(p + Eigen::Vector3f(20, 0, 5));
+  }
+  return out;
+}
+
+perception::CameraView camera_looking_along_x() {
+  perception::CameraView v;
+  v.intrinsics = {640, 360, 300, 300, 320, 180};
+  Eigen::Matrix3d r;
+  r.col(0) = Eigen::Vector3d(0, -1, 0);  // optical x = world -y
+  r.col(1) = Eigen::Vector3d(0, 0, -1);  // optical y = world -z
+  r.col(2) = Eigen::Vector3d(1, 0, 0);   // optical z = world +x
+  v.world_from_camera.linear() = r;
+  v.world_from_camera.translation() = Eigen::Vector3d(0, 0, 5);
+  return v;
+}
+
+perception::SegmentedFrame frame_with_mask(const cv::Rect& box, std::uint64_t id) {
+  perception::SegmentedFrame f;
+  f.frame = id;
+  f.view = camera_looking_along_x();
+  f.image = cv::Mat3b(360, 640, cv::Vec3b(90, 120, 200));
+  f.mask = cv::Mat1b::zeros(360, 640);
+  cv::rectangle(f.mask, box, cv::Scalar(255), cv::FILLED);
+  return f;
+}
+
+TEST(RequestBuilder, PicksTheFrameShowingTheMostTargetAndNormalises) {
+  const auto points = cube_points(6000);
+  // The cube's near face (x = 15) spans +-5 m at 15 m: +-100 px about the centre.
+  std::vector<perception::SegmentedFrame> frames = {frame_with_mask({0, 0, 80, 60}, 1),
+                                                    frame_with_mask({215, 75, 210, 210}, 2)};
+  const std::string text = "scan the cube";
+  const std::vector<Eigen::Vector3f> observers = {{0, 0, 5}, {0, 30, 5}};
+  RequestInputs in{points, frames, observers, 0.0, &text, 7, 1000};
+  RequestBuilder builder;
+  PredictionRequest req;
+  RequestChoice choice;
+  ASSERT_TRUE(builder.build(in, req, &choice).is_ok());
+  EXPECT_EQ(choice.frame_index, 1);
+  EXPECT_GT(choice.mask_fraction, 0.5);
+  EXPECT_EQ(req.points.size(), 2048U);
+  EXPECT_EQ(req.text, text);
+  EXPECT_EQ(req.request_id, 7U);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  float radius = 0;
+  for (const auto& p : req.points) {
+    mean += p.cast<double>();
+    radius = std::max(radius, p.norm());
+  }
+  EXPECT_LT((mean / 2048.0).norm(), 1e-4) << "centred on the sampled centroid";
+  EXPECT_NEAR(radius, 1.0F, 1e-5) << "scaled to the unit ball";
+  EXPECT_NEAR(req.normalisation.centroid.x(), 20.0, 0.3);
+  EXPECT_NEAR(req.normalisation.scale, 5.0 * std::sqrt(3.0), 0.3);
+  EXPECT_NEAR(req.ground_z, -5.0 / req.normalisation.scale, 0.05);
+  ASSERT_EQ(req.observers.size(), 2U);
+  EXPECT_TRUE(req.observers[0].isApprox(req.normalisation.to_local(Eigen::Vector3d(0, 0, 5)), 1e-5F));
+
+  // The crop: long side 252 px, masked, and its intrinsics project the target where the
+  // original camera did, moved and scaled with the crop.
+  EXPECT_EQ(std::max(req.image.cols, req.image.rows), 252);
+  EXPECT_EQ(req.image.size(), req.mask.size());
+  const Eigen::Vector3d world(15, 1, 6);
+  cv::Point2f original;
+  float depth = 0;
+  ASSERT_TRUE(frames[1].view.project(world.cast<float>(), original, depth));
+  perception::CameraView crop_view{req.camera.intrinsics, req.normalisation.to_world(req.camera.local_from_camera)};
+  cv::Point2f in_crop;
+  ASSERT_TRUE(crop_view.project(world.cast<float>(), in_crop, depth));
+  const double s = 252.0 / (210 + 2 * std::ceil(210 * 0.08));
+  const double x0 = 215 - std::ceil(210 * 0.08), y0 = 75 - std::ceil(210 * 0.08);
+  EXPECT_NEAR(in_crop.x, (original.x - x0) * s, 0.05);
+  EXPECT_NEAR(in_crop.y, (original.y - y0) * s, 0.05);
+  // Outside the mask the crop is black.
+  EXPECT_EQ(req.image(1, 1), cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(req.mask(1, 1), 0);
+  EXPECT_EQ(req.mask(req.mask.rows / 2, req.mask.cols / 2), 255);
+}
+
+TEST(RequestBuilder, WithoutAFrameOnTheTargetTheRequestGoesWithoutAnImage) {
+  const auto points = cube_points(3000);
+  std::vector<perception::SegmentedFrame> frames = {frame_with_mask({0, 0, 40, 40}, 1)};
+  RequestInputs in{points, frames, {}, std::nan(""), nullptr, 1, 0};
+  RequestBuilder builder;
+  PredictionRequest req;
+  RequestChoice choice;
+  ASSERT_TRUE(builder.build(in, req, &choice).is_ok());
+  EXPECT_EQ(choice.frame_index, -1);
+  EXPECT_TRUE(req.image.empty());
+  EXPECT_TRUE(std::isnan(req.ground_z));
+}
+
+TEST(RequestBuilder, RefusesTooFewOrNonFinitePoints) {
+  RequestBuilder builder;
+  PredictionRequest req;
+  req.text = "untouched";
+  std::vector<Eigen::Vector3f> few(10, Eigen::Vector3f::Ones());
+  EXPECT_NE(builder.build({few, {}, {}, 0, nullptr, 1, 0}, req).message().find("fewer than"), std::string::npos);
+  auto points = cube_points(100);
+  points[50].x() = std::nanf("");
+  EXPECT_NE(builder.build({points, {}, {}, 0, nullptr, 1, 0}, req).message().find("not finite"), std::string::npos);
+  EXPECT_EQ(req.text, "untouched");
+}
+
+}  // namespace
+}  // namespace flyco::prediction
