@@ -13,3 +13,4 @@ flyco_library(platform
     src/log.cpp
   DEPS Threads::Threads
   PRIVATE_DEPS flyco_tomlpp)
+add_subdirectory(dds)

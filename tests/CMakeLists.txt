@@ -2,6 +2,9 @@
 # unit/: algorithm and platform cores; hil/: the onboard stack's drivers and runtime against
 # the simulator and HAL mocks; scenario/: modules through whole simulated situations; app/: tests that run the built binaries;
 # bench/: Google Benchmark binaries (not run by ctest: run them by hand, see README).
+if((FLYCO_BUILD_TESTS OR FLYCO_BUILD_BENCH) AND NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(fakes/cellular_link)
+endif()
 if(FLYCO_BUILD_TESTS)
   add_subdirectory(unit)
   if(FLYCO_BUILD_SIM)

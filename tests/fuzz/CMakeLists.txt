@@ -21,3 +21,19 @@ foreach(target livox rsdk)
   set_tests_properties(fuzz_${target} PROPERTIES FIXTURES_REQUIRED fuzz_corpus LABELS fuzz
                        TIMEOUT 600)
 endforeach()
+
+# The prediction link's decoders (host builds with OpenCV and zstd only, like the module).
+if(TARGET flyco_prediction)
+  add_executable(make_prediction_fuzz_seeds make_prediction_fuzz_seeds.cpp)
+  target_link_libraries(make_prediction_fuzz_seeds PRIVATE flyco::prediction flyco::zstd)
+  add_test(NAME fuzz_prediction_seed_corpus COMMAND make_prediction_fuzz_seeds ${corpus_root})
+  set_tests_properties(fuzz_prediction_seed_corpus PROPERTIES FIXTURES_SETUP fuzz_prediction_corpus LABELS fuzz)
+  add_executable(fuzz_prediction fuzz_prediction.cpp)
+  target_link_libraries(fuzz_prediction PRIVATE flyco::prediction flyco::zstd)
+  target_link_options(fuzz_prediction PRIVATE -fsanitize=fuzzer)
+  add_test(NAME fuzz_prediction
+           COMMAND fuzz_prediction -max_total_time=${FLYCO_FUZZ_SECONDS} -print_final_stats=1
+                   -rss_limit_mb=2048 ${corpus_root}/prediction)
+  set_tests_properties(fuzz_prediction PROPERTIES FIXTURES_REQUIRED fuzz_prediction_corpus LABELS fuzz
+                       TIMEOUT 600)
+endif()

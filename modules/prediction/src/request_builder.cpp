@@ -55,6 +55,55 @@ void crop_frame(const perception::SegmentedFrame& f, const RequestBuilderConfig&
   out.mask = mask;
 }
 
+// A frame's mask downscaled to `side` px on its long side, with its camera (a silhouette).
+SilhouetteView silhouette(const perception::SegmentedFrame& f, int side, const Normalisation& n) {
+  const double s = std::min(1.0, double(side) / std::max(f.mask.cols, f.mask.rows));
+  const cv::Size size(std::max(1, int(std::lround(f.mask.cols * s))), std::max(1, int(std::lround(f.mask.rows * s))));
+  SilhouetteView v;
+  // INTER_AREA then a low threshold: a thin part (a mast, a truss) survives the downscale.
+  cv::Mat1b small;
+  cv::resize(f.mask, small, size, 0, 0, cv::INTER_AREA);
+  cv::threshold(small, v.mask, 0, 255, cv::THRESH_BINARY);
+  const double sx = double(size.width) / f.mask.cols, sy = double(size.height) / f.mask.rows;
+  const auto& k = f.view.intrinsics;
+  v.camera.intrinsics = {size.width, size.height, k.fx * sx, k.fy * sy, k.cx * sx, k.cy * sy};
+  v.camera.local_from_camera = n.to_local(f.view.world_from_camera);
+  return v;
+}
+
+void free_space_grid(const RequestInputs& in, const RequestBuilderConfig& c, const std::vector<Eigen::Vector3f>& local,
+                     const Normalisation& n, FreeSpaceGrid& out) {
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9F), hi = Eigen::Vector3f::Constant(-1e9F);
+  for (const auto& p : local) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  lo.array() -= c.free_margin;
+  hi.array() += c.free_margin;
+  const Eigen::Vector3f extent = hi - lo;
+  out.cell = extent.maxCoeff() / float(c.free_cells);
+  out.origin = lo;
+  out.nx = std::min(RequestLimits::kMaxFreeCells, int(std::ceil(extent.x() / out.cell)));
+  out.ny = std::min(RequestLimits::kMaxFreeCells, int(std::ceil(extent.y() / out.cell)));
+  out.nz = std::min(RequestLimits::kMaxFreeCells, int(std::ceil(extent.z() / out.cell)));
+  out.free.assign(std::size_t(out.nx) * out.ny * out.nz, 0);
+  const float q = 0.25F * out.cell;
+  std::size_t idx = 0;
+  for (int k = 0; k < out.nz; ++k) {
+    for (int j = 0; j < out.ny; ++j) {
+      for (int i = 0; i < out.nx; ++i, ++idx) {
+        const Eigen::Vector3f centre = out.origin + out.cell * Eigen::Vector3f(float(i) + 0.5F, float(j) + 0.5F, float(k) + 0.5F);
+        bool free = in.is_free(n.to_world(centre));
+        for (int corner = 0; corner < 8 && free; ++corner) {
+          const Eigen::Vector3f d((corner & 1) ? q : -q, (corner & 2) ? q : -q, (corner & 4) ? q : -q);
+          free = in.is_free(n.to_world(Eigen::Vector3f(centre + d)));
+        }
+        out.free[idx] = free ? 1 : 0;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Status RequestBuilder::build(const RequestInputs& in, PredictionRequest& out, RequestChoice* choice) {
@@ -104,12 +153,23 @@ Status RequestBuilder::build(const RequestInputs& in, PredictionRequest& out, Re
   }
   for (const auto& o : observers) req.observers.push_back(req.normalisation.to_local(o.cast<double>()));
 
-  RequestChoice best;
+  // The frame with the largest fraction of target points in its mask goes as the image; the
+  // next ones, as silhouettes.
+  std::vector<std::pair<double, std::size_t>> ranked;
   for (std::size_t i = 0; i < in.frames.size(); ++i) {
     const double f = mask_fraction(in.frames[i], sampled_);
-    if (f > best.mask_fraction) best = {int(i), f};
+    if (f > 0) ranked.emplace_back(f, i);
   }
-  if (best.frame_index >= 0) crop_frame(in.frames[std::size_t(best.frame_index)], config_, req, req.normalisation);
+  std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  RequestChoice best;
+  if (!ranked.empty()) {
+    best = {int(ranked[0].second), ranked[0].first};
+    crop_frame(in.frames[ranked[0].second], config_, req, req.normalisation);
+    for (std::size_t next = 1; next < ranked.size() && req.silhouettes.size() < config_.silhouettes; ++next) {
+      req.silhouettes.push_back(silhouette(in.frames[ranked[next].second], config_.silhouette_side, req.normalisation));
+    }
+  }
+  if (in.is_free) free_space_grid(in, config_, req.points, req.normalisation, req.free_space);
   if (choice != nullptr) *choice = best;
   out = std::move(req);
   return Status::ok();

@@ -134,6 +134,57 @@ bool get_normalisation(wire::Reader& r, Normalisation& n) {
   return r.ok();
 }
 
+// --- cameras, silhouettes, free space ----------------------------------------------------------
+
+Status put_camera(wire::Writer& w, const RequestCamera& cam, int width, int height, const char* what) {
+  const auto& k = cam.intrinsics;
+  const Eigen::Quaterniond q(cam.local_from_camera.rotation());
+  const Eigen::Vector3d t = cam.local_from_camera.translation();
+  if (Status s = check_finite({k.fx, k.fy, k.cx, k.cy, q.w(), q.x(), q.y(), q.z(), t.x(), t.y(), t.z()}, what); !s.is_ok()) {
+    return s;
+  }
+  w.put(static_cast<std::uint16_t>(width));
+  w.put(static_cast<std::uint16_t>(height));
+  put_floats(w, {k.fx, k.fy, k.cx, k.cy, q.w(), q.x(), q.y(), q.z(), t.x(), t.y(), t.z()});
+  return Status::ok();
+}
+
+bool get_camera(wire::Reader& r, int max_side, RequestCamera& cam, const char* field) {
+  std::uint16_t width = 0, height = 0;
+  r.count(width, std::size_t(max_side), field);
+  r.count(height, std::size_t(max_side), field);
+  float c[11] = {};
+  for (float& v : c) r.get(v, field);
+  if (!r.ok()) return false;
+  if (!(c[0] > 0 && c[1] > 0)) return r.fail(field, "focal lengths must be positive");
+  const Eigen::Quaterniond q(c[4], c[5], c[6], c[7]);
+  if (std::abs(q.norm() - 1.0) > 1e-3) return r.fail(field, "rotation is not a unit quaternion");
+  cam.intrinsics = {width, height, c[0], c[1], c[2], c[3]};
+  cam.local_from_camera = Eigen::Isometry3d::Identity();
+  cam.local_from_camera.linear() = q.normalized().toRotationMatrix();
+  cam.local_from_camera.translation() = Eigen::Vector3d(c[8], c[9], c[10]);
+  return true;
+}
+
+void put_bits(wire::Writer& w, const std::uint8_t* values, std::size_t n) {
+  std::uint8_t byte = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (values[i] != 0) byte = static_cast<std::uint8_t>(byte | (1U << (i % 8)));
+    if (i % 8 == 7) {
+      w.put(byte);
+      byte = 0;
+    }
+  }
+  if (n % 8 != 0) w.put(byte);
+}
+
+bool get_bits(wire::Reader& r, std::size_t n, std::uint8_t on, std::uint8_t* out, const char* field) {
+  std::span<const std::uint8_t> b;
+  if (!r.bytes((n + 7) / 8, b, field)) return false;
+  for (std::size_t i = 0; i < n; ++i) out[i] = (b[i / 8] >> (i % 8)) & 1U ? on : 0;
+  return true;
+}
+
 // --- envelope ---------------------------------------------------------------------------------
 
 Status seal(std::uint32_t magic, std::uint64_t id, const std::vector<std::uint8_t>& body, int level,
@@ -205,31 +256,18 @@ Status open_envelope(std::span<const std::uint8_t> bytes, std::uint32_t magic, c
 // --- mask bitmap ------------------------------------------------------------------------------
 
 void put_mask(wire::Writer& w, const cv::Mat1b& mask) {
-  std::uint8_t byte = 0;
-  int bit = 0;
-  for (int y = 0; y < mask.rows; ++y) {
-    for (int x = 0; x < mask.cols; ++x) {
-      if (mask(y, x) != 0) byte = static_cast<std::uint8_t>(byte | (1U << bit));
-      if (++bit == 8) {
-        w.put(byte);
-        byte = 0;
-        bit = 0;
-      }
-    }
-  }
-  if (bit != 0) w.put(byte);
+  if (mask.empty()) return;
+  const cv::Mat1b m = mask.isContinuous() ? mask : mask.clone();
+  put_bits(w, m.ptr<std::uint8_t>(0), m.total());
 }
 
-bool get_mask(wire::Reader& r, int width, int height, cv::Mat1b& mask) {
-  const std::size_t bytes = (std::size_t(width) * height + 7) / 8;
-  std::span<const std::uint8_t> b;
-  if (!r.bytes(bytes, b, "mask")) return false;
-  mask.create(height, width);
-  std::size_t i = 0;
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x, ++i) mask(y, x) = (b[i / 8] >> (i % 8)) & 1U ? 255 : 0;
+bool get_mask(wire::Reader& r, int width, int height, cv::Mat1b& mask, const char* field) {
+  if (width == 0 || height == 0) {
+    mask.release();
+    return true;
   }
-  return true;
+  mask.create(height, width);
+  return get_bits(r, std::size_t(width) * height, 255, mask.ptr<std::uint8_t>(0), field);
 }
 
 }  // namespace
@@ -245,13 +283,9 @@ Status encode_request(const PredictionRequest& req, std::vector<std::uint8_t>& o
   if (req.image.cols > RequestLimits::kMaxImageSide || req.image.rows > RequestLimits::kMaxImageSide) {
     return Status::error("request: image crop larger than 512 px");
   }
-  const auto& k = req.camera.intrinsics;
-  const Eigen::Quaterniond q(req.camera.local_from_camera.rotation());
-  const Eigen::Vector3d t = req.camera.local_from_camera.translation();
   if (Status s = check_finite({req.normalisation.centroid.x(), req.normalisation.centroid.y(), req.normalisation.centroid.z(),
-                               req.normalisation.scale, k.fx, k.fy, k.cx, k.cy, q.w(), q.x(), q.y(), q.z(), t.x(), t.y(),
-                               t.z()},
-                              "request: normalisation or camera");
+                               req.normalisation.scale},
+                              "request: normalisation");
       !s.is_ok()) {
     return s;
   }
@@ -268,9 +302,7 @@ Status encode_request(const PredictionRequest& req, std::vector<std::uint8_t>& o
     if (!o.allFinite()) return Status::error("request: observer is not finite");
     put_floats(w, {o.x(), o.y(), o.z()});
   }
-  w.put(static_cast<std::uint16_t>(req.image.cols));
-  w.put(static_cast<std::uint16_t>(req.image.rows));
-  put_floats(w, {k.fx, k.fy, k.cx, k.cy, q.w(), q.x(), q.y(), q.z(), t.x(), t.y(), t.z()});
+  if (Status s = put_camera(w, req.camera, req.image.cols, req.image.rows, "request: camera"); !s.is_ok()) return s;
   std::vector<std::uint8_t> jpeg;
   if (!req.image.empty() && !cv::imencode(".jpg", req.image, jpeg, {cv::IMWRITE_JPEG_QUALITY, options.jpeg_quality})) {
     return Status::error("request: JPEG encoding of the crop failed");
@@ -278,6 +310,27 @@ Status encode_request(const PredictionRequest& req, std::vector<std::uint8_t>& o
   w.put(static_cast<std::uint32_t>(jpeg.size()));
   w.bytes(jpeg);
   put_mask(w, req.mask);
+  if (req.silhouettes.size() > RequestLimits::kMaxSilhouettes) return Status::error("request: more than 8 silhouettes");
+  w.put(static_cast<std::uint8_t>(req.silhouettes.size()));
+  for (const auto& v : req.silhouettes) {
+    if (v.mask.cols > RequestLimits::kMaxSilhouetteSide || v.mask.rows > RequestLimits::kMaxSilhouetteSide || v.mask.empty()) {
+      return Status::error("request: a silhouette is empty or larger than 256 px");
+    }
+    if (Status s = put_camera(w, v.camera, v.mask.cols, v.mask.rows, "request: silhouette camera"); !s.is_ok()) return s;
+    put_mask(w, v.mask);
+  }
+  const FreeSpaceGrid& f = req.free_space;
+  const std::size_t cells = std::size_t(f.nx) * f.ny * f.nz;
+  if (f.nx > RequestLimits::kMaxFreeCells || f.ny > RequestLimits::kMaxFreeCells || f.nz > RequestLimits::kMaxFreeCells ||
+      f.nx < 0 || f.ny < 0 || f.nz < 0 || f.free.size() != cells) {
+    return Status::error("request: free-space grid dimensions do not match its cells or exceed 96 per axis");
+  }
+  if (Status s = check_finite({f.origin.x(), f.origin.y(), f.origin.z(), f.cell}, "request: free-space grid"); !s.is_ok()) return s;
+  put_floats(w, {f.origin.x(), f.origin.y(), f.origin.z(), f.cell});
+  w.put(static_cast<std::uint16_t>(f.nx));
+  w.put(static_cast<std::uint16_t>(f.ny));
+  w.put(static_cast<std::uint16_t>(f.nz));
+  put_bits(w, f.free.data(), cells);
   return seal(kRequestMagic, req.request_id, body, options.zstd_level, out);
 }
 
@@ -304,28 +357,52 @@ Status decode_request(std::span<const std::uint8_t> bytes, PredictionRequest& ou
     r.get(o.y(), "observers");
     r.get(o.z(), "observers");
   }
-  std::uint16_t width = 0, height = 0;
-  r.count(width, RequestLimits::kMaxImageSide, "camera.width");
-  r.count(height, RequestLimits::kMaxImageSide, "camera.height");
-  float c[11] = {};
-  for (float& v : c) r.get(v, "camera");
+  if (r.ok()) get_camera(r, RequestLimits::kMaxImageSide, req.camera, "camera");
+  const int width = req.camera.intrinsics.width, height = req.camera.intrinsics.height;
   std::uint32_t jpeg_size = 0;
   std::span<const std::uint8_t> jpeg;
   r.count(jpeg_size, WireLimits::kMaxRequestBody, "image.size");
   r.bytes(jpeg_size, jpeg, "image");
-  if (r.ok()) get_mask(r, width, height, req.mask);
+  if (r.ok()) get_mask(r, width, height, req.mask, "mask");
+  std::uint8_t silhouettes = 0;
+  r.count(silhouettes, RequestLimits::kMaxSilhouettes, "silhouettes.count");
+  if (r.ok()) req.silhouettes.resize(silhouettes);
+  for (auto& v : req.silhouettes) {
+    if (!get_camera(r, RequestLimits::kMaxSilhouetteSide, v.camera, "silhouettes.camera")) break;
+    if (v.camera.intrinsics.width == 0 || v.camera.intrinsics.height == 0) {
+      r.fail("silhouettes.camera", "a silhouette has no pixels");
+      break;
+    }
+    get_mask(r, v.camera.intrinsics.width, v.camera.intrinsics.height, v.mask, "silhouettes.mask");
+  }
+  FreeSpaceGrid& f = req.free_space;
+  r.get(f.origin.x(), "free_space.origin");
+  r.get(f.origin.y(), "free_space.origin");
+  r.get(f.origin.z(), "free_space.origin");
+  r.get(f.cell, "free_space.cell");
+  std::uint16_t fx = 0, fy = 0, fz = 0;
+  r.count(fx, RequestLimits::kMaxFreeCells, "free_space.nx");
+  r.count(fy, RequestLimits::kMaxFreeCells, "free_space.ny");
+  r.count(fz, RequestLimits::kMaxFreeCells, "free_space.nz");
+  const std::size_t cells = std::size_t(fx) * fy * fz;
+  if (r.ok() && cells > 0 && !(f.cell > 0)) r.fail("free_space.cell", "must be positive");
+  if (r.ok()) {
+    f.nx = fx;
+    f.ny = fy;
+    f.nz = fz;
+    f.free.resize(cells);
+    get_bits(r, cells, 1, f.free.data(), "free_space.cells");
+  }
   if (!r.ok()) return Status::error(r.error());
-  if (!r.at_end()) return Status::error("prediction request: " + std::to_string(r.remaining()) + " unexpected bytes after the mask");
-  if (!(c[0] > 0 && c[1] > 0)) return Status::error("prediction request: field 'camera': focal lengths must be positive");
-  Eigen::Quaterniond q(c[4], c[5], c[6], c[7]);
-  if (std::abs(q.norm() - 1.0) > 1e-3) return Status::error("prediction request: field 'camera': rotation is not a unit quaternion");
-  req.camera.intrinsics = {width, height, c[0], c[1], c[2], c[3]};
-  req.camera.local_from_camera = Eigen::Isometry3d::Identity();
-  req.camera.local_from_camera.linear() = q.normalized().toRotationMatrix();
-  req.camera.local_from_camera.translation() = Eigen::Vector3d(c[8], c[9], c[10]);
+  if (!r.at_end()) return Status::error("prediction request: " + std::to_string(r.remaining()) + " unexpected bytes at the end");
   if (width == 0 || height == 0) {
     if (jpeg_size != 0) return Status::error("prediction request: field 'image': JPEG present for an empty crop");
   } else {
+    // OpenCV's imdecode would try every format it knows (JPEG 2000, TIFF, ...) on untrusted
+    // bytes; only a JPEG may reach it.
+    if (jpeg.size() < 4 || jpeg[0] != 0xFF || jpeg[1] != 0xD8 || jpeg[2] != 0xFF) {
+      return Status::error("prediction request: field 'image': not a JPEG (no start-of-image marker)");
+    }
     const cv::Mat raw(1, int(jpeg.size()), CV_8UC1, const_cast<std::uint8_t*>(jpeg.data()));
     cv::Mat decoded = cv::imdecode(raw, cv::IMREAD_COLOR);
     if (decoded.empty()) return Status::error("prediction request: field 'image': not a decodable JPEG");

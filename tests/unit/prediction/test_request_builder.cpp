@@ -53,7 +53,7 @@ TEST(RequestBuilder, PicksTheFrameShowingTheMostTargetAndNormalises) {
                                                     frame_with_mask({215, 75, 210, 210}, 2)};
   const std::string text = "scan the cube";
   const std::vector<Eigen::Vector3f> observers = {{0, 0, 5}, {0, 30, 5}};
-  RequestInputs in{points, frames, observers, 0.0, &text, 7, 1000};
+  RequestInputs in{points, frames, observers, 0.0, &text, {}, 7, 1000};
   RequestBuilder builder;
   PredictionRequest req;
   RequestChoice choice;
@@ -101,7 +101,7 @@ TEST(RequestBuilder, PicksTheFrameShowingTheMostTargetAndNormalises) {
 TEST(RequestBuilder, WithoutAFrameOnTheTargetTheRequestGoesWithoutAnImage) {
   const auto points = cube_points(3000);
   std::vector<perception::SegmentedFrame> frames = {frame_with_mask({0, 0, 40, 40}, 1)};
-  RequestInputs in{points, frames, {}, std::nan(""), nullptr, 1, 0};
+  RequestInputs in{points, frames, {}, std::nan(""), nullptr, {}, 1, 0};
   RequestBuilder builder;
   PredictionRequest req;
   RequestChoice choice;
@@ -116,10 +116,10 @@ TEST(RequestBuilder, RefusesTooFewOrNonFinitePoints) {
   PredictionRequest req;
   req.text = "untouched";
   std::vector<Eigen::Vector3f> few(10, Eigen::Vector3f::Ones());
-  EXPECT_NE(builder.build({few, {}, {}, 0, nullptr, 1, 0}, req).message().find("fewer than"), std::string::npos);
+  EXPECT_NE(builder.build({few, {}, {}, 0, nullptr, {}, 1, 0}, req).message().find("fewer than"), std::string::npos);
   auto points = cube_points(100);
   points[50].x() = std::nanf("");
-  EXPECT_NE(builder.build({points, {}, {}, 0, nullptr, 1, 0}, req).message().find("not finite"), std::string::npos);
+  EXPECT_NE(builder.build({points, {}, {}, 0, nullptr, {}, 1, 0}, req).message().find("not finite"), std::string::npos);
   EXPECT_EQ(req.text, "untouched");
 }
 

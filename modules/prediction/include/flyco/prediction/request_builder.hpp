@@ -5,6 +5,7 @@
 // frame in which the largest fraction of those points projects inside the mask; its camera;
 // the prompt text; then the Eq. 5 normalisation. The frame goes as its masked crop, resized so
 // that its long side is `crop_side` px (the paper's DINO input is 18 x 18 patches of 14 px).
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -20,6 +21,10 @@ struct RequestBuilderConfig {
   double crop_margin = 0.08;        // of the mask's box, each side
   std::size_t max_observers = 16;   // LiDAR positions kept, farthest-point sampled
   std::size_t min_points = 32;      // fewer target points: nothing to predict from
+  std::size_t silhouettes = 8;      // further frames whose masks go along (visual hull)
+  int silhouette_side = 160;        // px, long side of those masks
+  int free_cells = 64;              // free-space grid cells along the box's longest side
+  float free_margin = 0.3F;         // normalised, free-space box beyond the target's
 };
 
 struct RequestInputs {
@@ -28,6 +33,9 @@ struct RequestInputs {
   std::span<const Eigen::Vector3f> observers;              // world, where the LiDAR saw from
   double ground_z = std::numeric_limits<double>::quiet_NaN();  // m, world; NaN when unknown
   const std::string* text = nullptr;
+  // Whether the map has seen this world point empty; empty function: no free-space grid. A
+  // cell counts as free when its centre and eight inner points all are.
+  std::function<bool(const Eigen::Vector3d&)> is_free;
   std::uint64_t request_id = 0;
   std::int64_t t_sample_ns = 0;
 };

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// Surface completion from what a request holds, without a learned model: volumetric carving.
+//
+//  1. Prior volume: the observed points' footprint (2D convex hull) extruded from the ground
+//     (or their lowest point) to their top. Structures stand on the ground and rarely
+//     overhang their footprint.
+//  2. LiDAR free space: a ray from an observer to a point that no other observed surface
+//     blocks crossed empty space; its cells are carved. The observed surface is dilated by
+//     the point spacing first, so rays cannot slip between sparse samples of a wall.
+//     Cells the onboard map has seen empty (the request's free-space grid) are carved too.
+//  3. Silhouettes: cells that project into a frame away from its mask are not target (a
+//     visual hull from the image crop and the further frames' masks). Behind the observed
+//     surface the hidden volume reaches at most as deep as the silhouette is wide there, so
+//     a wall seen from the front keeps a body and a blade or truss member stays thin.
+//  4. Observed cells are always kept (paper: partial-surface consistency, observed parts must
+//     not move); pieces of the prior left with no observed cell and under a small share of
+//     the volume are dropped as floaters.
+//  5. The solid is meshed watertight (solid_mesher.hpp); the dense output is every observed
+//     point plus mesh samples at spacing rho_min where nothing was observed (the paper's
+//     inference-time densification: the spacing target is rho_min = 0.5 m). The planner's
+//     mesh comes from a coarser copy of the solid when the fine one has too many triangles.
+//
+// Hidden-point removal (Katz) is not applied: it removes points inside a cloud, and this
+// predictor's output is the boundary of a solid, which has none; floaters are step 4.
+#include <vector>
+
+#include "flyco/prediction/predictor.hpp"
+#include "flyco/prediction/solid_mesher.hpp"
+#include "flyco/prediction/voxel_grid.hpp"
+
+namespace flyco::prediction {
+
+struct GeometricPredictorConfig {
+  double rho_min = 0.5;             // m, output point spacing (paper, Implementation Details)
+  int max_cells_per_axis = 96;      // working grid
+  double min_cell = 0.25;           // m; finer cells add nothing at rho_min = 0.5 m
+  float box_margin = 0.15F;         // normalised, around the observed points
+  float silhouette_margin_px = 2;   // mask slack for segmentation error (px of a 252 px crop)
+  double depth_per_width = 1.0;     // hidden depth behind a surface per unit of its seen width
+  double floater_share = 0.02;      // of the solid; smaller pieces without observations go
+  std::size_t max_mesh_triangles = 20000;  // for the planner
+  std::uint32_t seed = 1;           // mesh sampling
+};
+
+struct GeometricPredictionStats {
+  int cells[3] = {0, 0, 0};
+  float cell = 0;                // normalised
+  std::size_t prior_cells = 0, free_carved = 0, map_free_carved = 0, silhouette_carved = 0, depth_carved = 0, observed_cells = 0;
+  std::size_t rays = 0, rays_blocked = 0, floaters_removed = 0, cavity_filled = 0, solid_cells = 0;
+  int mesh_pooling = 1;
+};
+
+class GeometricPredictor final : public Predictor {
+ public:
+  explicit GeometricPredictor(GeometricPredictorConfig config = {});
+  std::string name() const override { return "geometric"; }
+  platform::Status predict(const PredictionRequest& request, PredictedSurface& out) override;
+  const GeometricPredictionStats& last_stats() const { return stats_; }
+
+ private:
+  void build_prior(const PredictionRequest& r);
+  void carve_free_space(const PredictionRequest& r, float spacing);
+  void carve_silhouette(const PredictionRequest& r, const RequestCamera& camera, const cv::Mat1b& mask, float spacing);
+  void carve_mapped_free_space(const FreeSpaceGrid& free_space);
+  void remove_floaters();
+  void fill_cavities();
+  void densify(const PredictionRequest& r, const SolidMesh& mesh, PredictedSurface& out) const;
+
+  GeometricPredictorConfig config_;
+  GeometricPredictionStats stats_;
+  VoxelGrid solid_, observed_, occluder_, free_;
+  SolidMesh mesh_;
+};
+
+}  // namespace flyco::prediction

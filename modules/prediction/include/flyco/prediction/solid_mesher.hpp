@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// A watertight mesh of a voxel solid, as the global planner requires (a closed two-manifold
+// with outward counter-clockwise triangles; planning/surface_mesh.hpp).
+//
+// Surface nets: one vertex per cube of eight cell centres that the surface crosses, one quad
+// per pair of neighbouring cells of which one is solid, joining the four cubes around that
+// pair. Every quad edge then has exactly two quads unless a 2 x 2 square of cells is solid on
+// one diagonal only; such squares are filled first, so the result is manifold by construction.
+// Vertices start at the mean of their cube's crossings (edge midpoints) and are relaxed by a
+// few Laplacian steps kept inside their own cube, which rounds staircases without letting the
+// surface fold. Written here rather than taken from a library: PCL and VTK mesh points or
+// scalar fields without this guarantee, and the method is short.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "flyco/prediction/voxel_grid.hpp"
+
+namespace flyco::prediction {
+
+struct SolidMesh {
+  std::vector<Eigen::Vector3f> vertices;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+};
+
+struct SolidMesherConfig {
+  int smoothing_steps = 3;
+};
+
+// Fills the cells that would make the surface non-manifold (see above); `solid` cells are
+// nonzero. Returns how many cells it added.
+std::size_t fill_diagonal_squares(VoxelGrid& solid);
+
+// The surface of the nonzero cells of `solid` (after fill_diagonal_squares). Cells on the
+// box's border count as outside beyond it, so the surface always closes.
+void mesh_solid(const VoxelGrid& solid, SolidMesh& out, const SolidMesherConfig& config = {});
+
+}  // namespace flyco::prediction

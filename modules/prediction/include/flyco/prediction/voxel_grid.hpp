@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// A dense box of cubic cells over the normalised target frame, the working space of the
+// geometric predictor and its mesher. One byte per cell; the caller says what the byte means.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace flyco::prediction {
+
+struct VoxelGrid {
+  Eigen::Vector3f origin = Eigen::Vector3f::Zero();  // corner of cell (0, 0, 0)
+  float cell = 1;
+  int nx = 0, ny = 0, nz = 0;
+  std::vector<std::uint8_t> value;
+
+  void reset(const Eigen::Vector3f& corner, float cell_size, int x, int y, int z, std::uint8_t fill = 0) {
+    origin = corner;
+    cell = cell_size;
+    nx = x;
+    ny = y;
+    nz = z;
+    value.assign(std::size_t(x) * y * z, fill);
+  }
+  bool inside(int i, int j, int k) const { return i >= 0 && j >= 0 && k >= 0 && i < nx && j < ny && k < nz; }
+  std::size_t index(int i, int j, int k) const { return (std::size_t(k) * ny + j) * nx + i; }
+  std::uint8_t& at(int i, int j, int k) { return value[index(i, j, k)]; }
+  std::uint8_t at(int i, int j, int k) const { return value[index(i, j, k)]; }
+  // 0 outside the box.
+  std::uint8_t get(int i, int j, int k) const { return inside(i, j, k) ? value[index(i, j, k)] : 0; }
+  Eigen::Vector3f centre(int i, int j, int k) const {
+    return origin + cell * Eigen::Vector3f(float(i) + 0.5F, float(j) + 0.5F, float(k) + 0.5F);
+  }
+  // The cell holding `p` (may lie outside the box).
+  Eigen::Vector3i cell_of(const Eigen::Vector3f& p) const {
+    const Eigen::Vector3f f = (p - origin) / cell;
+    return {int(std::floor(f.x())), int(std::floor(f.y())), int(std::floor(f.z()))};
+  }
+};
+
+}  // namespace flyco::prediction

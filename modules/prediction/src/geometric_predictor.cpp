@@ -1,0 +1,447 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "flyco/prediction/geometric_predictor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <unordered_map>
+
+namespace flyco::prediction {
+
+using platform::Status;
+
+namespace {
+
+constexpr float kBoxLimit = 3.0F;  // normalised; the response codec's range is +-4
+
+// Entry parameter of the segment a + t (b - a), t in [0, 1], into the box; false if it misses.
+bool clip_to_box(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                 float& t0) {
+  float enter = 0, leave = 1;
+  for (int axis = 0; axis < 3; ++axis) {
+    const float d = b[axis] - a[axis];
+    if (std::abs(d) < 1e-9F) {
+      if (a[axis] < lo[axis] || a[axis] > hi[axis]) return false;
+      continue;
+    }
+    float t1 = (lo[axis] - a[axis]) / d, t2 = (hi[axis] - a[axis]) / d;
+    if (t1 > t2) std::swap(t1, t2);
+    enter = std::max(enter, t1);
+    leave = std::min(leave, t2);
+  }
+  t0 = enter;
+  return enter <= leave;
+}
+
+// The solid at `factor` times the cell size: a coarse cell is solid when any of its fine ones is.
+void pool(const VoxelGrid& in, int factor, VoxelGrid& out) {
+  out.reset(in.origin, in.cell * float(factor), (in.nx + factor - 1) / factor, (in.ny + factor - 1) / factor,
+            (in.nz + factor - 1) / factor);
+  for (int k = 0; k < in.nz; ++k) {
+    for (int j = 0; j < in.ny; ++j) {
+      for (int i = 0; i < in.nx; ++i) {
+        if (in.at(i, j, k) != 0) out.at(i / factor, j / factor, k / factor) = 1;
+      }
+    }
+  }
+}
+
+// Local thickness of a mask: per mask pixel, the radius (px) of the largest disk inside the
+// mask that covers it, at powers of two. Unlike the distance to the mask's edge it does not
+// drop near the outline of a wide body, only on parts that are thin as a whole.
+cv::Mat1f local_thickness(const cv::Mat1b& mask) {
+  cv::Mat1f inner;
+  cv::distanceTransform(mask, inner, cv::DIST_L2, 3);
+  cv::Mat1f thickness(mask.size(), 0.0F);
+  double largest = 0;
+  cv::minMaxLoc(inner, nullptr, &largest);
+  for (float r = 1; r <= float(largest); r *= 2) {
+    // Pixels within r of a centre whose own disk has radius >= r.
+    cv::Mat1b not_centre;
+    cv::compare(inner, r, not_centre, cv::CMP_LT);
+    cv::Mat1f to_centre;
+    cv::distanceTransform(not_centre, to_centre, cv::DIST_L2, 3);
+    for (int y = 0; y < mask.rows; ++y) {
+      for (int x = 0; x < mask.cols; ++x) {
+        if (mask(y, x) != 0 && to_centre(y, x) <= r) thickness(y, x) = r;
+      }
+    }
+  }
+  return thickness;
+}
+
+}  // namespace
+
+GeometricPredictor::GeometricPredictor(GeometricPredictorConfig config) : config_(config) {}
+
+void GeometricPredictor::build_prior(const PredictionRequest& r) {
+  std::vector<cv::Point2f> xy, hull;
+  float zmin = 1e9F, zmax = -1e9F;
+  for (const auto& p : r.points) {
+    xy.emplace_back(p.x(), p.y());
+    zmin = std::min(zmin, p.z());
+    zmax = std::max(zmax, p.z());
+  }
+  if (std::isfinite(r.ground_z)) zmin = std::min(zmin, r.ground_z);
+  cv::convexHull(xy, hull);
+  const float slack = 0.75F * solid_.cell;  // a cell whose centre is this close to the hull counts
+  for (int j = 0; j < solid_.ny; ++j) {
+    for (int i = 0; i < solid_.nx; ++i) {
+      const Eigen::Vector3f c = solid_.centre(i, j, 0);
+      if (cv::pointPolygonTest(hull, cv::Point2f(c.x(), c.y()), true) < -slack) continue;
+      for (int k = 0; k < solid_.nz; ++k) {
+        const float z = solid_.centre(i, j, k).z();
+        if (z >= zmin - 0.5F * solid_.cell && z <= zmax + 0.5F * solid_.cell) {
+          solid_.at(i, j, k) = 1;
+          ++stats_.prior_cells;
+        }
+      }
+    }
+  }
+}
+
+void GeometricPredictor::carve_free_space(const PredictionRequest& r, float spacing) {
+  // The observed surface, closed up: rays may not pass between samples of one wall.
+  const float radius = std::max(solid_.cell, 0.75F * spacing);
+  const int reach = int(std::ceil(radius / solid_.cell));
+  std::vector<Eigen::Vector3i> ball;
+  for (int dz = -reach; dz <= reach; ++dz) {
+    for (int dy = -reach; dy <= reach; ++dy) {
+      for (int dx = -reach; dx <= reach; ++dx) {
+        if (float(dx * dx + dy * dy + dz * dz) * solid_.cell * solid_.cell <= radius * radius + 1e-6F) ball.emplace_back(dx, dy, dz);
+      }
+    }
+  }
+  occluder_.reset(solid_.origin, solid_.cell, solid_.nx, solid_.ny, solid_.nz);
+  for (int k = 0; k < solid_.nz; ++k) {
+    for (int j = 0; j < solid_.ny; ++j) {
+      for (int i = 0; i < solid_.nx; ++i) {
+        if (observed_.at(i, j, k) == 0) continue;
+        for (const auto& o : ball) {
+          if (occluder_.inside(i + o.x(), j + o.y(), k + o.z())) occluder_.at(i + o.x(), j + o.y(), k + o.z()) = 1;
+        }
+      }
+    }
+  }
+  free_.reset(solid_.origin, solid_.cell, solid_.nx, solid_.ny, solid_.nz);
+  const Eigen::Vector3f lo = solid_.origin;
+  const Eigen::Vector3f hi = lo + solid_.cell * Eigen::Vector3f(float(solid_.nx), float(solid_.ny), float(solid_.nz));
+  const float step = 0.5F * solid_.cell;
+  const float stop_short = radius + solid_.cell;  // the ray's own end lies in the dilated surface
+  std::vector<std::size_t> path;
+  for (const auto& o : r.observers) {
+    for (const auto& p : r.points) {
+      const float length = (p - o).norm();
+      if (length <= stop_short) continue;
+      float t0 = 0;
+      if (!clip_to_box(o, p, lo, hi, t0)) continue;
+      ++stats_.rays;
+      const Eigen::Vector3f dir = (p - o) / length;
+      path.clear();
+      bool blocked = false;
+      for (float t = t0 * length; t < length - stop_short; t += step) {
+        const Eigen::Vector3i c = solid_.cell_of(o + t * dir);
+        if (!solid_.inside(c.x(), c.y(), c.z())) continue;
+        if (occluder_.at(c.x(), c.y(), c.z()) != 0) {
+          blocked = true;
+          break;
+        }
+        const std::size_t idx = solid_.index(c.x(), c.y(), c.z());
+        if (path.empty() || path.back() != idx) path.push_back(idx);
+      }
+      if (blocked) {
+        ++stats_.rays_blocked;
+        continue;
+      }
+      for (std::size_t idx : path) free_.value[idx] = 1;
+    }
+  }
+}
+
+void GeometricPredictor::carve_silhouette(const PredictionRequest& r, const RequestCamera& camera, const cv::Mat1b& mask,
+                                          float spacing) {
+  if (mask.empty()) return;
+  // Distance of every pixel to the nearest mask pixel (outside), and to the nearest non-mask
+  // pixel (inside: the silhouette's local half-width).
+  cv::Mat1b outside;
+  cv::compare(mask, 0, outside, cv::CMP_EQ);
+  cv::Mat1f to_mask;
+  cv::distanceTransform(outside, to_mask, cv::DIST_L2, 3);
+  const cv::Mat1f half_width = local_thickness(mask);
+  const Eigen::Isometry3d camera_from_local = camera.local_from_camera.inverse(Eigen::Isometry);
+  const auto& k = camera.intrinsics;
+  // The observed surface's depth in this view: the request points splatted, nearest wins.
+  cv::Mat1f front(mask.size(), std::numeric_limits<float>::infinity());
+  for (const auto& p : r.points) {
+    const Eigen::Vector3d c = camera_from_local * p.cast<double>();
+    if (c.z() <= 1e-3) continue;
+    const double u = k.fx * c.x() / c.z() + k.cx, v = k.fy * c.y() / c.z() + k.cy;
+    const int radius = int(std::ceil(1.5 * spacing * k.fx / c.z()));
+    const int u0 = int(u), v0 = int(v);
+    for (int y = std::max(0, v0 - radius); y <= std::min(mask.rows - 1, v0 + radius); ++y) {
+      for (int x = std::max(0, u0 - radius); x <= std::min(mask.cols - 1, u0 + radius); ++x) {
+        front(y, x) = std::min(front(y, x), float(c.z()));
+      }
+    }
+  }
+  const double cell_radius = 0.87 * solid_.cell;
+  const double slack = std::max(1.0, config_.silhouette_margin_px * double(mask.cols) / 252.0);
+  for (int kk = 0; kk < solid_.nz; ++kk) {
+    for (int j = 0; j < solid_.ny; ++j) {
+      for (int i = 0; i < solid_.nx; ++i) {
+        std::uint8_t& s = solid_.at(i, j, kk);
+        if (s == 0 || observed_.at(i, j, kk) != 0) continue;
+        const Eigen::Vector3d c = camera_from_local * solid_.centre(i, j, kk).cast<double>();
+        if (c.z() <= cell_radius) continue;  // behind or at the camera: unknown
+        const double u = k.fx * c.x() / c.z() + k.cx, v = k.fy * c.y() / c.z() + k.cy;
+        if (!(u >= 0 && v >= 0 && u < mask.cols && v < mask.rows)) continue;  // outside the view: unknown
+        const int x = int(u), y = int(v);
+        const double px_per_unit = k.fx / c.z();
+        // Visual hull: away from the mask, not target.
+        if (to_mask(y, x) > cell_radius * px_per_unit + slack) {
+          s = 0;
+          ++stats_.silhouette_carved;
+          continue;
+        }
+        // As deep as wide: hidden volume behind the observed surface reaches at most
+        // depth_per_width times the silhouette's local width there. A wall stays a solid
+        // block; a blade or a truss member stays a blade.
+        const float z_front = front(y, x);
+        if (!std::isfinite(z_front)) continue;
+        const double width = 2.0 * double(half_width(y, x)) / px_per_unit;
+        if (c.z() - z_front > config_.depth_per_width * width + 2 * cell_radius) {
+          s = 0;
+          ++stats_.depth_carved;
+        }
+      }
+    }
+  }
+}
+
+void GeometricPredictor::carve_mapped_free_space(const FreeSpaceGrid& f) {
+  if (f.empty()) return;
+  for (int k = 0; k < solid_.nz; ++k) {
+    for (int j = 0; j < solid_.ny; ++j) {
+      for (int i = 0; i < solid_.nx; ++i) {
+        std::uint8_t& s = solid_.at(i, j, k);
+        if (s == 0) continue;
+        const Eigen::Vector3f g = (solid_.centre(i, j, k) - f.origin) / f.cell;
+        const int a = int(std::floor(g.x())), b = int(std::floor(g.y())), c = int(std::floor(g.z()));
+        if (a < 0 || b < 0 || c < 0 || a >= f.nx || b >= f.ny || c >= f.nz) continue;
+        if (f.free[(std::size_t(c) * f.ny + b) * f.nx + a] != 0) {
+          s = 0;
+          ++stats_.map_free_carved;
+        }
+      }
+    }
+  }
+}
+
+void GeometricPredictor::remove_floaters() {
+  std::vector<std::int32_t> label(solid_.value.size(), -1);
+  std::vector<std::size_t> stack;
+  struct Component {
+    std::size_t cells = 0;
+    bool observed = false;
+  };
+  std::vector<Component> parts;
+  std::size_t total = 0;
+  for (std::size_t start = 0; start < solid_.value.size(); ++start) {
+    if (solid_.value[start] == 0 || label[start] >= 0) continue;
+    Component part;
+    const auto id = std::int32_t(parts.size());
+    stack.assign(1, start);
+    label[start] = id;
+    while (!stack.empty()) {
+      const std::size_t idx = stack.back();
+      stack.pop_back();
+      ++part.cells;
+      part.observed = part.observed || observed_.value[idx] != 0;
+      const int i = int(idx % std::size_t(solid_.nx)), j = int((idx / std::size_t(solid_.nx)) % std::size_t(solid_.ny)),
+                k = int(idx / (std::size_t(solid_.nx) * std::size_t(solid_.ny)));
+      const int n[6][3] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k}, {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
+      for (const auto& q : n) {
+        if (!solid_.inside(q[0], q[1], q[2])) continue;
+        const std::size_t m = solid_.index(q[0], q[1], q[2]);
+        if (solid_.value[m] != 0 && label[m] < 0) {
+          label[m] = id;
+          stack.push_back(m);
+        }
+      }
+    }
+    total += part.cells;
+    parts.push_back(part);
+  }
+  for (std::size_t idx = 0; idx < solid_.value.size(); ++idx) {
+    if (label[idx] < 0) continue;
+    const Component& part = parts[std::size_t(label[idx])];
+    if (!part.observed && double(part.cells) < config_.floater_share * double(total)) {
+      solid_.value[idx] = 0;
+      ++stats_.floaters_removed;
+    }
+  }
+}
+
+void GeometricPredictor::fill_cavities() {
+  // Empty cells the box's outside cannot reach through empty cells are enclosed: filled, so
+  // that only the outer surface (the one a camera can scan) is meshed and sampled.
+  std::vector<std::uint8_t> reached(solid_.value.size(), 0);
+  std::vector<std::size_t> stack;
+  auto seed = [&](int i, int j, int k) {
+    const std::size_t idx = solid_.index(i, j, k);
+    if (solid_.value[idx] == 0 && reached[idx] == 0) {
+      reached[idx] = 1;
+      stack.push_back(idx);
+    }
+  };
+  for (int k = 0; k < solid_.nz; ++k) {
+    for (int j = 0; j < solid_.ny; ++j) {
+      for (int i = 0; i < solid_.nx; ++i) {
+        if (i == 0 || j == 0 || k == 0 || i == solid_.nx - 1 || j == solid_.ny - 1 || k == solid_.nz - 1) seed(i, j, k);
+      }
+    }
+  }
+  while (!stack.empty()) {
+    const std::size_t idx = stack.back();
+    stack.pop_back();
+    const int i = int(idx % std::size_t(solid_.nx)), j = int((idx / std::size_t(solid_.nx)) % std::size_t(solid_.ny)),
+              k = int(idx / (std::size_t(solid_.nx) * std::size_t(solid_.ny)));
+    const int n[6][3] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k}, {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
+    for (const auto& q : n) {
+      if (solid_.inside(q[0], q[1], q[2])) seed(q[0], q[1], q[2]);
+    }
+  }
+  for (std::size_t idx = 0; idx < solid_.value.size(); ++idx) {
+    if (solid_.value[idx] == 0 && reached[idx] == 0) {
+      solid_.value[idx] = 1;
+      ++stats_.cavity_filled;
+    }
+  }
+}
+
+void GeometricPredictor::densify(const PredictionRequest& r, const SolidMesh& mesh, PredictedSurface& out) const {
+  out.points = r.points;  // observed parts do not move
+  double area = 0;
+  std::vector<double> areas(mesh.triangles.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    areas[t] = 0.5 * double((mesh.vertices[tri[1]] - mesh.vertices[tri[0]]).cross(mesh.vertices[tri[2]] - mesh.vertices[tri[0]]).norm());
+    area += areas[t];
+  }
+  float rho = float(config_.rho_min / r.normalisation.scale);
+  const std::size_t budget = SurfaceLimits::kMaxPoints - out.points.size();
+  if (area / double(rho * rho) > double(budget)) rho = float(std::sqrt(area / double(budget)));
+  // Observed points bucketed at rho: a sample within rho of one adds nothing.
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> buckets;
+  auto key = [rho](const Eigen::Vector3f& p, int dx, int dy, int dz) {
+    const auto b = [&](float v, int d) { return std::uint64_t(std::int64_t(std::floor(v / rho)) + d + (1 << 20)) & 0x1FFFFF; };
+    return b(p.x(), dx) | (b(p.y(), dy) << 21) | (b(p.z(), dz) << 42);
+  };
+  for (std::uint32_t i = 0; i < r.points.size(); ++i) buckets[key(r.points[i], 0, 0, 0)].push_back(i);
+  auto near_observed = [&](const Eigen::Vector3f& p) {
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = buckets.find(key(p, dx, dy, dz));
+          if (it == buckets.end()) continue;
+          for (std::uint32_t i : it->second) {
+            if ((r.points[i] - p).squaredNorm() < rho * rho) return true;
+          }
+        }
+      }
+    }
+    return false;
+  };
+  std::mt19937 rng(config_.seed);
+  std::uniform_real_distribution<float> u(0, 1);
+  // The face the structure stands on is closed for the planner but no camera sees it: no
+  // points there.
+  const bool grounded = std::isfinite(r.ground_z);
+  const float ground_band = r.ground_z + 1.01F * solid_.cell;
+  for (std::size_t t = 0; t < mesh.triangles.size() && out.points.size() < SurfaceLimits::kMaxPoints; ++t) {
+    if (grounded) {
+      const auto& g = mesh.triangles[t];
+      const Eigen::Vector3f normal =
+          (mesh.vertices[g[1]] - mesh.vertices[g[0]]).cross(mesh.vertices[g[2]] - mesh.vertices[g[0]]);
+      const float top = std::max({mesh.vertices[g[0]].z(), mesh.vertices[g[1]].z(), mesh.vertices[g[2]].z()});
+      if (top <= ground_band && normal.z() < -0.5F * normal.norm()) continue;
+    }
+    const double expected = areas[t] / double(rho * rho);
+    const int n = int(expected) + (u(rng) < float(expected - std::floor(expected)) ? 1 : 0);
+    const auto& tri = mesh.triangles[t];
+    for (int s = 0; s < n && out.points.size() < SurfaceLimits::kMaxPoints; ++s) {
+      const float a = std::sqrt(u(rng)), b = u(rng);
+      const Eigen::Vector3f p =
+          (1 - a) * mesh.vertices[tri[0]] + a * (1 - b) * mesh.vertices[tri[1]] + a * b * mesh.vertices[tri[2]];
+      if (!near_observed(p)) out.points.push_back(p);
+    }
+  }
+}
+
+Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface& out) {
+  stats_ = {};
+  if (r.points.size() < 16) return Status::error("geometric predictor: " + std::to_string(r.points.size()) + " points, need 16");
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9F), hi = Eigen::Vector3f::Constant(-1e9F);
+  for (const auto& p : r.points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  lo.array() -= config_.box_margin;
+  hi.array() += config_.box_margin;
+  if (std::isfinite(r.ground_z)) lo.z() = std::max(r.ground_z, -kBoxLimit);  // nothing below ground
+  lo = lo.cwiseMax(Eigen::Vector3f::Constant(-kBoxLimit));
+  hi = hi.cwiseMin(Eigen::Vector3f::Constant(kBoxLimit));
+  const Eigen::Vector3f extent = hi - lo;
+  const float cell = std::max(extent.maxCoeff() / float(config_.max_cells_per_axis), float(config_.min_cell / r.normalisation.scale));
+  const Eigen::Vector3i n = (extent / cell).array().ceil().cast<int>().cwiseMax(1);
+  stats_.cells[0] = n.x();
+  stats_.cells[1] = n.y();
+  stats_.cells[2] = n.z();
+  stats_.cell = cell;
+  solid_.reset(lo, cell, n.x(), n.y(), n.z());
+  observed_.reset(lo, cell, n.x(), n.y(), n.z());
+  for (const auto& p : r.points) {
+    const Eigen::Vector3i c = observed_.cell_of(p);
+    if (observed_.inside(c.x(), c.y(), c.z()) && observed_.at(c.x(), c.y(), c.z()) == 0) {
+      observed_.at(c.x(), c.y(), c.z()) = 1;
+      ++stats_.observed_cells;
+    }
+  }
+  // Sample spacing from the observed area: each observed cell holds about cell^2 of surface.
+  const float spacing = std::sqrt(float(stats_.observed_cells) * cell * cell / float(r.points.size()));
+
+  build_prior(r);
+  carve_free_space(r, spacing);
+  for (std::size_t i = 0; i < solid_.value.size(); ++i) {
+    if (solid_.value[i] != 0 && free_.value[i] != 0) {
+      solid_.value[i] = 0;
+      ++stats_.free_carved;
+    }
+  }
+  carve_mapped_free_space(r.free_space);
+  carve_silhouette(r, r.camera, r.mask, spacing);
+  for (const auto& v : r.silhouettes) carve_silhouette(r, v.camera, v.mask, spacing);
+  for (std::size_t i = 0; i < solid_.value.size(); ++i) solid_.value[i] = (solid_.value[i] | observed_.value[i]) != 0 ? 1 : 0;
+  remove_floaters();
+  fill_cavities();
+  fill_diagonal_squares(solid_);
+  stats_.solid_cells = std::size_t(std::count(solid_.value.begin(), solid_.value.end(), std::uint8_t(1)));
+
+  mesh_solid(solid_, mesh_);
+  if (mesh_.triangles.empty()) return Status::error("geometric predictor: the carved solid is empty");
+  densify(r, mesh_, out);
+  // The planner's mesh: coarser copies of the solid until it fits the triangle budget.
+  VoxelGrid coarse;
+  for (int factor = 2; mesh_.triangles.size() > config_.max_mesh_triangles && factor <= 6; ++factor) {
+    pool(solid_, factor, coarse);
+    fill_diagonal_squares(coarse);
+    mesh_solid(coarse, mesh_);
+    stats_.mesh_pooling = factor;
+  }
+  out.vertices = mesh_.vertices;
+  out.triangles = mesh_.triangles;
+  return Status::ok();
+}
+
+}  // namespace flyco::prediction

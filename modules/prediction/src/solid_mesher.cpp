@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "flyco/prediction/solid_mesher.hpp"
+
+#include <algorithm>
+
+namespace flyco::prediction {
+
+std::size_t fill_diagonal_squares(VoxelGrid& s) {
+  std::size_t added = 0;
+  auto on = [&](int i, int j, int k) { return s.get(i, j, k) != 0; };
+  // The three axis planes: (u, v) steps of a 2 x 2 square.
+  const int steps[3][2][3] = {{{1, 0, 0}, {0, 1, 0}}, {{0, 1, 0}, {0, 0, 1}}, {{0, 0, 1}, {1, 0, 0}}};
+  for (int pass = 0; pass < 16; ++pass) {
+    std::size_t changed = 0;
+    for (const auto& st : steps) {
+      const int* u = st[0];
+      const int* v = st[1];
+      for (int k = 0; k < s.nz; ++k) {
+        for (int j = 0; j < s.ny; ++j) {
+          for (int i = 0; i < s.nx; ++i) {
+            const int i1 = i + u[0], j1 = j + u[1], k1 = k + u[2];
+            const int i2 = i + v[0], j2 = j + v[1], k2 = k + v[2];
+            const int i3 = i + u[0] + v[0], j3 = j + u[1] + v[1], k3 = k + u[2] + v[2];
+            if (!s.inside(i3, j3, k3)) continue;
+            const bool a = on(i, j, k), b = on(i1, j1, k1), c = on(i2, j2, k2), d = on(i3, j3, k3);
+            if (a && d && !b && !c) {
+              s.at(i1, j1, k1) = 1;
+              s.at(i2, j2, k2) = 1;
+              changed += 2;
+            } else if (b && c && !a && !d) {
+              s.at(i, j, k) = 1;
+              s.at(i3, j3, k3) = 1;
+              changed += 2;
+            }
+          }
+        }
+      }
+    }
+    added += changed;
+    if (changed == 0) break;
+  }
+  return added;
+}
+
+void mesh_solid(const VoxelGrid& s, SolidMesh& out, const SolidMesherConfig& config) {
+  out.vertices.clear();
+  out.triangles.clear();
+  // Cube (i, j, k) has the cell centres i..i+1, j..j+1, k..k+1 as corners, for i in -1..nx-1.
+  const int cx = s.nx + 1, cy = s.ny + 1, cz = s.nz + 1;
+  auto cube_index = [&](int i, int j, int k) { return (std::size_t(k + 1) * cy + (j + 1)) * cx + (i + 1); };
+  std::vector<std::int32_t> vertex_of(std::size_t(cx) * cy * cz, -1);
+  std::vector<Eigen::Vector3i> cube_of_vertex;
+  auto on = [&](int i, int j, int k) { return s.get(i, j, k) != 0; };
+
+  for (int k = -1; k < s.nz; ++k) {
+    for (int j = -1; j < s.ny; ++j) {
+      for (int i = -1; i < s.nx; ++i) {
+        int solid = 0;
+        for (int c = 0; c < 8; ++c) solid += on(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1)) ? 1 : 0;
+        if (solid == 0 || solid == 8) continue;
+        // Mean of the crossing edges' midpoints.
+        Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+        int n = 0;
+        for (int c = 0; c < 8; ++c) {
+          const int a[3] = {i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1)};
+          for (int axis = 0; axis < 3; ++axis) {
+            if (((c >> axis) & 1) != 0) continue;  // each edge once, from its lower corner
+            int b[3] = {a[0], a[1], a[2]};
+            ++b[axis];
+            if (on(a[0], a[1], a[2]) != on(b[0], b[1], b[2])) {
+              sum += 0.5F * (s.centre(a[0], a[1], a[2]) + s.centre(b[0], b[1], b[2]));
+              ++n;
+            }
+          }
+        }
+        vertex_of[cube_index(i, j, k)] = std::int32_t(out.vertices.size());
+        out.vertices.push_back(sum / float(n));
+        cube_of_vertex.emplace_back(i, j, k);
+      }
+    }
+  }
+
+  std::vector<std::array<std::uint32_t, 4>> quads;
+  auto add_quad = [&](const Eigen::Vector3i (&c)[4], bool flip) {
+    std::array<std::uint32_t, 4> q{};
+    for (int n = 0; n < 4; ++n) q[std::size_t(n)] = std::uint32_t(vertex_of[cube_index(c[n].x(), c[n].y(), c[n].z())]);
+    if (flip) std::swap(q[1], q[3]);
+    quads.push_back(q);
+  };
+  for (int k = -1; k < s.nz; ++k) {
+    for (int j = -1; j < s.ny; ++j) {
+      for (int i = -1; i < s.nx; ++i) {
+        const bool here = on(i, j, k);
+        // x: cells (i, j, k) - (i + 1, j, k); the cubes around that edge; outward +x when here.
+        if (j >= 0 && k >= 0 && here != on(i + 1, j, k)) {
+          const Eigen::Vector3i c[4] = {{i, j - 1, k - 1}, {i, j, k - 1}, {i, j, k}, {i, j - 1, k}};
+          add_quad(c, !here);
+        }
+        if (i >= 0 && k >= 0 && here != on(i, j + 1, k)) {
+          const Eigen::Vector3i c[4] = {{i - 1, j, k - 1}, {i - 1, j, k}, {i, j, k}, {i, j, k - 1}};
+          add_quad(c, !here);
+        }
+        if (i >= 0 && j >= 0 && here != on(i, j, k + 1)) {
+          const Eigen::Vector3i c[4] = {{i - 1, j - 1, k}, {i, j - 1, k}, {i, j, k}, {i - 1, j, k}};
+          add_quad(c, !here);
+        }
+      }
+    }
+  }
+
+  // Relaxation inside each vertex's cube.
+  if (config.smoothing_steps > 0) {
+    std::vector<std::vector<std::uint32_t>> neighbours(out.vertices.size());
+    for (const auto& q : quads) {
+      for (int n = 0; n < 4; ++n) neighbours[q[std::size_t(n)]].push_back(q[std::size_t((n + 1) % 4)]);
+      for (int n = 0; n < 4; ++n) neighbours[q[std::size_t((n + 1) % 4)]].push_back(q[std::size_t(n)]);
+    }
+    std::vector<Eigen::Vector3f> next(out.vertices.size());
+    for (int step = 0; step < config.smoothing_steps; ++step) {
+      for (std::size_t v = 0; v < out.vertices.size(); ++v) {
+        Eigen::Vector3f m = Eigen::Vector3f::Zero();
+        for (std::uint32_t w : neighbours[v]) m += out.vertices[w];
+        m /= float(std::max<std::size_t>(1, neighbours[v].size()));
+        const Eigen::Vector3i& c = cube_of_vertex[v];
+        const Eigen::Vector3f lo = s.centre(c.x(), c.y(), c.z()), hi = lo + Eigen::Vector3f::Constant(s.cell);
+        next[v] = 0.5F * out.vertices[v] + 0.5F * m.cwiseMax(lo).cwiseMin(hi);
+      }
+      out.vertices.swap(next);
+    }
+  }
+
+  out.triangles.reserve(quads.size() * 2);
+  for (const auto& q : quads) {
+    const auto& v = out.vertices;
+    // Split along the shorter diagonal: flatter, better-shaped triangles.
+    if ((v[q[0]] - v[q[2]]).squaredNorm() <= (v[q[1]] - v[q[3]]).squaredNorm()) {
+      out.triangles.push_back({q[0], q[1], q[2]});
+      out.triangles.push_back({q[0], q[2], q[3]});
+    } else {
+      out.triangles.push_back({q[0], q[1], q[3]});
+      out.triangles.push_back({q[1], q[2], q[3]});
+    }
+  }
+}
+
+}  // namespace flyco::prediction

@@ -1,0 +1,207 @@
+// SPDX-License-Identifier: Apache-2.0
+// Surface prediction on the structures in ../shared/data/structures, scored as in the paper's
+// Table "Zero-shot surface prediction" (shape_metrics.hpp), from partial observations made as
+// in its data generation (prediction_scene.hpp): per structure, `trials` random subsets of
+// 1-8 of 32 views. Baselines in the same run: the observed points alone and their convex hull.
+// Also the request's size, encode + decode time, and the ground-side prediction time.
+//
+//   ./build/host-release/tests/bench/bench_prediction [--trials N] [--only NAME]
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "convex_hull.hpp"
+#include "flyco/prediction/geometric_predictor.hpp"
+#include "flyco/prediction/request_builder.hpp"
+#include "flyco/prediction/wire_codec.hpp"
+#include "prediction_scene.hpp"
+#include "shape_metrics.hpp"
+
+using namespace flyco;
+
+namespace {
+
+struct Structure {
+  const char* name;
+  const char* file;  // under ../shared/data/structures
+  const char* text;
+};
+
+const Structure kStructures[] = {
+    {"apartment", "apartment/apartment.obj", "scan the apartment block"},
+    {"fire_station", "fire_station/fire_station.obj", "scan the fire station"},
+    {"house_1", "house_1/house_1.obj", "scan the house with the pitched roof"},
+    {"office_building", "office_building/office_building.obj", "scan the office building"},
+    {"truss_bridge", "truss_bridge/truss_bridge.obj", "scan the steel truss bridge"},
+    {"water_tower", "water_tower/water_tower.obj", "scan the water tower"},
+    {"wind_turbine", "wind_turbine/wind_turbine.obj", "scan the wind turbine"},
+    {"zurich_tower", "zurich_buildings/zurich_bldg_31m_tower.obj", "scan the tower"},
+    {"zurich_block", "zurich_buildings/zurich_bldg_30x27x26m_12parts.obj", "scan the building"},
+};
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct Row {
+  std::vector<double> cd[3], fs[3];  // ours, observed, hull
+  std::vector<double> request_bytes, response_bytes, codec_ms, predict_ms;
+  int ours_beats_both_cd = 0, trials = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int trials = 8;
+  bool verbose = false;
+  const char* only = nullptr;
+  const char* dump = nullptr;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--trials") == 0 && i + 1 < argc) trials = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
+    else if (std::strcmp(argv[i], "--verbose") == 0) verbose = true;
+    else if (std::strcmp(argv[i], "--dump") == 0 && i + 1 < argc) dump = argv[++i];
+  }
+  const std::string data = std::string(FLYCO_SOURCE_DIR) + "/../shared/data/structures/";
+  std::printf("%-16s | %-15s | %-15s | %-15s | %-8s | %-9s %-9s %-9s %-9s\n", "structure", "ours CD / F", "observed CD / F",
+              "hull CD / F", "ours<both", "req KB", "resp KB", "codec ms", "pred ms");
+  std::vector<double> all_codec, all_predict, all_request;
+  for (const auto& s : kStructures) {
+    if (only != nullptr && std::strcmp(only, s.name) != 0) continue;
+    hal::sim::World world;
+    std::uint32_t target = 0;
+    if (auto st = world.load_mesh(data + s.file, s.name, hal::sim::ObjectRole::kTarget, {}, target); !st.is_ok()) {
+      std::fprintf(stderr, "%s\n", st.message().c_str());
+      return 1;
+    }
+    world.add_ground(500);
+    if (auto st = world.commit(); !st.is_ok()) return 1;
+    const bench::StructureViews views = bench::render_views(world, target, 32);
+    std::vector<Eigen::Vector3f> truth_all;
+    for (const auto& v : views.views) truth_all.insert(truth_all.end(), v.target_points.begin(), v.target_points.end());
+    const auto truth = bench::random_subset(truth_all, 16384, 1);
+    const bench::ShapeScorer scorer(truth);
+
+    Row row;
+    std::mt19937 rng(17);
+    for (int trial = 0; trial < trials; ++trial) {
+      std::vector<int> order(views.views.size());
+      std::iota(order.begin(), order.end(), 0);
+      std::shuffle(order.begin(), order.end(), rng);
+      const int k = std::uniform_int_distribution<int>(1, 8)(rng);
+      std::vector<Eigen::Vector3f> seen, observers;
+      std::vector<perception::SegmentedFrame> frames;
+      for (int i = 0; i < k; ++i) {
+        const auto& v = views.views[std::size_t(order[std::size_t(i)])];
+        seen.insert(seen.end(), v.target_points.begin(), v.target_points.end());
+        frames.push_back(v.frame);
+        observers.push_back(v.position);
+      }
+      const auto voxels = bench::voxel_centres(seen, 0.1F);
+      if (voxels.size() < 64) continue;
+      bench::SeenFreeSpace free_space(views.centre, 1.6F * views.radius, 0.25F);
+      for (int i = 0; i < k; ++i) free_space.add_view(views.views[std::size_t(order[std::size_t(i)])], 3.0F * views.radius);
+      prediction::RequestBuilder builder;
+      prediction::PredictionRequest request;
+      const std::string text = s.text;
+      prediction::RequestInputs inputs{voxels, frames, observers, 0.0, &text, {}, std::uint64_t(trial + 1), 0};
+      inputs.is_free = [&free_space](const Eigen::Vector3d& p) { return free_space.is_free(p); };
+      if (!builder.build(inputs, request).is_ok()) continue;
+      // The observed baseline is what the predictor is given: the request's sampled points.
+      std::vector<Eigen::Vector3f> observed;
+      for (const auto& p : request.points) observed.push_back(request.normalisation.to_world(p).cast<float>());
+
+      auto t0 = std::chrono::steady_clock::now();
+      std::vector<std::uint8_t> bytes;
+      prediction::PredictionRequest received;
+      if (!prediction::encode_request(request, bytes).is_ok() || !prediction::decode_request(bytes, received).is_ok()) return 1;
+      row.codec_ms.push_back(ms_since(t0));
+      row.request_bytes.push_back(double(bytes.size()));
+
+      prediction::GeometricPredictor predictor;
+      prediction::PredictionResponse response;
+      t0 = std::chrono::steady_clock::now();
+      if (auto st = predictor.predict(received, response.surface); !st.is_ok()) {
+        std::fprintf(stderr, "%s: %s\n", s.name, st.message().c_str());
+        continue;
+      }
+      row.predict_ms.push_back(ms_since(t0));
+      response.normalisation = received.normalisation;
+      if (!prediction::encode_response(response, bytes).is_ok()) return 1;
+      row.response_bytes.push_back(double(bytes.size()));
+      prediction::denormalise(received.normalisation, response.surface);
+
+      std::vector<Eigen::Vector3f> hull_v;
+      std::vector<std::array<std::uint32_t, 3>> hull_t;
+      bench::convex_hull(observed, hull_v, hull_t);
+      const bench::ShapeScore score[3] = {scorer.score(bench::random_subset(response.surface.points, 16384, 2)),
+                                          scorer.score(observed),
+                                          scorer.score(bench::sample_mesh(hull_v, hull_t, 16384, 4))};
+      for (int m = 0; m < 3; ++m) {
+        row.cd[m].push_back(score[m].chamfer_l1_x1000);
+        row.fs[m].push_back(score[m].fscore);
+      }
+      if (dump != nullptr) {
+        // Side (x-z) and top (x-y) views: truth grey, observed green, prediction red.
+        const int size = 500;
+        cv::Mat3b img(size, 2 * size, cv::Vec3b(255, 255, 255));
+        const float scale = float(size) / (2.4F * views.radius);
+        auto draw = [&](const std::vector<Eigen::Vector3f>& pts, cv::Vec3b colour) {
+          for (const auto& p : pts) {
+            const Eigen::Vector3f q = p - views.centre;
+            const int x = int(size / 2 + q.x() * scale);
+            const int side_y = int(size / 2 - q.z() * scale), top_y = int(size / 2 - q.y() * scale);
+            if (x >= 0 && x < size && side_y >= 0 && side_y < size) img(side_y, x) = colour;
+            if (x >= 0 && x < size && top_y >= 0 && top_y < size) img(top_y, x + size) = colour;
+          }
+        };
+        draw(truth, {190, 190, 190});
+        draw(response.surface.points, {0, 0, 230});
+        draw(observed, {0, 160, 0});
+        cv::imwrite(std::string(dump) + "/" + s.name + "_" + std::to_string(trial) + ".png", img);
+      }
+      if (verbose) {
+        const auto& st = predictor.last_stats();
+        std::printf("  views %d: cells %dx%dx%d prior %zu free-rays %zu map-free %zu silhouette %zu depth %zu observed %zu solid %zu "
+                    "floaters %zu rays %zu blocked %zu | ours %.1f/%.3f (p %.1f r %.1f) obs %.1f/%.3f (p %.1f r %.1f) hull %.1f/%.3f pts %zu tris %zu\n",
+                    k, st.cells[0], st.cells[1], st.cells[2], st.prior_cells, st.free_carved, st.map_free_carved,
+                    st.silhouette_carved, st.depth_carved, st.observed_cells, st.solid_cells, st.floaters_removed, st.rays, st.rays_blocked,
+                    score[0].chamfer_l1_x1000, score[0].fscore, score[0].precision_x1000, score[0].recall_x1000, score[1].chamfer_l1_x1000, score[1].fscore, score[1].precision_x1000, score[1].recall_x1000,
+                    score[2].chamfer_l1_x1000, score[2].fscore, response.surface.points.size(), response.surface.triangles.size());
+      }
+      row.ours_beats_both_cd += (score[0].chamfer_l1_x1000 < score[1].chamfer_l1_x1000 &&
+                                 score[0].chamfer_l1_x1000 < score[2].chamfer_l1_x1000)
+                                    ? 1
+                                    : 0;
+      ++row.trials;
+    }
+    auto mean = [](const std::vector<double>& v) {
+      double m = 0;
+      for (double x : v) m += x;
+      return v.empty() ? 0 : m / double(v.size());
+    };
+    std::printf("%-16s | %6.1f / %.3f  | %6.1f / %.3f  | %6.1f / %.3f  | %3d/%-4d | %-9.1f %-9.1f %-9.2f %-9.1f\n", s.name,
+                mean(row.cd[0]), mean(row.fs[0]), mean(row.cd[1]), mean(row.fs[1]), mean(row.cd[2]), mean(row.fs[2]),
+                row.ours_beats_both_cd, row.trials, median(row.request_bytes) / 1024, median(row.response_bytes) / 1024,
+                median(row.codec_ms), median(row.predict_ms));
+    std::fflush(stdout);
+    all_codec.insert(all_codec.end(), row.codec_ms.begin(), row.codec_ms.end());
+    all_predict.insert(all_predict.end(), row.predict_ms.begin(), row.predict_ms.end());
+    all_request.insert(all_request.end(), row.request_bytes.begin(), row.request_bytes.end());
+  }
+  std::printf("all: request median %.1f KB (max %.1f), encode+decode median %.2f ms, prediction median %.1f ms (max %.1f)\n",
+              median(all_request) / 1024, all_request.empty() ? 0 : *std::max_element(all_request.begin(), all_request.end()) / 1024,
+              median(all_codec), median(all_predict),
+              all_predict.empty() ? 0 : *std::max_element(all_predict.begin(), all_predict.end()));
+  return 0;
+}

@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: Apache-2.0
+// The mesher's watertight guarantee and the geometric predictor on a box seen from one side:
+// the hidden half is completed, the observed points stay where they were, and the planner's
+// mesh passes its own checks.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "flyco/planning/surface_mesh.hpp"
+#include "flyco/prediction/geometric_predictor.hpp"
+
+namespace flyco::prediction {
+namespace {
+
+planning::SurfaceMesh as_planner_mesh(const std::vector<Eigen::Vector3f>& v, const std::vector<std::array<std::uint32_t, 3>>& t) {
+  planning::SurfaceMesh m;
+  m.vertices = v;
+  m.triangles = t;
+  return m;
+}
+
+TEST(SolidMesher, RandomSolidsMeshClosedAndManifoldOnceDiagonalsAreFilled) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 20; ++trial) {
+    VoxelGrid g;
+    g.reset(Eigen::Vector3f::Zero(), 0.1F, 12, 10, 9);
+    for (auto& v : g.value) v = std::bernoulli_distribution(0.45)(rng) ? 1 : 0;
+    fill_diagonal_squares(g);
+    SolidMesh mesh;
+    mesh_solid(g, mesh);
+    planning::MeshCheck report;
+    const auto s = planning::check_mesh(as_planner_mesh(mesh.vertices, mesh.triangles), &report);
+    ASSERT_TRUE(s.is_ok()) << "trial " << trial << ": " << s.message();
+    EXPECT_EQ(report.boundary_edges, 0U);
+    EXPECT_EQ(report.non_manifold_edges, 0U);
+    EXPECT_GT(report.volume, 0) << "outward facing";
+  }
+}
+
+TEST(SolidMesher, ABlockMeshesToItsVolume) {
+  VoxelGrid g;
+  g.reset(Eigen::Vector3f::Zero(), 0.5F, 10, 10, 10);
+  for (int k = 2; k < 8; ++k)
+    for (int j = 2; j < 8; ++j)
+      for (int i = 2; i < 8; ++i) g.at(i, j, k) = 1;
+  SolidMesh mesh;
+  mesh_solid(g, mesh, {0});
+  planning::MeshCheck report;
+  ASSERT_TRUE(planning::check_mesh(as_planner_mesh(mesh.vertices, mesh.triangles), &report).is_ok());
+  // Surface nets through the face midpoints of a 6-cell block: a 6 x 6 x 6 cell box with its
+  // edges and corners cut, between the inner (5 cells) and the outer (6 cells) box.
+  EXPECT_GT(report.volume, std::pow(5 * 0.5, 3));
+  EXPECT_LT(report.volume, std::pow(6 * 0.5, 3));
+}
+
+// A 20 x 12 x 10 m block on the ground (in the normalised frame of its points), seen by a
+// LiDAR from the -y side only: its front, the left and right ends partly, and the roof.
+PredictionRequest one_sided_box(std::vector<Eigen::Vector3f>& hidden_truth) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(0, 1);
+  const Eigen::Vector3f lo(-10, -6, 0), hi(10, 6, 10);
+  std::vector<Eigen::Vector3f> seen;
+  for (int i = 0; i < 6000; ++i) {
+    const float a = u(rng), b = u(rng);
+    const int face = i % 3;
+    Eigen::Vector3f p;
+    if (face == 0) p = {lo.x() + a * 20, lo.y(), b * 10};                 // front (y = -6)
+    else if (face == 1) p = {lo.x() + a * 20, lo.y() + b * 12, hi.z()};  // roof
+    else p = {(b < 0.5F ? lo.x() : hi.x()), lo.y() + a * 6, u(rng) * 10};  // near half of the ends
+    seen.push_back(p);
+    if (i % 10 == 0) hidden_truth.push_back({lo.x() + a * 20, hi.y(), b * 10});  // back (y = +6)
+  }
+  PredictionRequest r;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : seen) c += p.cast<double>();
+  c /= double(seen.size());
+  double radius = 0;
+  for (const auto& p : seen) radius = std::max(radius, (p.cast<double>() - c).norm());
+  r.normalisation = {c, radius};
+  for (std::size_t i = 0; i < seen.size(); i += 2) r.points.push_back(r.normalisation.to_local(seen[i].cast<double>()));
+  r.observers = {r.normalisation.to_local(Eigen::Vector3d(0, -30, 15)), r.normalisation.to_local(Eigen::Vector3d(-15, -28, 12)),
+                 r.normalisation.to_local(Eigen::Vector3d(15, -28, 12))};
+  r.ground_z = float((0 - c.z()) / radius);
+  return r;
+}
+
+TEST(GeometricPredictor, CompletesTheHiddenSideAndKeepsTheObservedPoints) {
+  std::vector<Eigen::Vector3f> hidden;
+  const PredictionRequest r = one_sided_box(hidden);
+  GeometricPredictor predictor;
+  PredictedSurface out;
+  const auto s = predictor.predict(r, out);
+  ASSERT_TRUE(s.is_ok()) << s.message();
+  // Every observed point is in the output unchanged.
+  ASSERT_GE(out.points.size(), r.points.size());
+  for (std::size_t i = 0; i < r.points.size(); ++i) ASSERT_EQ(out.points[i], r.points[i]);
+  // The planner takes the mesh.
+  planning::SurfaceMesh world = as_planner_mesh(out.vertices, out.triangles);
+  for (auto& v : world.vertices) v = r.normalisation.to_world(v).cast<float>();
+  planning::MeshCheck report;
+  const auto check = planning::check_mesh(world, &report);
+  ASSERT_TRUE(check.is_ok()) << check.message();
+  EXPECT_LE(out.triangles.size(), GeometricPredictorConfig{}.max_mesh_triangles);
+  // The back wall, never observed, has predicted points near it: the mean distance from the
+  // hidden truth to the prediction is well under a metre (the box is 12 m deep).
+  double sum = 0;
+  for (const auto& h : hidden) {
+    float best = 1e9F;
+    for (const auto& p : out.points) best = std::min(best, (r.normalisation.to_world(p).cast<float>() - h).norm());
+    sum += best;
+  }
+  EXPECT_LT(sum / double(hidden.size()), 1.0) << "metres from the hidden back wall to the prediction";
+  // Spacing near rho_min = 0.5 m: the predicted area is sampled, not a few points.
+  EXPECT_GT(out.points.size(), r.points.size() + 400);
+}
+
+TEST(GeometricPredictor, RefusesARequestWithTooFewPoints) {
+  PredictionRequest r;
+  r.points.assign(5, Eigen::Vector3f::Zero());
+  GeometricPredictor predictor;
+  PredictedSurface out;
+  EXPECT_NE(predictor.predict(r, out).message().find("need 16"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace flyco::prediction
