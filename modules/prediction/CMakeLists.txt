@@ -10,10 +10,16 @@ if(TARGET flyco_perception AND TARGET flyco::zstd AND TARGET flyco::opencv_imgco
       src/request_builder.cpp
       src/solid_mesher.cpp
       src/geometric_predictor.cpp
+      src/prediction_client.cpp
     DEPS flyco::perception flyco::common_geometry flyco::platform flyco::opencv_core
     PRIVATE_DEPS flyco::zstd flyco::opencv_imgcodecs flyco::opencv_imgproc)
   # The carving loops at -O0 make the debug tests take tens of seconds.
   target_compile_options(flyco_prediction PRIVATE $<$<CONFIG:Debug>:-O1>)
 elseif(NOT CMAKE_CROSSCOMPILING)
   message(WARNING "perception, zstd or OpenCV imgcodecs missing: modules/prediction is not built")
+endif()
+# The DDS back end of the ground link (host only, as platform/dds is).
+if(TARGET flyco_prediction AND TARGET flyco_platform_dds)
+  flyco_library(prediction_dds SOURCES dds/src/dds_prediction_link.cpp INCLUDE dds/include
+                DEPS flyco::prediction flyco::platform_dds)
 endif()

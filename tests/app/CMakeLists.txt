@@ -10,6 +10,7 @@ target_compile_definitions(onboard_app_tests PRIVATE
   FLYCO_ONBOARD_BINARY="$<TARGET_FILE:flyco-onboard>"
   FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(onboard_app_tests flyco-onboard)
+target_include_directories(onboard_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 
 if(TARGET flyco-sim)
   flyco_test(sim_app_tests SOURCES test_flyco_sim.cpp LABELS app scenario TIMEOUT 180)

@@ -19,89 +19,20 @@
 #include <thread>
 #include <vector>
 
+#include "child_process.hpp"
 #include "flyco/platform/realtime.hpp"
-
-extern char** environ;
 
 namespace {
 
 using namespace std::chrono_literals;
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string temp_path(const char* stem) {
-  return std::string("/tmp/flyco-test-") + stem + "-" + std::to_string(getpid()) + "-" +
-         std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
-}
-
-// A child process with stdout and stderr captured to files.
-class Child {
+// The onboard binary as a child process.
+class Child : public flyco::test::Child {
  public:
-  explicit Child(std::vector<std::string> args)
-      : out_path_(temp_path("out")), err_path_(temp_path("err")) {
-    args.insert(args.begin(), FLYCO_ONBOARD_BINARY);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    posix_spawn_file_actions_addopen(&actions, 2, err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    // The test runner may have signals blocked; the child starts with a clean mask.
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    sigset_t empty;
-    sigemptyset(&empty);
-    posix_spawnattr_setsigmask(&attr, &empty);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
-    spawned_ = posix_spawn(&pid_, argv[0], &actions, &attr, argv.data(), environ) == 0;
-    posix_spawn_file_actions_destroy(&actions);
-    posix_spawnattr_destroy(&attr);
-  }
-  ~Child() {
-    if (spawned_ && !reaped_) {
-      kill(pid_, SIGKILL);
-      wait();
-    }
-    std::remove(out_path_.c_str());
-    std::remove(err_path_.c_str());
-  }
-
-  bool spawned() const { return spawned_; }
-  pid_t pid() const { return pid_; }
-  void signal(int sig) const { kill(pid_, sig); }
-
-  // Exit code, or -1 if it had to be killed after `timeout`.
-  int wait(std::chrono::milliseconds timeout = 30s) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    int status = 0;
-    while (waitpid(pid_, &status, WNOHANG) == 0) {
-      if (std::chrono::steady_clock::now() > end) {
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status, 0);
-        reaped_ = true;
-        return -1;
-      }
-      std::this_thread::sleep_for(10ms);
-    }
-    reaped_ = true;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-
-  std::string out() const { return read_file(out_path_); }
-  std::string err() const { return read_file(err_path_); }
-
- private:
-  std::string out_path_, err_path_;
-  pid_t pid_ = 0;
-  bool spawned_ = false;
-  bool reaped_ = false;
+  explicit Child(std::vector<std::string> args) : flyco::test::Child(FLYCO_ONBOARD_BINARY, std::move(args)) {}
 };
+using flyco::test::read_file;
+using flyco::test::temp_path;
 
 struct TaskSched {
   std::string comm;

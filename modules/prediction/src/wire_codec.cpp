@@ -156,7 +156,8 @@ bool get_camera(wire::Reader& r, int max_side, RequestCamera& cam, const char* f
   float c[11] = {};
   for (float& v : c) r.get(v, field);
   if (!r.ok()) return false;
-  if (!(c[0] > 0 && c[1] > 0)) return r.fail(field, "focal lengths must be positive");
+  // A request without an image carries an empty camera; any other needs a real one.
+  if ((width != 0 || height != 0) && !(c[0] > 0 && c[1] > 0)) return r.fail(field, "focal lengths must be positive");
   const Eigen::Quaterniond q(c[4], c[5], c[6], c[7]);
   if (std::abs(q.norm() - 1.0) > 1e-3) return r.fail(field, "rotation is not a unit quaternion");
   cam.intrinsics = {width, height, c[0], c[1], c[2], c[3]};

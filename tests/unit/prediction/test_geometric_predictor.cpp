@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "box_target.hpp"
 #include "flyco/planning/surface_mesh.hpp"
 #include "flyco/prediction/geometric_predictor.hpp"
 
@@ -53,33 +54,19 @@ TEST(SolidMesher, ABlockMeshesToItsVolume) {
   EXPECT_LT(report.volume, std::pow(6 * 0.5, 3));
 }
 
-// A 20 x 12 x 10 m block on the ground (in the normalised frame of its points), seen by a
-// LiDAR from the -y side only: its front, the left and right ends partly, and the roof.
+// The shared block seen from one side, as a request (normalised as the request builder does).
 PredictionRequest one_sided_box(std::vector<Eigen::Vector3f>& hidden_truth) {
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<float> u(0, 1);
-  const Eigen::Vector3f lo(-10, -6, 0), hi(10, 6, 10);
-  std::vector<Eigen::Vector3f> seen;
-  for (int i = 0; i < 6000; ++i) {
-    const float a = u(rng), b = u(rng);
-    const int face = i % 3;
-    Eigen::Vector3f p;
-    if (face == 0) p = {lo.x() + a * 20, lo.y(), b * 10};                 // front (y = -6)
-    else if (face == 1) p = {lo.x() + a * 20, lo.y() + b * 12, hi.z()};  // roof
-    else p = {(b < 0.5F ? lo.x() : hi.x()), lo.y() + a * 6, u(rng) * 10};  // near half of the ends
-    seen.push_back(p);
-    if (i % 10 == 0) hidden_truth.push_back({lo.x() + a * 20, hi.y(), b * 10});  // back (y = +6)
-  }
+  const test::BoxTarget box = test::one_sided_box();
+  hidden_truth = box.hidden_back;
   PredictionRequest r;
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const auto& p : seen) c += p.cast<double>();
-  c /= double(seen.size());
+  for (const auto& p : box.seen) c += p.cast<double>();
+  c /= double(box.seen.size());
   double radius = 0;
-  for (const auto& p : seen) radius = std::max(radius, (p.cast<double>() - c).norm());
+  for (const auto& p : box.seen) radius = std::max(radius, (p.cast<double>() - c).norm());
   r.normalisation = {c, radius};
-  for (std::size_t i = 0; i < seen.size(); i += 2) r.points.push_back(r.normalisation.to_local(seen[i].cast<double>()));
-  r.observers = {r.normalisation.to_local(Eigen::Vector3d(0, -30, 15)), r.normalisation.to_local(Eigen::Vector3d(-15, -28, 12)),
-                 r.normalisation.to_local(Eigen::Vector3d(15, -28, 12))};
+  for (std::size_t i = 0; i < box.seen.size(); i += 2) r.points.push_back(r.normalisation.to_local(box.seen[i].cast<double>()));
+  for (const auto& o : box.observers) r.observers.push_back(r.normalisation.to_local(o.cast<double>()));
   r.ground_z = float((0 - c.z()) / radius);
   return r;
 }
