@@ -17,3 +17,13 @@ if(TARGET flyco-sim)
   target_compile_definitions(sim_app_tests PRIVATE FLYCO_SIM_BINARY="$<TARGET_FILE:flyco-sim>")
   add_dependencies(sim_app_tests flyco-sim)
 endif()
+
+# Not under the sanitizers: Cyclone's own threads are not instrumented, and the prediction
+# at -O1 with ASan or TSan misses any sensible deadline.
+if(TARGET flyco-ground AND TARGET flyco_fake_cellular_link AND NOT FLYCO_SANITIZE)
+  flyco_test(prediction_link_tests SOURCES test_prediction_link.cpp
+             DEPS flyco::prediction_dds flyco::fake_cellular_link LABELS app prediction TIMEOUT 180)
+  target_compile_definitions(prediction_link_tests PRIVATE FLYCO_GROUND_BINARY="$<TARGET_FILE:flyco-ground>")
+  target_include_directories(prediction_link_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  add_dependencies(prediction_link_tests flyco-ground)
+endif()
