@@ -128,7 +128,12 @@ int main(int argc, char** argv) {
       row.codec_ms.push_back(ms_since(t0));
       row.request_bytes.push_back(double(bytes.size()));
 
-      prediction::GeometricPredictor predictor;
+      // The observers here are the render cameras, which saw the whole structure from 2R.
+      prediction::GeometricPredictorConfig predictor_config;
+      predictor_config.observer_range = 4.0 * views.radius;
+      predictor_config.observer_min_elevation_deg = -90;
+      predictor_config.observer_max_elevation_deg = 90;
+      prediction::GeometricPredictor predictor(predictor_config);
       prediction::PredictionResponse response;
       t0 = std::chrono::steady_clock::now();
       if (auto st = predictor.predict(received, response.surface); !st.is_ok()) {
@@ -154,7 +159,7 @@ int main(int argc, char** argv) {
       if (dump != nullptr) {
         // Side (x-z) and top (x-y) views: truth grey, observed green, prediction red.
         const int size = 500;
-        cv::Mat3b img(size, 2 * size, cv::Vec3b(255, 255, 255));
+        cv::Mat3b img(size, 3 * size, cv::Vec3b(255, 255, 255));
         const float scale = float(size) / (2.4F * views.radius);
         auto draw = [&](const std::vector<Eigen::Vector3f>& pts, cv::Vec3b colour) {
           for (const auto& p : pts) {
@@ -163,10 +168,23 @@ int main(int argc, char** argv) {
             const int side_y = int(size / 2 - q.z() * scale), top_y = int(size / 2 - q.y() * scale);
             if (x >= 0 && x < size && side_y >= 0 && side_y < size) img(side_y, x) = colour;
             if (x >= 0 && x < size && top_y >= 0 && top_y < size) img(top_y, x + size) = colour;
+            const int yx = int(size / 2 + q.y() * scale);
+            if (yx >= 0 && yx < size && side_y >= 0 && side_y < size) img(side_y, yx + 2 * size) = colour;
           }
         };
         draw(truth, {190, 190, 190});
-        draw(response.surface.points, {0, 0, 230});
+        // Predicted points coloured by their distance to the truth: blue near, red far.
+        const planning::PointKdTree truth_tree = [&] {
+          planning::PointKdTree t;
+          t.build(truth);
+          return t;
+        }();
+        std::vector<Eigen::Vector3f> near, far;
+        for (const auto& p : response.surface.points) {
+          ((truth[truth_tree.nearest(p)] - p).norm() > 0.03F * views.radius ? far : near).push_back(p);
+        }
+        draw(near, {230, 120, 0});
+        draw(far, {0, 0, 230});
         draw(observed, {0, 160, 0});
         cv::imwrite(std::string(dump) + "/" + s.name + "_" + std::to_string(trial) + ".png", img);
       }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "flyco/prediction/geometric_predictor.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -185,8 +186,10 @@ void GeometricPredictor::carve_silhouette(const PredictionRequest& r, const Requ
       }
     }
   }
-  const double cell_radius = 0.87 * solid_.cell;
-  const double slack = std::max(1.0, config_.silhouette_margin_px * double(mask.cols) / 252.0);
+  // Observed cells are never carved, so unobserved ones can be judged by their centres
+  // (half a cell of slack) without opening holes in thin observed parts.
+  const double cell_radius = 0.5 * solid_.cell;
+  const double slack = std::max(0.5, config_.silhouette_margin_px * double(mask.cols) / 252.0);
   for (int kk = 0; kk < solid_.nz; ++kk) {
     for (int j = 0; j < solid_.ny; ++j) {
       for (int i = 0; i < solid_.nx; ++i) {
@@ -210,7 +213,7 @@ void GeometricPredictor::carve_silhouette(const PredictionRequest& r, const Requ
         const float z_front = front(y, x);
         if (!std::isfinite(z_front)) continue;
         const double width = 2.0 * double(half_width(y, x)) / px_per_unit;
-        if (c.z() - z_front > config_.depth_per_width * width + 2 * cell_radius) {
+        if (c.z() - z_front > config_.depth_per_width * width + solid_.cell) {
           s = 0;
           ++stats_.depth_carved;
         }
@@ -283,6 +286,97 @@ void GeometricPredictor::remove_floaters() {
   }
 }
 
+void GeometricPredictor::snap_to_observed(const PredictionRequest& r, SolidMesh& mesh, float cell) const {
+  // Observed points bucketed at the search radius.
+  const float radius = 2.0F * cell;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> buckets;
+  auto key = [radius](const Eigen::Vector3f& p, int dx, int dy, int dz) {
+    const auto b = [&](float v, int d) { return std::uint64_t(std::int64_t(std::floor(v / radius)) + d + (1 << 20)) & 0x1FFFFF; };
+    return b(p.x(), dx) | (b(p.y(), dy) << 21) | (b(p.z(), dz) << 42);
+  };
+  for (std::uint32_t i = 0; i < r.points.size(); ++i) buckets[key(r.points[i], 0, 0, 0)].push_back(i);
+  std::vector<std::uint32_t> near;
+  for (auto& v : mesh.vertices) {
+    near.clear();
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = buckets.find(key(v, dx, dy, dz));
+          if (it == buckets.end()) continue;
+          for (std::uint32_t i : it->second) {
+            if ((r.points[i] - v).squaredNorm() < radius * radius) near.push_back(i);
+          }
+        }
+    if (near.size() < 4) continue;
+    Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+    for (std::uint32_t i : near) mean += r.points[i];
+    mean /= float(near.size());
+    Eigen::Matrix3f cov = Eigen::Matrix3f::Zero();
+    for (std::uint32_t i : near) cov += (r.points[i] - mean) * (r.points[i] - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig(cov);
+    const auto& ev = eig.eigenvalues();  // ascending
+    if (!(ev(0) < 0.2F * ev(1))) continue;  // not a plane: a corner, an edge, a thin member
+    const Eigen::Vector3f normal = eig.eigenvectors().col(0);
+    const float offset = (v - mean).dot(normal);
+    v -= std::clamp(offset, -cell, cell) * normal;
+  }
+}
+
+void GeometricPredictor::mark_seen_but_empty(const PredictionRequest& r, const SolidMesh& mesh, float spacing,
+                                             std::vector<std::uint8_t>& contradicted) {
+  contradicted.assign(mesh.vertices.size(), 0);
+  const float near = 1.5F * spacing;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> buckets;
+  auto key = [near](const Eigen::Vector3f& p, int dx, int dy, int dz) {
+    const auto b = [&](float v, int d) { return std::uint64_t(std::int64_t(std::floor(v / near)) + d + (1 << 20)) & 0x1FFFFF; };
+    return b(p.x(), dx) | (b(p.y(), dy) << 21) | (b(p.z(), dz) << 42);
+  };
+  for (std::uint32_t i = 0; i < r.points.size(); ++i) buckets[key(r.points[i], 0, 0, 0)].push_back(i);
+  auto observed_near = [&](const Eigen::Vector3f& p) {
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = buckets.find(key(p, dx, dy, dz));
+          if (it == buckets.end()) continue;
+          for (std::uint32_t i : it->second) {
+            if ((r.points[i] - p).squaredNorm() < near * near) return true;
+          }
+        }
+    return false;
+  };
+  const float range = float(config_.observer_range / r.normalisation.scale);
+  const float sin_lo = float(std::sin(config_.observer_min_elevation_deg * M_PI / 180.0));
+  const float sin_hi = float(std::sin(config_.observer_max_elevation_deg * M_PI / 180.0));
+  const float step = solid_.cell;
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Eigen::Vector3f& p = mesh.vertices[v];
+    if (observed_near(p)) continue;
+    for (const auto& o : r.observers) {
+      const Eigen::Vector3f to_observer = o - p;
+      const float distance = to_observer.norm();
+      if (distance > range || distance < 1e-6F) continue;
+      const float sin_elevation = -to_observer.z() / distance;  // of p as the sensor sees it
+      if (sin_elevation < sin_lo || sin_elevation > sin_hi) continue;
+      const Eigen::Vector3f d = to_observer / distance;
+      bool blocked = false;
+      for (float t = 1.5F * step; t < distance; t += step) {
+        const Eigen::Vector3i c = solid_.cell_of(p + t * d);
+        if (!solid_.inside(c.x(), c.y(), c.z())) break;  // left the box: nothing more in the way
+        if (solid_.at(c.x(), c.y(), c.z()) != 0) {
+          blocked = true;
+          break;
+        }
+      }
+      if (!blocked) {
+        // In the sensor's line of sight and range, yet nothing was observed there.
+        contradicted[v] = 1;
+        ++stats_.seen_but_empty;
+        break;
+      }
+    }
+  }
+}
+
 void GeometricPredictor::fill_cavities() {
   // Empty cells the box's outside cannot reach through empty cells are enclosed: filled, so
   // that only the outer surface (the one a camera can scan) is meshed and sampled.
@@ -320,7 +414,8 @@ void GeometricPredictor::fill_cavities() {
   }
 }
 
-void GeometricPredictor::densify(const PredictionRequest& r, const SolidMesh& mesh, PredictedSurface& out) const {
+void GeometricPredictor::densify(const PredictionRequest& r, const SolidMesh& mesh, const std::vector<std::uint8_t>& contradicted,
+                                 PredictedSurface& out) const {
   out.points = r.points;  // observed parts do not move
   double area = 0;
   std::vector<double> areas(mesh.triangles.size());
@@ -360,6 +455,8 @@ void GeometricPredictor::densify(const PredictionRequest& r, const SolidMesh& me
   const bool grounded = std::isfinite(r.ground_z);
   const float ground_band = r.ground_z + 1.01F * solid_.cell;
   for (std::size_t t = 0; t < mesh.triangles.size() && out.points.size() < SurfaceLimits::kMaxPoints; ++t) {
+    const auto& corners = mesh.triangles[t];
+    if (contradicted[corners[0]] != 0 || contradicted[corners[1]] != 0 || contradicted[corners[2]] != 0) continue;
     if (grounded) {
       const auto& g = mesh.triangles[t];
       const Eigen::Vector3f normal =
@@ -393,7 +490,11 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
   lo = lo.cwiseMax(Eigen::Vector3f::Constant(-kBoxLimit));
   hi = hi.cwiseMin(Eigen::Vector3f::Constant(kBoxLimit));
   const Eigen::Vector3f extent = hi - lo;
-  const float cell = std::max(extent.maxCoeff() / float(config_.max_cells_per_axis), float(config_.min_cell / r.normalisation.scale));
+  // As fine as the cell budget allows: a long thin target (a mast, a turbine) gets finer cells
+  // than a cube-shaped one of the same size.
+  const float by_budget = std::cbrt(extent.prod() / float(config_.max_cells));
+  const float cell = std::max({by_budget, extent.maxCoeff() / float(config_.max_cells_per_axis),
+                               float(config_.min_cell / r.normalisation.scale)});
   const Eigen::Vector3i n = (extent / cell).array().ceil().cast<int>().cwiseMax(1);
   stats_.cells[0] = n.x();
   stats_.cells[1] = n.y();
@@ -430,13 +531,17 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
 
   mesh_solid(solid_, mesh_);
   if (mesh_.triangles.empty()) return Status::error("geometric predictor: the carved solid is empty");
-  densify(r, mesh_, out);
+  snap_to_observed(r, mesh_, cell);
+  std::vector<std::uint8_t> contradicted;
+  mark_seen_but_empty(r, mesh_, spacing, contradicted);
+  densify(r, mesh_, contradicted, out);
   // The planner's mesh: coarser copies of the solid until it fits the triangle budget.
   VoxelGrid coarse;
   for (int factor = 2; mesh_.triangles.size() > config_.max_mesh_triangles && factor <= 6; ++factor) {
     pool(solid_, factor, coarse);
     fill_diagonal_squares(coarse);
     mesh_solid(coarse, mesh_);
+    snap_to_observed(r, mesh_, coarse.cell);
     stats_.mesh_pooling = factor;
   }
   out.vertices = mesh_.vertices;

@@ -33,21 +33,26 @@ namespace flyco::prediction {
 
 struct GeometricPredictorConfig {
   double rho_min = 0.5;             // m, output point spacing (paper, Implementation Details)
-  int max_cells_per_axis = 96;      // working grid
+  int max_cells_per_axis = 192;     // working grid, along its longest side
+  std::size_t max_cells = 900000;   // and in all (time and memory grow with it)
   double min_cell = 0.25;           // m; finer cells add nothing at rho_min = 0.5 m
   float box_margin = 0.15F;         // normalised, around the observed points
-  float silhouette_margin_px = 2;   // mask slack for segmentation error (px of a 252 px crop)
-  double depth_per_width = 1.0;     // hidden depth behind a surface per unit of its seen width
+  float silhouette_margin_px = 1;   // mask slack for segmentation error (px of a 252 px crop)
+  double depth_per_width = 1.5;     // hidden depth behind a surface per unit of its seen width
   double floater_share = 0.02;      // of the solid; smaller pieces without observations go
   std::size_t max_mesh_triangles = 20000;  // for the planner
   std::uint32_t seed = 1;           // mesh sampling
+  // Where an observer could see (Livox Mid-360: 360 degrees around, -7 to +52 degrees up).
+  double observer_range = 40.0;             // m
+  double observer_min_elevation_deg = -7.0;
+  double observer_max_elevation_deg = 52.0;
 };
 
 struct GeometricPredictionStats {
   int cells[3] = {0, 0, 0};
   float cell = 0;                // normalised
   std::size_t prior_cells = 0, free_carved = 0, map_free_carved = 0, silhouette_carved = 0, depth_carved = 0, observed_cells = 0;
-  std::size_t rays = 0, rays_blocked = 0, floaters_removed = 0, cavity_filled = 0, solid_cells = 0;
+  std::size_t rays = 0, rays_blocked = 0, floaters_removed = 0, cavity_filled = 0, solid_cells = 0, seen_but_empty = 0;
   int mesh_pooling = 1;
 };
 
@@ -65,7 +70,14 @@ class GeometricPredictor final : public Predictor {
   void carve_mapped_free_space(const FreeSpaceGrid& free_space);
   void remove_floaters();
   void fill_cavities();
-  void densify(const PredictionRequest& r, const SolidMesh& mesh, PredictedSurface& out) const;
+  // Moves mesh vertices near a planar patch of observed points onto it (at most one cell
+  // along its normal): where the target was seen, the surface passes through what was seen.
+  void snap_to_observed(const PredictionRequest& r, SolidMesh& mesh, float cell) const;
+  void densify(const PredictionRequest& r, const SolidMesh& mesh, const std::vector<std::uint8_t>& contradicted,
+               PredictedSurface& out) const;
+  // Vertices that an observer had in line of sight, range and field of view with nothing
+  // observed near them: the LiDAR would have seen a surface there, so no points go there.
+  void mark_seen_but_empty(const PredictionRequest& r, const SolidMesh& mesh, float spacing, std::vector<std::uint8_t>& contradicted);
 
   GeometricPredictorConfig config_;
   GeometricPredictionStats stats_;
