@@ -94,6 +94,13 @@ int main(int argc, char** argv) {
 
     Row row;
     std::mt19937 rng(17);
+    // One predictor per structure, as the ground service keeps one. The observers here are the
+    // render cameras, which saw the whole structure from 2R.
+    prediction::GeometricPredictorConfig predictor_config;
+    predictor_config.observer_range = 4.0 * views.radius;
+    predictor_config.observer_min_elevation_deg = -90;
+    predictor_config.observer_max_elevation_deg = 90;
+    prediction::GeometricPredictor predictor(predictor_config);
     for (int trial = 0; trial < trials; ++trial) {
       std::vector<int> order(views.views.size());
       std::iota(order.begin(), order.end(), 0);
@@ -128,12 +135,7 @@ int main(int argc, char** argv) {
       row.codec_ms.push_back(ms_since(t0));
       row.request_bytes.push_back(double(bytes.size()));
 
-      // The observers here are the render cameras, which saw the whole structure from 2R.
-      prediction::GeometricPredictorConfig predictor_config;
-      predictor_config.observer_range = 4.0 * views.radius;
-      predictor_config.observer_min_elevation_deg = -90;
-      predictor_config.observer_max_elevation_deg = 90;
-      prediction::GeometricPredictor predictor(predictor_config);
+
       prediction::PredictionResponse response;
       t0 = std::chrono::steady_clock::now();
       if (auto st = predictor.predict(received, response.surface); !st.is_ok()) {
@@ -191,11 +193,12 @@ int main(int argc, char** argv) {
       if (verbose) {
         const auto& st = predictor.last_stats();
         std::printf("  views %d: cells %dx%dx%d prior %zu free-rays %zu map-free %zu silhouette %zu depth %zu observed %zu solid %zu "
-                    "floaters %zu rays %zu blocked %zu | ours %.1f/%.3f (p %.1f r %.1f) obs %.1f/%.3f (p %.1f r %.1f) hull %.1f/%.3f pts %zu tris %zu\n",
+                    "floaters %zu rays %zu blocked %zu | ours %.1f/%.3f (p %.1f r %.1f) obs %.1f/%.3f (p %.1f r %.1f) hull %.1f/%.3f pts %zu tris %zu | ms prior %.0f free %.0f silh %.0f clean %.0f mesh+vis %.0f dense %.0f\n",
                     k, st.cells[0], st.cells[1], st.cells[2], st.prior_cells, st.free_carved, st.map_free_carved,
                     st.silhouette_carved, st.depth_carved, st.observed_cells, st.solid_cells, st.floaters_removed, st.rays, st.rays_blocked,
                     score[0].chamfer_l1_x1000, score[0].fscore, score[0].precision_x1000, score[0].recall_x1000, score[1].chamfer_l1_x1000, score[1].fscore, score[1].precision_x1000, score[1].recall_x1000,
-                    score[2].chamfer_l1_x1000, score[2].fscore, response.surface.points.size(), response.surface.triangles.size());
+                    score[2].chamfer_l1_x1000, score[2].fscore, response.surface.points.size(), response.surface.triangles.size(), st.ms_prior, st.ms_free_space,
+                    st.ms_silhouettes, st.ms_cleanup, st.ms_mesh_and_visibility, st.ms_densify);
       }
       row.ours_beats_both_cd += (score[0].chamfer_l1_x1000 < score[1].chamfer_l1_x1000 &&
                                  score[0].chamfer_l1_x1000 < score[2].chamfer_l1_x1000)

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <chrono>
 #include <random>
 #include <unordered_map>
 
@@ -242,8 +243,9 @@ void GeometricPredictor::carve_mapped_free_space(const FreeSpaceGrid& f) {
 }
 
 void GeometricPredictor::remove_floaters() {
-  std::vector<std::int32_t> label(solid_.value.size(), -1);
-  std::vector<std::size_t> stack;
+  std::vector<std::int32_t>& label = label_;
+  label.assign(solid_.value.size(), -1);
+  std::vector<std::size_t>& stack = stack_;
   struct Component {
     std::size_t cells = 0;
     bool observed = false;
@@ -325,24 +327,20 @@ void GeometricPredictor::snap_to_observed(const PredictionRequest& r, SolidMesh&
 void GeometricPredictor::mark_seen_but_empty(const PredictionRequest& r, const SolidMesh& mesh, float spacing,
                                              std::vector<std::uint8_t>& contradicted) {
   contradicted.assign(mesh.vertices.size(), 0);
-  const float near = 1.5F * spacing;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> buckets;
-  auto key = [near](const Eigen::Vector3f& p, int dx, int dy, int dz) {
-    const auto b = [&](float v, int d) { return std::uint64_t(std::int64_t(std::floor(v / near)) + d + (1 << 20)) & 0x1FFFFF; };
-    return b(p.x(), dx) | (b(p.y(), dy) << 21) | (b(p.z(), dz) << 42);
-  };
-  for (std::uint32_t i = 0; i < r.points.size(); ++i) buckets[key(r.points[i], 0, 0, 0)].push_back(i);
-  auto observed_near = [&](const Eigen::Vector3f& p) {
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const auto it = buckets.find(key(p, dx, dy, dz));
-          if (it == buckets.end()) continue;
-          for (std::uint32_t i : it->second) {
-            if ((r.points[i] - p).squaredNorm() < near * near) return true;
-          }
+  // Cells within 1.5 spacings of an observed point: a surface there was seen.
+  near_observed_.reset(solid_.origin, solid_.cell, solid_.nx, solid_.ny, solid_.nz);
+  const int reach = int(std::ceil(1.5F * spacing / solid_.cell));
+  for (const auto& p : r.points) {
+    const Eigen::Vector3i c = solid_.cell_of(p);
+    for (int dz = -reach; dz <= reach; ++dz)
+      for (int dy = -reach; dy <= reach; ++dy)
+        for (int dx = -reach; dx <= reach; ++dx) {
+          if (near_observed_.inside(c.x() + dx, c.y() + dy, c.z() + dz)) near_observed_.at(c.x() + dx, c.y() + dy, c.z() + dz) = 1;
         }
-    return false;
+  }
+  auto observed_near = [&](const Eigen::Vector3f& p) {
+    const Eigen::Vector3i c = solid_.cell_of(p);
+    return near_observed_.get(c.x(), c.y(), c.z()) != 0;
   };
   const float range = float(config_.observer_range / r.normalisation.scale);
   const float sin_lo = float(std::sin(config_.observer_min_elevation_deg * M_PI / 180.0));
@@ -380,8 +378,10 @@ void GeometricPredictor::mark_seen_but_empty(const PredictionRequest& r, const S
 void GeometricPredictor::fill_cavities() {
   // Empty cells the box's outside cannot reach through empty cells are enclosed: filled, so
   // that only the outer surface (the one a camera can scan) is meshed and sampled.
-  std::vector<std::uint8_t> reached(solid_.value.size(), 0);
-  std::vector<std::size_t> stack;
+  std::vector<std::uint8_t>& reached = reached_;
+  reached.assign(solid_.value.size(), 0);
+  std::vector<std::size_t>& stack = stack_;
+  stack.clear();
   auto seed = [&](int i, int j, int k) {
     const std::size_t idx = solid_.index(i, j, k);
     if (solid_.value[idx] == 0 && reached[idx] == 0) {
@@ -512,8 +512,17 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
   // Sample spacing from the observed area: each observed cell holds about cell^2 of surface.
   const float spacing = std::sqrt(float(stats_.observed_cells) * cell * cell / float(r.points.size()));
 
+  using Clock = std::chrono::steady_clock;
+  auto lap = [t = Clock::now()]() mutable {
+    const auto now = Clock::now();
+    const float ms = std::chrono::duration<float, std::milli>(now - t).count();
+    t = now;
+    return ms;
+  };
   build_prior(r);
+  stats_.ms_prior = lap();
   carve_free_space(r, spacing);
+  stats_.ms_free_space = lap();
   for (std::size_t i = 0; i < solid_.value.size(); ++i) {
     if (solid_.value[i] != 0 && free_.value[i] != 0) {
       solid_.value[i] = 0;
@@ -524,23 +533,48 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
   carve_silhouette(r, r.camera, r.mask, spacing);
   for (const auto& v : r.silhouettes) carve_silhouette(r, v.camera, v.mask, spacing);
   for (std::size_t i = 0; i < solid_.value.size(); ++i) solid_.value[i] = (solid_.value[i] | observed_.value[i]) != 0 ? 1 : 0;
+  stats_.ms_silhouettes = lap();
   remove_floaters();
   fill_cavities();
   fill_diagonal_squares(solid_);
   stats_.solid_cells = std::size_t(std::count(solid_.value.begin(), solid_.value.end(), std::uint8_t(1)));
 
-  mesh_solid(solid_, mesh_);
-  if (mesh_.triangles.empty()) return Status::error("geometric predictor: the carved solid is empty");
-  snap_to_observed(r, mesh_, cell);
+  // Space carving: surface a sensor saw through is not there. Carve the unobserved cells at
+  // such vertices and mesh again, a few rounds, so the planner is not sent to scan it either.
   std::vector<std::uint8_t> contradicted;
-  mark_seen_but_empty(r, mesh_, spacing, contradicted);
+  stats_.ms_cleanup = lap();
+  for (int round = 0;; ++round) {
+    mesh_solid(solid_, mesh_, {}, &mesher_);
+    if (mesh_.triangles.empty()) return Status::error("geometric predictor: the carved solid is empty");
+    mark_seen_but_empty(r, mesh_, spacing, contradicted);
+    if (round == config_.carving_rounds) break;
+    std::size_t carved = 0;
+    for (std::size_t v = 0; v < mesh_.vertices.size(); ++v) {
+      if (contradicted[v] == 0) continue;
+      for (int corner = 0; corner < 8; ++corner) {
+        const Eigen::Vector3f offset((corner & 1) ? 0.5F : -0.5F, (corner & 2) ? 0.5F : -0.5F, (corner & 4) ? 0.5F : -0.5F);
+        const Eigen::Vector3i c = solid_.cell_of(mesh_.vertices[v] + cell * offset);
+        if (solid_.inside(c.x(), c.y(), c.z()) && solid_.at(c.x(), c.y(), c.z()) != 0 && observed_.at(c.x(), c.y(), c.z()) == 0) {
+          solid_.at(c.x(), c.y(), c.z()) = 0;
+          ++carved;
+        }
+      }
+    }
+    stats_.visibility_carved += carved;
+    if (carved == 0) break;
+    remove_floaters();
+    fill_diagonal_squares(solid_);
+  }
+  stats_.ms_mesh_and_visibility = lap();
+  snap_to_observed(r, mesh_, cell);
   densify(r, mesh_, contradicted, out);
+  stats_.ms_densify = lap();
   // The planner's mesh: coarser copies of the solid until it fits the triangle budget.
   VoxelGrid coarse;
   for (int factor = 2; mesh_.triangles.size() > config_.max_mesh_triangles && factor <= 6; ++factor) {
     pool(solid_, factor, coarse);
     fill_diagonal_squares(coarse);
-    mesh_solid(coarse, mesh_);
+    mesh_solid(coarse, mesh_, {}, &mesher_);
     snap_to_observed(r, mesh_, coarse.cell);
     stats_.mesh_pooling = factor;
   }

@@ -6,57 +6,92 @@
 namespace flyco::prediction {
 
 std::size_t fill_diagonal_squares(VoxelGrid& s) {
-  std::size_t added = 0;
   auto on = [&](int i, int j, int k) { return s.get(i, j, k) != 0; };
   // The three axis planes: (u, v) steps of a 2 x 2 square.
-  const int steps[3][2][3] = {{{1, 0, 0}, {0, 1, 0}}, {{0, 1, 0}, {0, 0, 1}}, {{0, 0, 1}, {1, 0, 0}}};
-  for (int pass = 0; pass < 16; ++pass) {
-    std::size_t changed = 0;
-    for (const auto& st : steps) {
-      const int* u = st[0];
-      const int* v = st[1];
-      for (int k = 0; k < s.nz; ++k) {
-        for (int j = 0; j < s.ny; ++j) {
-          for (int i = 0; i < s.nx; ++i) {
-            const int i1 = i + u[0], j1 = j + u[1], k1 = k + u[2];
-            const int i2 = i + v[0], j2 = j + v[1], k2 = k + v[2];
-            const int i3 = i + u[0] + v[0], j3 = j + u[1] + v[1], k3 = k + u[2] + v[2];
-            if (!s.inside(i3, j3, k3)) continue;
-            const bool a = on(i, j, k), b = on(i1, j1, k1), c = on(i2, j2, k2), d = on(i3, j3, k3);
-            if (a && d && !b && !c) {
-              s.at(i1, j1, k1) = 1;
-              s.at(i2, j2, k2) = 1;
-              changed += 2;
-            } else if (b && c && !a && !d) {
-              s.at(i, j, k) = 1;
-              s.at(i3, j3, k3) = 1;
-              changed += 2;
-            }
-          }
+  static constexpr int kSteps[3][2][3] = {{{1, 0, 0}, {0, 1, 0}}, {{0, 1, 0}, {0, 0, 1}}, {{0, 0, 1}, {1, 0, 0}}};
+  std::size_t added = 0;
+  std::vector<Eigen::Vector3i> filled, next;
+  // Fixes the square with lower corner (i, j, k) in plane `p`; records cells it fills.
+  auto fix = [&](int i, int j, int k, int p, std::vector<Eigen::Vector3i>& out) {
+    const int* u = kSteps[p][0];
+    const int* v = kSteps[p][1];
+    const int i3 = i + u[0] + v[0], j3 = j + u[1] + v[1], k3 = k + u[2] + v[2];
+    if (i < 0 || j < 0 || k < 0 || !s.inside(i3, j3, k3)) return;
+    const Eigen::Vector3i a(i, j, k), b(i + u[0], j + u[1], k + u[2]), c(i + v[0], j + v[1], k + v[2]), d(i3, j3, k3);
+    const bool sa = on(a.x(), a.y(), a.z()), sb = on(b.x(), b.y(), b.z()), sc = on(c.x(), c.y(), c.z()), sd = on(d.x(), d.y(), d.z());
+    if (sa && sd && !sb && !sc) {
+      s.at(b.x(), b.y(), b.z()) = 1;
+      s.at(c.x(), c.y(), c.z()) = 1;
+      out.push_back(b);
+      out.push_back(c);
+    } else if (sb && sc && !sa && !sd) {
+      s.at(a.x(), a.y(), a.z()) = 1;
+      s.at(d.x(), d.y(), d.z()) = 1;
+      out.push_back(a);
+      out.push_back(d);
+    }
+  };
+  // One full pass over raw indices (the hot loop: every square of the box), then only the
+  // squares that touch a cell the previous pass filled.
+  const std::ptrdiff_t sx = 1, sy = s.nx, sz = std::ptrdiff_t(s.nx) * s.ny;
+  const std::ptrdiff_t stride[3][2] = {{sx, sy}, {sy, sz}, {sz, sx}};
+  for (int p = 0; p < 3; ++p) {
+    const int* u = kSteps[p][0];
+    const int* v = kSteps[p][1];
+    const std::ptrdiff_t du = stride[p][0], dv = stride[p][1];
+    for (int k = 0; k + u[2] + v[2] < s.nz; ++k)
+      for (int j = 0; j + u[1] + v[1] < s.ny; ++j) {
+        const std::uint8_t* row = s.value.data() + s.index(0, j, k);
+        for (int i = 0; i + u[0] + v[0] < s.nx; ++i) {
+          const std::uint8_t* c = row + i;
+          const bool a = c[0] != 0, d = c[du + dv] != 0;
+          if (a == d && (c[du] != 0) == (c[dv] != 0) && a != (c[du] != 0)) fix(i, j, k, p, filled);
         }
       }
+  }
+  while (!filled.empty()) {
+    added += filled.size();
+    next.clear();
+    for (const auto& c : filled) {
+      for (int p = 0; p < 3; ++p) {
+        const int* u = kSteps[p][0];
+        const int* v = kSteps[p][1];
+        for (int du = -1; du <= 0; ++du)
+          for (int dv = -1; dv <= 0; ++dv) fix(c.x() + du * u[0] + dv * v[0], c.y() + du * u[1] + dv * v[1], c.z() + du * u[2] + dv * v[2], p, next);
+      }
     }
-    added += changed;
-    if (changed == 0) break;
+    filled.swap(next);
   }
   return added;
 }
 
-void mesh_solid(const VoxelGrid& s, SolidMesh& out, const SolidMesherConfig& config) {
+void mesh_solid(const VoxelGrid& s, SolidMesh& out, const SolidMesherConfig& config, SolidMesherScratch* scratch) {
+  SolidMesherScratch local;
+  SolidMesherScratch& w = scratch != nullptr ? *scratch : local;
   out.vertices.clear();
   out.triangles.clear();
   // Cube (i, j, k) has the cell centres i..i+1, j..j+1, k..k+1 as corners, for i in -1..nx-1.
   const int cx = s.nx + 1, cy = s.ny + 1, cz = s.nz + 1;
   auto cube_index = [&](int i, int j, int k) { return (std::size_t(k + 1) * cy + (j + 1)) * cx + (i + 1); };
-  std::vector<std::int32_t> vertex_of(std::size_t(cx) * cy * cz, -1);
-  std::vector<Eigen::Vector3i> cube_of_vertex;
-  auto on = [&](int i, int j, int k) { return s.get(i, j, k) != 0; };
+  std::vector<std::int32_t>& vertex_of = w.vertex_of;
+  vertex_of.assign(std::size_t(cx) * cy * cz, -1);
+  std::vector<Eigen::Vector3i>& cube_of_vertex = w.cube_of_vertex;
+  cube_of_vertex.clear();
+  // A copy with one empty cell of padding on every side: corner reads without bounds checks.
+  const int px = s.nx + 2, py = s.ny + 2, pz = s.nz + 2;
+  std::vector<std::uint8_t>& padded = w.padded;
+  padded.assign(std::size_t(px) * py * pz, 0);
+  for (int k = 0; k < s.nz; ++k)
+    for (int j = 0; j < s.ny; ++j)
+      for (int i = 0; i < s.nx; ++i) padded[(std::size_t(k + 1) * py + (j + 1)) * px + (i + 1)] = s.at(i, j, k) != 0 ? 1 : 0;
+  auto on = [&](int i, int j, int k) { return padded[(std::size_t(k + 1) * py + (j + 1)) * px + (i + 1)] != 0; };
 
   for (int k = -1; k < s.nz; ++k) {
     for (int j = -1; j < s.ny; ++j) {
       for (int i = -1; i < s.nx; ++i) {
-        int solid = 0;
-        for (int c = 0; c < 8; ++c) solid += on(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1)) ? 1 : 0;
+        const std::uint8_t* base = &padded[(std::size_t(k + 1) * py + (j + 1)) * px + (i + 1)];
+        const std::size_t dy = std::size_t(px), dz = std::size_t(px) * py;
+        const int solid = base[0] + base[1] + base[dy] + base[dy + 1] + base[dz] + base[dz + 1] + base[dz + dy] + base[dz + dy + 1];
         if (solid == 0 || solid == 8) continue;
         // Mean of the crossing edges' midpoints.
         Eigen::Vector3f sum = Eigen::Vector3f::Zero();
@@ -80,7 +115,8 @@ void mesh_solid(const VoxelGrid& s, SolidMesh& out, const SolidMesherConfig& con
     }
   }
 
-  std::vector<std::array<std::uint32_t, 4>> quads;
+  std::vector<std::array<std::uint32_t, 4>>& quads = w.quads;
+  quads.clear();
   auto add_quad = [&](const Eigen::Vector3i (&c)[4], bool flip) {
     std::array<std::uint32_t, 4> q{};
     for (int n = 0; n < 4; ++n) q[std::size_t(n)] = std::uint32_t(vertex_of[cube_index(c[n].x(), c[n].y(), c[n].z())]);
@@ -110,16 +146,19 @@ void mesh_solid(const VoxelGrid& s, SolidMesh& out, const SolidMesherConfig& con
 
   // Relaxation inside each vertex's cube.
   if (config.smoothing_steps > 0) {
-    std::vector<std::vector<std::uint32_t>> neighbours(out.vertices.size());
+    std::vector<std::vector<std::uint32_t>>& neighbours = w.neighbours;
+    if (neighbours.size() < out.vertices.size()) neighbours.resize(out.vertices.size());
+    for (std::size_t v = 0; v < out.vertices.size(); ++v) neighbours[v].clear();
     for (const auto& q : quads) {
       for (int n = 0; n < 4; ++n) neighbours[q[std::size_t(n)]].push_back(q[std::size_t((n + 1) % 4)]);
       for (int n = 0; n < 4; ++n) neighbours[q[std::size_t((n + 1) % 4)]].push_back(q[std::size_t(n)]);
     }
-    std::vector<Eigen::Vector3f> next(out.vertices.size());
+    std::vector<Eigen::Vector3f>& next = w.next;
+    next.resize(out.vertices.size());
     for (int step = 0; step < config.smoothing_steps; ++step) {
       for (std::size_t v = 0; v < out.vertices.size(); ++v) {
         Eigen::Vector3f m = Eigen::Vector3f::Zero();
-        for (std::uint32_t w : neighbours[v]) m += out.vertices[w];
+        for (std::uint32_t n : neighbours[v]) m += out.vertices[n];
         m /= float(std::max<std::size_t>(1, neighbours[v].size()));
         const Eigen::Vector3i& c = cube_of_vertex[v];
         const Eigen::Vector3f lo = s.centre(c.x(), c.y(), c.z()), hi = lo + Eigen::Vector3f::Constant(s.cell);

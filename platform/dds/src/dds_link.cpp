@@ -120,7 +120,7 @@ Status Participant::make_reader(const std::string& name, const TopicOptions& opt
     dds_delete(r);
     return Status::error("DDS: creating the wait set for " + name + " failed");
   }
-  out.reset(new PacketReader(r, ws, cond));
+  out.reset(new PacketReader(r, ws));
   return Status::ok();
 }
 

@@ -42,6 +42,7 @@ struct GeometricPredictorConfig {
   double floater_share = 0.02;      // of the solid; smaller pieces without observations go
   std::size_t max_mesh_triangles = 20000;  // for the planner
   std::uint32_t seed = 1;           // mesh sampling
+  int carving_rounds = 2;           // of carving surface an observer saw through
   // Where an observer could see (Livox Mid-360: 360 degrees around, -7 to +52 degrees up).
   double observer_range = 40.0;             // m
   double observer_min_elevation_deg = -7.0;
@@ -52,8 +53,9 @@ struct GeometricPredictionStats {
   int cells[3] = {0, 0, 0};
   float cell = 0;                // normalised
   std::size_t prior_cells = 0, free_carved = 0, map_free_carved = 0, silhouette_carved = 0, depth_carved = 0, observed_cells = 0;
-  std::size_t rays = 0, rays_blocked = 0, floaters_removed = 0, cavity_filled = 0, solid_cells = 0, seen_but_empty = 0;
+  std::size_t rays = 0, rays_blocked = 0, floaters_removed = 0, cavity_filled = 0, solid_cells = 0, seen_but_empty = 0, visibility_carved = 0;
   int mesh_pooling = 1;
+  float ms_prior = 0, ms_free_space = 0, ms_silhouettes = 0, ms_cleanup = 0, ms_mesh_and_visibility = 0, ms_densify = 0;
 };
 
 class GeometricPredictor final : public Predictor {
@@ -81,8 +83,12 @@ class GeometricPredictor final : public Predictor {
 
   GeometricPredictorConfig config_;
   GeometricPredictionStats stats_;
-  VoxelGrid solid_, observed_, occluder_, free_;
+  VoxelGrid solid_, observed_, occluder_, free_, near_observed_;
   SolidMesh mesh_;
+  SolidMesherScratch mesher_;
+  std::vector<std::int32_t> label_;
+  std::vector<std::uint8_t> reached_;
+  std::vector<std::size_t> stack_;
 };
 
 }  // namespace flyco::prediction

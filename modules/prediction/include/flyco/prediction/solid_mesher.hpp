@@ -34,8 +34,20 @@ struct SolidMesherConfig {
 // nonzero. Returns how many cells it added.
 std::size_t fill_diagonal_squares(VoxelGrid& solid);
 
+// Working memory of mesh_solid, kept by a caller that meshes often so that the megabyte-size
+// buffers are not allocated (and page-faulted in) every time.
+struct SolidMesherScratch {
+  std::vector<std::int32_t> vertex_of;
+  std::vector<std::uint8_t> padded;
+  std::vector<Eigen::Vector3i> cube_of_vertex;
+  std::vector<std::array<std::uint32_t, 4>> quads;
+  std::vector<std::vector<std::uint32_t>> neighbours;
+  std::vector<Eigen::Vector3f> next;
+};
+
 // The surface of the nonzero cells of `solid` (after fill_diagonal_squares). Cells on the
 // box's border count as outside beyond it, so the surface always closes.
-void mesh_solid(const VoxelGrid& solid, SolidMesh& out, const SolidMesherConfig& config = {});
+void mesh_solid(const VoxelGrid& solid, SolidMesh& out, const SolidMesherConfig& config = {},
+                SolidMesherScratch* scratch = nullptr);
 
 }  // namespace flyco::prediction

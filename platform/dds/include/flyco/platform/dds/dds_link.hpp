@@ -86,9 +86,8 @@ class PacketReader {
 
  private:
   friend class Participant;
-  PacketReader(std::int32_t reader, std::int32_t waitset, std::int32_t condition)
-      : reader_(reader), waitset_(waitset), condition_(condition) {}
-  std::int32_t reader_, waitset_, condition_;
+  PacketReader(std::int32_t reader, std::int32_t waitset) : reader_(reader), waitset_(waitset) {}
+  std::int32_t reader_, waitset_;  // the wait set's read condition belongs to the reader
 };
 
 class Participant {
