@@ -15,6 +15,15 @@ GroundService::GroundService(prediction::Predictor& predictor, platform::dds::Pa
     : predictor_(predictor), requests_(requests), responses_(responses) {}
 
 bool GroundService::serve_once(std::chrono::milliseconds timeout) {
+  while (telemetry_ != nullptr && telemetry_->take(packet_, std::chrono::milliseconds(0))) {
+    if (auto s = prediction::decode_telemetry(packet_.payload, last_telemetry_); !s.is_ok()) {
+      ++stats_.telemetry_rejected;
+      FLYCO_LOG_WARN("ground", "telemetry packet %llu rejected: %s", static_cast<unsigned long long>(packet_.sequence),
+                     s.message().c_str());
+    } else {
+      ++stats_.telemetry_received;
+    }
+  }
   if (!requests_.take(packet_, timeout)) return false;
   ++stats_.received;
   prediction::PredictionRequest request;

@@ -2,7 +2,10 @@
 // flyco-ground: the ground station's prediction service on the 4G link.
 //
 //   flyco-ground [--domain N] [--index I] [--peer HOST[:PORT]]... [--interface ADDR]
-//                [--max-message-size BYTES] [--duration SECONDS]
+//                [--max-message-size BYTES] [--duration SECONDS] [--predictor geometric|onnx:FILE]
+//
+// The predictor is the geometric one unless an ONNX model with the paper's contract is given
+// (modules/prediction/onnx/onnx_predictor.hpp).
 //
 // Discovery is unicast to the listed peers (the drone's VPN address on a real link); the
 // participant index must be fixed or auto, never none (hal-protocols.md 5.2). SIGINT or
@@ -15,6 +18,7 @@
 
 #include "flyco/prediction/dds_prediction_link.hpp"
 #include "flyco/prediction/geometric_predictor.hpp"
+#include "flyco/prediction/onnx_predictor.hpp"
 #include "ground_service.hpp"
 
 namespace {
@@ -25,7 +29,7 @@ void on_signal(int) { g_stop = 1; }
 int usage(const char* why) {
   std::fprintf(stderr,
                "flyco-ground: %s\nusage: flyco-ground [--domain N] [--index I] [--peer HOST[:PORT]]... [--interface ADDR]\n"
-               "                    [--max-message-size BYTES] [--duration SECONDS]\n",
+               "                    [--max-message-size BYTES] [--duration SECONDS] [--predictor geometric|onnx:FILE]\n",
                why);
   return 2;
 }
@@ -43,6 +47,7 @@ int main(int argc, char** argv) {
   platform::dds::DdsLinkConfig link;
   link.participant_index = 1;
   long duration_s = 0;
+  std::string predictor_name = "geometric";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
@@ -60,6 +65,11 @@ int main(int argc, char** argv) {
     } else if (a == "--max-message-size" && has_value) {
       if (!parse_number(argv[++i], 512, 65000, v)) return usage("--max-message-size takes 512..65000");
       link.max_message_size = std::uint32_t(v);
+    } else if (a == "--predictor" && has_value) {
+      predictor_name = argv[++i];
+      if (predictor_name != "geometric" && predictor_name.rfind("onnx:", 0) != 0) {
+        return usage("--predictor takes geometric or onnx:FILE");
+      }
     } else if (a == "--duration" && has_value) {
       if (!parse_number(argv[++i], 0, 1000000, duration_s)) return usage("--duration takes whole seconds");
     } else {
@@ -84,9 +94,27 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "flyco-ground: %s\n", s.message().c_str());
     return 1;
   }
-  prediction::GeometricPredictor predictor;
-  ground::GroundService service(predictor, *requests, *responses);
-  std::printf("flyco-ground: serving %s predictions on DDS domain %u as participant %d, %zu peer(s)\n", predictor.name().c_str(),
+  std::unique_ptr<prediction::Predictor> predictor;
+  if (predictor_name == "geometric") {
+    predictor = std::make_unique<prediction::GeometricPredictor>();
+  } else {
+    prediction::OnnxPredictorConfig onnx;
+    onnx.model_path = predictor_name.substr(5);
+    std::unique_ptr<prediction::OnnxPredictor> learned;
+    if (auto s = prediction::OnnxPredictor::load(onnx, learned); !s.is_ok()) {
+      std::fprintf(stderr, "flyco-ground: %s\n", s.message().c_str());
+      return 1;
+    }
+    predictor = std::move(learned);
+  }
+  std::unique_ptr<platform::dds::PacketReader> telemetry;
+  if (auto s = participant->make_reader(prediction::kTelemetryTopic, prediction::telemetry_topic_options(), telemetry); !s.is_ok()) {
+    std::fprintf(stderr, "flyco-ground: %s\n", s.message().c_str());
+    return 1;
+  }
+  ground::GroundService service(*predictor, *requests, *responses);
+  service.attach_telemetry(*telemetry);
+  std::printf("flyco-ground: serving %s predictions on DDS domain %u as participant %d, %zu peer(s)\n", predictor->name().c_str(),
               link.domain_id, link.participant_index, link.peers.size());
   std::fflush(stdout);
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(duration_s);
@@ -94,10 +122,13 @@ int main(int argc, char** argv) {
     service.serve_once(std::chrono::milliseconds(200));
   }
   const auto& st = service.stats();
-  std::printf("flyco-ground: received %llu answered %llu rejected_corrupt %llu rejected_stale %llu predictor_failures %llu\n",
+  std::printf("flyco-ground: received %llu answered %llu rejected_corrupt %llu rejected_stale %llu predictor_failures %llu "
+              "telemetry %llu telemetry_rejected %llu telemetry_deadline_misses %u\n",
               static_cast<unsigned long long>(st.received), static_cast<unsigned long long>(st.answered),
               static_cast<unsigned long long>(st.rejected_corrupt), static_cast<unsigned long long>(st.rejected_stale),
-              static_cast<unsigned long long>(st.predictor_failures));
+              static_cast<unsigned long long>(st.predictor_failures), static_cast<unsigned long long>(st.telemetry_received),
+              static_cast<unsigned long long>(st.telemetry_rejected), service.telemetry_deadline_misses());
+  telemetry.reset();
   responses.reset();
   requests.reset();
   participant.reset();

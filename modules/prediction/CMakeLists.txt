@@ -10,7 +10,9 @@ if(TARGET flyco_perception AND TARGET flyco::zstd AND TARGET flyco::opencv_imgco
       src/request_builder.cpp
       src/solid_mesher.cpp
       src/geometric_predictor.cpp
+      src/point_surface.cpp
       src/prediction_client.cpp
+      src/ground_telemetry.cpp
     DEPS flyco::perception flyco::common_geometry flyco::platform flyco::opencv_core
     PRIVATE_DEPS flyco::zstd flyco::opencv_imgcodecs flyco::opencv_imgproc)
   # The carving loops at -O0 make the debug tests take tens of seconds.
@@ -22,4 +24,9 @@ endif()
 if(TARGET flyco_prediction AND TARGET flyco_platform_dds)
   flyco_library(prediction_dds SOURCES dds/src/dds_prediction_link.cpp INCLUDE dds/include
                 DEPS flyco::prediction flyco::platform_dds)
+endif()
+# The learned-model slot (ONNX through OpenCV's DNN module), host only like the module.
+if(TARGET flyco_prediction AND TARGET flyco::opencv_dnn)
+  flyco_library(prediction_onnx SOURCES onnx/src/onnx_predictor.cpp INCLUDE onnx/include
+                DEPS flyco::prediction flyco::opencv_dnn PRIVATE_DEPS flyco::opencv_imgproc)
 endif()

@@ -13,6 +13,7 @@
 #include "flyco/fakes/cellular_link.hpp"
 #include "flyco/prediction/dds_prediction_link.hpp"
 #include "flyco/prediction/geometric_predictor.hpp"
+#include "flyco/prediction/ground_telemetry.hpp"
 #include "flyco/prediction/prediction_client.hpp"
 #include "flyco/prediction/request_builder.hpp"
 #include "flyco/prediction/wire_codec.hpp"
@@ -120,6 +121,24 @@ TEST(PredictionLink, GroundAnswersOverTheEmulatedLinkFallsBackWhenCutAndRecovers
   const std::uint64_t answered_before = client.stats().responses_accepted;
   ASSERT_TRUE(run_until(client, [&] { return client.stats().responses_accepted > answered_before; }, 15s)) << "still serving";
 
+  // Telemetry: good records and one malformed, best effort; the ground counts both kinds.
+  std::unique_ptr<platform::dds::PacketWriter> telemetry;
+  ASSERT_TRUE(participant->make_writer(prediction::kTelemetryTopic, prediction::telemetry_topic_options(), telemetry).is_ok());
+  for (int i = 0; i < 20; ++i) {
+    prediction::GroundTelemetry t;
+    t.t_sample_ns = now().count();
+    t.position = {float(i), 2.0F, 10.0F};
+    t.battery = 0.8F;
+    std::array<std::uint8_t, prediction::kTelemetryBytes> record{};
+    prediction::encode_telemetry(t, record);
+    if (i == 10) record[0] = 'X';
+    ASSERT_TRUE(telemetry->write(record, now().count()).is_ok());
+    run_until(client, [] { return false; }, std::chrono::seconds(0));
+    std::this_thread::sleep_for(100ms);
+  }
+  std::this_thread::sleep_for(500ms);
+
+  telemetry.reset();
   raw.reset();
   ground.signal(SIGTERM);
   ASSERT_EQ(ground.wait(20s), 0) << ground.err();
@@ -128,6 +147,9 @@ TEST(PredictionLink, GroundAnswersOverTheEmulatedLinkFallsBackWhenCutAndRecovers
   EXPECT_EQ(counter(out, "rejected_stale"), 1U) << out;
   EXPECT_GE(counter(out, "answered"), 3U) << out;
   EXPECT_NE(ground.err().find("request rejected"), std::string::npos) << "each rejection is logged";
+  // Best effort: a few may be lost on the way, none is taken when malformed.
+  EXPECT_GE(counter(out, "telemetry"), 15U) << out;
+  EXPECT_EQ(counter(out, "telemetry_rejected"), 1U) << out;
   EXPECT_EQ(client.stats().rejected_corrupt, 0U);
   emulator.stop();
 }

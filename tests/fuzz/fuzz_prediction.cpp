@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// The prediction link's decoders on arbitrary bytes. The input's first byte picks how it is
-// used: 0 as a whole message; 1 or 2 as the body of a request or a response, which this
+// The ground link's decoders on arbitrary bytes. The input's first byte picks how it is used:
+// 0 as a whole message; 3 as a telemetry record; 1 or 2 as the body of a request or a response, which this
 // harness seals in a valid header and zstd frame first, so that the field parsers behind the
 // frame checksum get fuzzed too, not only the envelope.
 #include <zstd.h>
@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "flyco/prediction/ground_telemetry.hpp"
 #include "flyco/prediction/wire_codec.hpp"
 
 using namespace flyco::prediction;
@@ -53,10 +54,15 @@ void decode_both(std::span<const std::uint8_t> message) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
   const std::span<const std::uint8_t> rest(data + 1, size - 1);
-  switch (data[0] % 3) {
+  switch (data[0] % 4) {
     case 0: decode_both(rest); break;
+    case 3: {
+      GroundTelemetry t;
+      (void)decode_telemetry(rest, t);
+      break;
+    }
     case 1: decode_both(seal(0x51525946, rest)); break;  // "FYRQ"
-    default: decode_both(seal(0x53525946, rest)); break;  // "FYRS"
+    case 2: decode_both(seal(0x53525946, rest)); break;  // "FYRS"
   }
   return 0;
 }

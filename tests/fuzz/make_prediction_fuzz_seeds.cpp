@@ -9,6 +9,7 @@
 #include <fstream>
 #include <vector>
 
+#include "flyco/prediction/ground_telemetry.hpp"
 #include "flyco/prediction/wire_codec.hpp"
 
 namespace fs = std::filesystem;
@@ -63,5 +64,12 @@ int main(int argc, char** argv) {
   if (!encode_response(res, bytes).is_ok()) return 1;
   write(dir / "response", 0, bytes);
   write(dir / "response_body", 2, body_of(bytes));
+
+  GroundTelemetry t;
+  t.position = {1, 2, 3};
+  t.battery = 0.5F;
+  std::array<std::uint8_t, kTelemetryBytes> record{};
+  encode_telemetry(t, record);
+  write(dir / "telemetry", 3, record);
   return 0;
 }

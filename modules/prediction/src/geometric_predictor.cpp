@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "flyco/prediction/geometric_predictor.hpp"
 
+#include "flyco/prediction/point_surface.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -375,105 +377,17 @@ void GeometricPredictor::mark_seen_but_empty(const PredictionRequest& r, const S
   }
 }
 
-void GeometricPredictor::fill_cavities() {
-  // Empty cells the box's outside cannot reach through empty cells are enclosed: filled, so
-  // that only the outer surface (the one a camera can scan) is meshed and sampled.
-  std::vector<std::uint8_t>& reached = reached_;
-  reached.assign(solid_.value.size(), 0);
-  std::vector<std::size_t>& stack = stack_;
-  stack.clear();
-  auto seed = [&](int i, int j, int k) {
-    const std::size_t idx = solid_.index(i, j, k);
-    if (solid_.value[idx] == 0 && reached[idx] == 0) {
-      reached[idx] = 1;
-      stack.push_back(idx);
-    }
-  };
-  for (int k = 0; k < solid_.nz; ++k) {
-    for (int j = 0; j < solid_.ny; ++j) {
-      for (int i = 0; i < solid_.nx; ++i) {
-        if (i == 0 || j == 0 || k == 0 || i == solid_.nx - 1 || j == solid_.ny - 1 || k == solid_.nz - 1) seed(i, j, k);
-      }
-    }
-  }
-  while (!stack.empty()) {
-    const std::size_t idx = stack.back();
-    stack.pop_back();
-    const int i = int(idx % std::size_t(solid_.nx)), j = int((idx / std::size_t(solid_.nx)) % std::size_t(solid_.ny)),
-              k = int(idx / (std::size_t(solid_.nx) * std::size_t(solid_.ny)));
-    const int n[6][3] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k}, {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
-    for (const auto& q : n) {
-      if (solid_.inside(q[0], q[1], q[2])) seed(q[0], q[1], q[2]);
-    }
-  }
-  for (std::size_t idx = 0; idx < solid_.value.size(); ++idx) {
-    if (solid_.value[idx] == 0 && reached[idx] == 0) {
-      solid_.value[idx] = 1;
-      ++stats_.cavity_filled;
-    }
-  }
-}
+void GeometricPredictor::fill_cavities() { stats_.cavity_filled += fill_enclosed_cavities(solid_, reached_, stack_); }
 
 void GeometricPredictor::densify(const PredictionRequest& r, const SolidMesh& mesh, const std::vector<std::uint8_t>& contradicted,
                                  PredictedSurface& out) const {
-  out.points = r.points;  // observed parts do not move
-  double area = 0;
-  std::vector<double> areas(mesh.triangles.size());
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const auto& tri = mesh.triangles[t];
-    areas[t] = 0.5 * double((mesh.vertices[tri[1]] - mesh.vertices[tri[0]]).cross(mesh.vertices[tri[2]] - mesh.vertices[tri[0]]).norm());
-    area += areas[t];
-  }
-  float rho = float(config_.rho_min / r.normalisation.scale);
-  const std::size_t budget = SurfaceLimits::kMaxPoints - out.points.size();
-  if (area / double(rho * rho) > double(budget)) rho = float(std::sqrt(area / double(budget)));
-  // Observed points bucketed at rho: a sample within rho of one adds nothing.
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> buckets;
-  auto key = [rho](const Eigen::Vector3f& p, int dx, int dy, int dz) {
-    const auto b = [&](float v, int d) { return std::uint64_t(std::int64_t(std::floor(v / rho)) + d + (1 << 20)) & 0x1FFFFF; };
-    return b(p.x(), dx) | (b(p.y(), dy) << 21) | (b(p.z(), dz) << 42);
-  };
-  for (std::uint32_t i = 0; i < r.points.size(); ++i) buckets[key(r.points[i], 0, 0, 0)].push_back(i);
-  auto near_observed = [&](const Eigen::Vector3f& p) {
-    for (int dz = -1; dz <= 1; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const auto it = buckets.find(key(p, dx, dy, dz));
-          if (it == buckets.end()) continue;
-          for (std::uint32_t i : it->second) {
-            if ((r.points[i] - p).squaredNorm() < rho * rho) return true;
-          }
-        }
-      }
-    }
-    return false;
-  };
-  std::mt19937 rng(config_.seed);
-  std::uniform_real_distribution<float> u(0, 1);
-  // The face the structure stands on is closed for the planner but no camera sees it: no
-  // points there.
-  const bool grounded = std::isfinite(r.ground_z);
-  const float ground_band = r.ground_z + 1.01F * solid_.cell;
-  for (std::size_t t = 0; t < mesh.triangles.size() && out.points.size() < SurfaceLimits::kMaxPoints; ++t) {
-    const auto& corners = mesh.triangles[t];
-    if (contradicted[corners[0]] != 0 || contradicted[corners[1]] != 0 || contradicted[corners[2]] != 0) continue;
-    if (grounded) {
-      const auto& g = mesh.triangles[t];
-      const Eigen::Vector3f normal =
-          (mesh.vertices[g[1]] - mesh.vertices[g[0]]).cross(mesh.vertices[g[2]] - mesh.vertices[g[0]]);
-      const float top = std::max({mesh.vertices[g[0]].z(), mesh.vertices[g[1]].z(), mesh.vertices[g[2]].z()});
-      if (top <= ground_band && normal.z() < -0.5F * normal.norm()) continue;
-    }
-    const double expected = areas[t] / double(rho * rho);
-    const int n = int(expected) + (u(rng) < float(expected - std::floor(expected)) ? 1 : 0);
-    const auto& tri = mesh.triangles[t];
-    for (int s = 0; s < n && out.points.size() < SurfaceLimits::kMaxPoints; ++s) {
-      const float a = std::sqrt(u(rng)), b = u(rng);
-      const Eigen::Vector3f p =
-          (1 - a) * mesh.vertices[tri[0]] + a * (1 - b) * mesh.vertices[tri[1]] + a * b * mesh.vertices[tri[2]];
-      if (!near_observed(p)) out.points.push_back(p);
-    }
-  }
+  DensifyOptions options;
+  options.rho = float(config_.rho_min / r.normalisation.scale);
+  options.ground_z = r.ground_z;
+  options.ground_band = 1.01F * solid_.cell;
+  options.seed = config_.seed;
+  options.skip_vertices = &contradicted;
+  densify_surface(r.points, mesh, options, out.points);  // observed parts do not move
 }
 
 Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface& out) {

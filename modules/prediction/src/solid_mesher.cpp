@@ -65,6 +65,41 @@ std::size_t fill_diagonal_squares(VoxelGrid& s) {
   return added;
 }
 
+std::size_t fill_enclosed_cavities(VoxelGrid& s, std::vector<std::uint8_t>& reached, std::vector<std::size_t>& stack) {
+  reached.assign(s.value.size(), 0);
+  stack.clear();
+  auto seed = [&](int i, int j, int k) {
+    const std::size_t idx = s.index(i, j, k);
+    if (s.value[idx] == 0 && reached[idx] == 0) {
+      reached[idx] = 1;
+      stack.push_back(idx);
+    }
+  };
+  for (int k = 0; k < s.nz; ++k)
+    for (int j = 0; j < s.ny; ++j)
+      for (int i = 0; i < s.nx; ++i) {
+        if (i == 0 || j == 0 || k == 0 || i == s.nx - 1 || j == s.ny - 1 || k == s.nz - 1) seed(i, j, k);
+      }
+  while (!stack.empty()) {
+    const std::size_t idx = stack.back();
+    stack.pop_back();
+    const int i = int(idx % std::size_t(s.nx)), j = int((idx / std::size_t(s.nx)) % std::size_t(s.ny)),
+              k = int(idx / (std::size_t(s.nx) * std::size_t(s.ny)));
+    const int n[6][3] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k}, {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
+    for (const auto& q : n) {
+      if (s.inside(q[0], q[1], q[2])) seed(q[0], q[1], q[2]);
+    }
+  }
+  std::size_t filled = 0;
+  for (std::size_t idx = 0; idx < s.value.size(); ++idx) {
+    if (s.value[idx] == 0 && reached[idx] == 0) {
+      s.value[idx] = 1;
+      ++filled;
+    }
+  }
+  return filled;
+}
+
 void mesh_solid(const VoxelGrid& s, SolidMesh& out, const SolidMesherConfig& config, SolidMesherScratch* scratch) {
   SolidMesherScratch local;
   SolidMesherScratch& w = scratch != nullptr ? *scratch : local;

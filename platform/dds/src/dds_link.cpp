@@ -3,6 +3,7 @@
 
 #include <dds/dds.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "flyco_link.h"
@@ -18,7 +19,7 @@ Status dds_error(const std::string& what, dds_return_t rc) {
 dds_qos_t* make_qos(const TopicOptions& o) {
   dds_qos_t* q = dds_create_qos();
   dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, std::max(1, o.history));
   if (o.qos == TopicQos::kCommand) {
     // Reliable on both ends, set explicitly (hal-protocols.md 5.1); keep-last 1 means a write
     // never waits for an old sample's acknowledgement: the new one replaces it.

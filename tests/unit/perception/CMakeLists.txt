@@ -9,4 +9,5 @@ endif()
 if(TARGET flyco_perception_dnn)
   flyco_test(perception_dnn_tests SOURCES test_dnn_segmenter.cpp DEPS flyco::perception_dnn flyco::opencv_imgproc
              LABELS perception)
+  target_include_directories(perception_dnn_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 endif()

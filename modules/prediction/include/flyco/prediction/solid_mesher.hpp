@@ -34,6 +34,11 @@ struct SolidMesherConfig {
 // nonzero. Returns how many cells it added.
 std::size_t fill_diagonal_squares(VoxelGrid& solid);
 
+// Fills the empty cells that the box's outside cannot reach through empty cells (enclosed
+// cavities), so that only the outer surface, the one a camera can scan, is meshed. Returns how
+// many; `reached` and `stack` are working memory.
+std::size_t fill_enclosed_cavities(VoxelGrid& solid, std::vector<std::uint8_t>& reached, std::vector<std::size_t>& stack);
+
 // Working memory of mesh_solid, kept by a caller that meshes often so that the megabyte-size
 // buffers are not allocated (and page-faulted in) every time.
 struct SolidMesherScratch {

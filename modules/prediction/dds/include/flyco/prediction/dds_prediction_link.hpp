@@ -12,6 +12,15 @@ namespace flyco::prediction {
 
 inline constexpr const char* kRequestTopic = "flyco_prediction_request";
 inline constexpr const char* kResponseTopic = "flyco_prediction_response";
+inline constexpr const char* kTelemetryTopic = "flyco_telemetry";  // ground_telemetry.hpp records, ~10 Hz
+
+inline platform::dds::TopicOptions telemetry_topic_options() {
+  platform::dds::TopicOptions o;
+  o.qos = platform::dds::TopicQos::kTelemetry;
+  o.deadline = std::chrono::milliseconds(500);
+  o.history = 32;  // the ground reads between predictions: ~3 s of records wait for it
+  return o;
+}
 
 inline platform::dds::TopicOptions prediction_topic_options() {
   platform::dds::TopicOptions o;

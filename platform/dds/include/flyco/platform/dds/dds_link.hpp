@@ -3,9 +3,9 @@
 // The ground link over Cyclone DDS: one participant per process, configured in code for a
 // cellular link (unicast discovery to listed peers, no multicast, UDP datagrams under the
 // usual 4G MTU), and topics of opaque packets with QoS chosen per use:
-//   kCommand   reliable, keep-last 1, volatile, lifespan: requests and responses. Only the
-//              newest matters, and one older than its lifespan is dropped by DDS itself.
-//   kTelemetry best effort, keep-last 1, deadline: high-rate state whose gaps the reader sees
+//   kCommand   reliable, keep-last (1 by default), volatile, lifespan: requests and responses.
+//              Only the newest matters, and one older than its lifespan is dropped by DDS.
+//   kTelemetry best effort, keep-last, deadline: high-rate state whose gaps the reader sees
 //              as missed deadlines.
 // Facts behind the configuration are in ../shared/reference/hal-protocols.md section 5: with
 // multicast off, Cyclone 0.10 discovers nothing unless ParticipantIndex is set.
@@ -48,6 +48,7 @@ struct TopicOptions {
   TopicQos qos = TopicQos::kCommand;
   std::chrono::milliseconds lifespan{3000};   // kCommand: older samples are not delivered
   std::chrono::milliseconds deadline{1000};   // kTelemetry: expected period bound
+  int history = 1;  // keep-last depth: samples a slow reader still finds when it next looks
 };
 
 struct ReceivedPacket {

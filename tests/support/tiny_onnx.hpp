@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace flyco::perception::test {
+namespace flyco::test {
 
 class Proto {
  public:
@@ -75,6 +75,11 @@ inline Proto ints_attribute(const std::string& name, const std::vector<std::int6
   return a.varint(20, 7);
 }
 
+// An AttributeProto holding one integer (type INT = 2).
+inline Proto int_attribute(const std::string& name, std::int64_t value) {
+  return Proto().bytes(1, name).varint(3, std::uint64_t(value)).varint(20, 2);
+}
+
 inline Proto node(const std::string& op, const std::vector<std::string>& inputs, const std::vector<std::string>& outputs,
                   const std::vector<Proto>& attributes = {}) {
   Proto n;
@@ -107,4 +112,13 @@ inline bool write_red_segmenter(const std::string& path, int size, const std::st
   return bool(f);
 }
 
-}  // namespace flyco::perception::test
+// Writes a model file (ir 7, opset 11) around `graph`.
+inline bool write_model(const std::string& path, const Proto& graph) {
+  Proto model;
+  model.varint(1, 7).bytes(2, "flyco-tests").message(7, graph).message(8, Proto().bytes(1, "").varint(2, 11));
+  std::ofstream f(path, std::ios::binary);
+  f << model.str();
+  return bool(f);
+}
+
+}  // namespace flyco::test
