@@ -404,6 +404,11 @@ Status decode_request(std::span<const std::uint8_t> bytes, PredictionRequest& ou
     if (jpeg.size() < 4 || jpeg[0] != 0xFF || jpeg[1] != 0xD8 || jpeg[2] != 0xFF) {
       return Status::error("prediction request: field 'image': not a JPEG (no start-of-image marker)");
     }
+    int jpeg_width = 0, jpeg_height = 0;
+    if (!jpeg_frame_size(jpeg, jpeg_width, jpeg_height) || jpeg_width != width || jpeg_height != height) {
+      return Status::error("prediction request: field 'image': the JPEG's frame header is missing or is not " +
+                           std::to_string(width) + "x" + std::to_string(height));
+    }
     const cv::Mat raw(1, int(jpeg.size()), CV_8UC1, const_cast<std::uint8_t*>(jpeg.data()));
     cv::Mat decoded = cv::imdecode(raw, cv::IMREAD_COLOR);
     if (decoded.empty()) return Status::error("prediction request: field 'image': not a decodable JPEG");
@@ -494,6 +499,38 @@ Status decode_response(std::span<const std::uint8_t> bytes, PredictionResponse& 
   if (!r.at_end()) return Status::error("prediction response: " + std::to_string(r.remaining()) + " unexpected bytes at the end");
   out = std::move(res);
   return Status::ok();
+}
+
+// Width and height from a JPEG's start-of-frame segment, walking the marker segments; false
+// when there is none before the scan data or a segment runs past the end. Read before
+// decoding, so that a tiny file claiming a gigapixel image never reaches the decoder's
+// allocation.
+bool jpeg_frame_size(std::span<const std::uint8_t> j, int& width, int& height) {
+  std::size_t at = 2;  // after FF D8
+  while (at + 4 <= j.size()) {
+    if (j[at] != 0xFF) return false;
+    const std::uint8_t marker = j[at + 1];
+    if (marker == 0xFF) {  // fill byte
+      ++at;
+      continue;
+    }
+    if (marker == 0xD8 || (marker >= 0xD0 && marker <= 0xD7) || marker == 0x01) {  // no length
+      at += 2;
+      continue;
+    }
+    const std::size_t length = (std::size_t(j[at + 2]) << 8) | j[at + 3];
+    if (length < 2 || at + 2 + length > j.size()) return false;
+    const bool start_of_frame = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+    if (start_of_frame) {
+      if (length < 7) return false;
+      height = (int(j[at + 5]) << 8) | j[at + 6];
+      width = (int(j[at + 7]) << 8) | j[at + 8];
+      return true;
+    }
+    if (marker == 0xDA) return false;  // scan data before any frame header
+    at += 2 + length;
+  }
+  return false;
 }
 
 MessageKind peek_message(std::span<const std::uint8_t> bytes, std::uint64_t& request_id) {

@@ -2,7 +2,7 @@
 flyco_test(prediction_unit_tests
            SOURCES test_wire_codec.cpp test_request_builder.cpp test_geometric_predictor.cpp test_prediction_client.cpp
                    test_ground_telemetry.cpp
-           DEPS flyco::prediction flyco::planning_global LABELS prediction)
+           DEPS flyco::prediction flyco::planning_global flyco::zstd flyco::opencv_imgcodecs LABELS prediction)
 target_include_directories(prediction_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 if(TARGET flyco_prediction_onnx)
   flyco_test(prediction_onnx_tests SOURCES test_onnx_predictor.cpp DEPS flyco::prediction_onnx flyco::planning_global

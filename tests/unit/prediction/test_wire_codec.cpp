@@ -3,7 +3,11 @@
 // and refusal of every truncated, corrupted or oversized message with a message naming why.
 #include <gtest/gtest.h>
 
+#include <zstd.h>
+
+#include <cstring>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <random>
 
 #include "flyco/prediction/wire_codec.hpp"
@@ -155,6 +159,49 @@ TEST(WireCodec, OversizedMessagesAndCountsAreRefused) {
   PredictionRequest nan = sample_request();
   nan.normalisation.scale = std::nan("");
   EXPECT_FALSE(encode_request(nan, bytes).is_ok());
+}
+
+TEST(WireCodec, JpegFrameSizeIsReadFromTheHeaderAlone) {
+  std::vector<std::uint8_t> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", cv::Mat3b(120, 200, cv::Vec3b(10, 20, 30)), jpeg));
+  int w = 0, h = 0;
+  ASSERT_TRUE(jpeg_frame_size(jpeg, w, h));
+  EXPECT_EQ(w, 200);
+  EXPECT_EQ(h, 120);
+  EXPECT_FALSE(jpeg_frame_size(std::span(jpeg).first(20), w, h)) << "cut before the frame header";
+  const std::vector<std::uint8_t> no_frame = {0xFF, 0xD8, 0xFF, 0xDA, 0x00, 0x04, 0x00, 0x00};
+  EXPECT_FALSE(jpeg_frame_size(no_frame, w, h));
+}
+
+// A request whose JPEG claims 60000 x 60000 (a decompression bomb of a hundred bytes) is
+// refused on its frame header, before any decoding.
+TEST(WireCodec, AJpegClaimingAnotherSizeIsRefusedBeforeDecoding) {
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(encode_request(sample_request(), bytes).is_ok());
+  const std::uint8_t* frame = bytes.data() + WireLimits::kHeaderBytes;
+  const std::size_t length = bytes.size() - WireLimits::kHeaderBytes;
+  std::vector<std::uint8_t> body(ZSTD_getFrameContentSize(frame, length));
+  ASSERT_EQ(ZSTD_decompress(body.data(), body.size(), frame, length), body.size());
+  bool patched = false;
+  for (std::size_t i = 0; i + 9 < body.size() && !patched; ++i) {
+    if (body[i] == 0xFF && body[i + 1] == 0xC0 && body[i + 2] == 0x00) {
+      body[i + 5] = body[i + 7] = 0xEA;  // 60000 = 0xEA60
+      body[i + 6] = body[i + 8] = 0x60;
+      patched = true;
+    }
+  }
+  ASSERT_TRUE(patched);
+  std::vector<std::uint8_t> resealed(WireLimits::kHeaderBytes + ZSTD_compressBound(body.size()));
+  std::memcpy(resealed.data(), bytes.data(), WireLimits::kHeaderBytes);
+  const std::size_t n = ZSTD_compress(resealed.data() + WireLimits::kHeaderBytes, resealed.size() - WireLimits::kHeaderBytes,
+                                      body.data(), body.size(), 1);
+  resealed.resize(WireLimits::kHeaderBytes + n);
+  const auto len = static_cast<std::uint32_t>(n);
+  std::memcpy(resealed.data() + 16, &len, 4);
+  PredictionRequest out;
+  const auto s = decode_request(resealed, out);
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_NE(s.message().find("frame header"), std::string::npos) << s.message();
 }
 
 TEST(WireCodec, ARequestIsNotAResponse) {

@@ -50,6 +50,12 @@ platform::Status encode_response(const PredictionResponse& response, std::vector
                                  const EncodeOptions& options = {});
 platform::Status decode_response(std::span<const std::uint8_t> bytes, PredictionResponse& out);
 
+// Width and height from a JPEG's start-of-frame segment, found by walking its marker segments
+// (false when there is none before the scan data, or a segment runs past the end). The decoder
+// checks them against the request header before decoding, so that a tiny file that claims a
+// gigapixel image never reaches the JPEG decoder's allocation.
+bool jpeg_frame_size(std::span<const std::uint8_t> jpeg, int& width, int& height);
+
 // The kind and request id of a message from its header alone, for logging a rejected one;
 // kUnknown when the header itself is bad.
 MessageKind peek_message(std::span<const std::uint8_t> bytes, std::uint64_t& request_id);
