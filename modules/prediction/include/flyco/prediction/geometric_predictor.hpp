@@ -11,15 +11,21 @@
 //     Cells the onboard map has seen empty (the request's free-space grid) are carved too.
 //  3. Silhouettes: cells that project into a frame away from its mask are not target (a
 //     visual hull from the image crop and the further frames' masks). Behind the observed
-//     surface the hidden volume reaches at most as deep as the silhouette is wide there, so
-//     a wall seen from the front keeps a body and a blade or truss member stays thin.
+//     surface the hidden volume reaches at most depth_per_width times the silhouette's local
+//     thickness there, so a wall seen from the front keeps a body and a blade or truss
+//     member stays thin (1.5 was best of 0.5-4 on tests/bench/bench_prediction).
 //  4. Observed cells are always kept (paper: partial-surface consistency, observed parts must
 //     not move); pieces of the prior left with no observed cell and under a small share of
-//     the volume are dropped as floaters.
-//  5. The solid is meshed watertight (solid_mesher.hpp); the dense output is every observed
-//     point plus mesh samples at spacing rho_min where nothing was observed (the paper's
-//     inference-time densification: the spacing target is rho_min = 0.5 m). The planner's
-//     mesh comes from a coarser copy of the solid when the fine one has too many triangles.
+//     the volume are dropped as floaters, and enclosed cavities are filled.
+//  5. Space carving: a surface vertex that an observer had in line of sight, range and field
+//     of view, with no observed point near, would have been seen; its unobserved cells are
+//     carved and the solid remeshed (carving_rounds times).
+//  6. The solid is meshed watertight (solid_mesher.hpp), vertices near planar observed patches
+//     are snapped onto them, and the dense output is every observed point plus mesh samples
+//     at spacing rho_min where nothing was observed, none on seen-through surface or on the
+//     face the structure stands on (the paper's inference-time densification targets
+//     rho_min = 0.5 m). The planner's mesh comes from a coarser copy of the solid when the
+//     fine one has too many triangles.
 //
 // Hidden-point removal (Katz) is not applied: it removes points inside a cloud, and this
 // predictor's output is the boundary of a solid, which has none; floaters are step 4.
