@@ -2,6 +2,7 @@
 #include "flyco/prediction/geometric_predictor.hpp"
 
 #include "flyco/prediction/point_surface.hpp"
+#include "point_buckets.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -9,7 +10,6 @@
 #include <opencv2/imgproc.hpp>
 #include <chrono>
 #include <random>
-#include <unordered_map>
 
 namespace flyco::prediction {
 
@@ -265,17 +265,12 @@ void GeometricPredictor::remove_floaters() {
       stack.pop_back();
       ++part.cells;
       part.observed = part.observed || observed_.value[idx] != 0;
-      const int i = int(idx % std::size_t(solid_.nx)), j = int((idx / std::size_t(solid_.nx)) % std::size_t(solid_.ny)),
-                k = int(idx / (std::size_t(solid_.nx) * std::size_t(solid_.ny)));
-      const int n[6][3] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k}, {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
-      for (const auto& q : n) {
-        if (!solid_.inside(q[0], q[1], q[2])) continue;
-        const std::size_t m = solid_.index(q[0], q[1], q[2]);
+      solid_.for_each_face_neighbour(idx, [&](std::size_t m) {
         if (solid_.value[m] != 0 && label[m] < 0) {
           label[m] = id;
           stack.push_back(m);
         }
-      }
+      });
     }
     total += part.cells;
     parts.push_back(part);
@@ -291,26 +286,14 @@ void GeometricPredictor::remove_floaters() {
 }
 
 void GeometricPredictor::snap_to_observed(const PredictionRequest& r, SolidMesh& mesh, float cell) const {
-  // Observed points bucketed at the search radius.
-  const float radius = 2.0F * cell;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> buckets;
-  auto key = [radius](const Eigen::Vector3f& p, int dx, int dy, int dz) {
-    const auto b = [&](float v, int d) { return std::uint64_t(std::int64_t(std::floor(v / radius)) + d + (1 << 20)) & 0x1FFFFF; };
-    return b(p.x(), dx) | (b(p.y(), dy) << 21) | (b(p.z(), dz) << 42);
-  };
-  for (std::uint32_t i = 0; i < r.points.size(); ++i) buckets[key(r.points[i], 0, 0, 0)].push_back(i);
+  const PointBuckets observed(r.points, 2.0F * cell);
   std::vector<std::uint32_t> near;
   for (auto& v : mesh.vertices) {
     near.clear();
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const auto it = buckets.find(key(v, dx, dy, dz));
-          if (it == buckets.end()) continue;
-          for (std::uint32_t i : it->second) {
-            if ((r.points[i] - v).squaredNorm() < radius * radius) near.push_back(i);
-          }
-        }
+    observed.for_each_within(v, [&](std::uint32_t i) {
+      near.push_back(i);
+      return true;
+    });
     if (near.size() < 4) continue;
     Eigen::Vector3f mean = Eigen::Vector3f::Zero();
     for (std::uint32_t i : near) mean += r.points[i];

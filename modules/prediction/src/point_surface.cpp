@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "flyco/prediction/point_surface.hpp"
 
+#include "point_buckets.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
-#include <unordered_map>
 
 namespace flyco::prediction {
 
@@ -23,24 +24,7 @@ void densify_surface(std::span<const Eigen::Vector3f> kept, const SolidMesh& mes
   if (budget == 0) return;
   if (area / double(rho * rho) > double(budget)) rho = float(std::sqrt(area / double(budget)));
   // Kept points bucketed at rho: a sample within rho of one adds nothing.
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> buckets;
-  auto key = [rho](const Eigen::Vector3f& p, int dx, int dy, int dz) {
-    const auto b = [&](float v, int d) { return std::uint64_t(std::int64_t(std::floor(v / rho)) + d + (1 << 20)) & 0x1FFFFF; };
-    return b(p.x(), dx) | (b(p.y(), dy) << 21) | (b(p.z(), dz) << 42);
-  };
-  for (std::uint32_t i = 0; i < kept.size(); ++i) buckets[key(kept[i], 0, 0, 0)].push_back(i);
-  auto near_kept = [&](const Eigen::Vector3f& p) {
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const auto it = buckets.find(key(p, dx, dy, dz));
-          if (it == buckets.end()) continue;
-          for (std::uint32_t i : it->second) {
-            if ((kept[i] - p).squaredNorm() < rho * rho) return true;
-          }
-        }
-    return false;
-  };
+  const PointBuckets kept_points(kept, rho);
   std::mt19937 rng(o.seed);
   std::uniform_real_distribution<float> u(0, 1);
   // The face the structure stands on is closed for the planner but no camera sees it.
@@ -64,7 +48,7 @@ void densify_surface(std::span<const Eigen::Vector3f> kept, const SolidMesh& mes
     for (int s = 0; s < n && out.size() < SurfaceLimits::kMaxPoints; ++s) {
       const float a = std::sqrt(u(rng)), b = u(rng);
       const Eigen::Vector3f p = (1 - a) * a0 + a * (1 - b) * a1 + a * b * a2;
-      if (!near_kept(p)) out.push_back(p);
+      if (!kept_points.any_within(p)) out.push_back(p);
     }
   }
 }

@@ -68,8 +68,7 @@ std::size_t fill_diagonal_squares(VoxelGrid& s) {
 std::size_t fill_enclosed_cavities(VoxelGrid& s, std::vector<std::uint8_t>& reached, std::vector<std::size_t>& stack) {
   reached.assign(s.value.size(), 0);
   stack.clear();
-  auto seed = [&](int i, int j, int k) {
-    const std::size_t idx = s.index(i, j, k);
+  auto seed = [&](std::size_t idx) {
     if (s.value[idx] == 0 && reached[idx] == 0) {
       reached[idx] = 1;
       stack.push_back(idx);
@@ -78,17 +77,12 @@ std::size_t fill_enclosed_cavities(VoxelGrid& s, std::vector<std::uint8_t>& reac
   for (int k = 0; k < s.nz; ++k)
     for (int j = 0; j < s.ny; ++j)
       for (int i = 0; i < s.nx; ++i) {
-        if (i == 0 || j == 0 || k == 0 || i == s.nx - 1 || j == s.ny - 1 || k == s.nz - 1) seed(i, j, k);
+        if (i == 0 || j == 0 || k == 0 || i == s.nx - 1 || j == s.ny - 1 || k == s.nz - 1) seed(s.index(i, j, k));
       }
   while (!stack.empty()) {
     const std::size_t idx = stack.back();
     stack.pop_back();
-    const int i = int(idx % std::size_t(s.nx)), j = int((idx / std::size_t(s.nx)) % std::size_t(s.ny)),
-              k = int(idx / (std::size_t(s.nx) * std::size_t(s.ny)));
-    const int n[6][3] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k}, {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
-    for (const auto& q : n) {
-      if (s.inside(q[0], q[1], q[2])) seed(q[0], q[1], q[2]);
-    }
+    s.for_each_face_neighbour(idx, seed);
   }
   std::size_t filled = 0;
   for (std::size_t idx = 0; idx < s.value.size(); ++idx) {

@@ -34,7 +34,6 @@ class FakeLink final : public PredictionLink {
     inbox.pop_front();
     return true;
   }
-  bool peer_present() const override { return true; }
 
   void answer(const std::vector<std::uint8_t>& request_bytes) {
     PredictionRequest request;

@@ -24,6 +24,4 @@ bool DdsPredictionLink::receive_response(std::vector<std::uint8_t>& out, std::ch
   return true;
 }
 
-bool DdsPredictionLink::peer_present() const { return requests_->matched_readers() > 0; }
-
 }  // namespace flyco::prediction

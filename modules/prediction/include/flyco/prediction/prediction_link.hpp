@@ -17,8 +17,6 @@ class PredictionLink {
   virtual platform::Status send_request(std::span<const std::uint8_t> message) = 0;
   // One received response message into `out`, waiting up to `timeout`; false when none came.
   virtual bool receive_response(std::vector<std::uint8_t>& out, std::chrono::milliseconds timeout) = 0;
-  // Whether the ground service has been discovered (a link with no peer still accepts sends).
-  virtual bool peer_present() const = 0;
 };
 
 }  // namespace flyco::prediction

@@ -31,6 +31,18 @@ struct VoxelGrid {
   Eigen::Vector3f centre(int i, int j, int k) const {
     return origin + cell * Eigen::Vector3f(float(i) + 0.5F, float(j) + 0.5F, float(k) + 0.5F);
   }
+  // Calls f(index) for each of the up to six cells sharing a face with cell `idx`.
+  template <class F>
+  void for_each_face_neighbour(std::size_t idx, F&& f) const {
+    const std::size_t sx = std::size_t(nx), sxy = std::size_t(nx) * std::size_t(ny);
+    const int i = int(idx % sx), j = int((idx / sx) % std::size_t(ny)), k = int(idx / sxy);
+    if (i > 0) f(idx - 1);
+    if (i + 1 < nx) f(idx + 1);
+    if (j > 0) f(idx - sx);
+    if (j + 1 < ny) f(idx + sx);
+    if (k > 0) f(idx - sxy);
+    if (k + 1 < nz) f(idx + sxy);
+  }
   // The cell holding `p` (may lie outside the box).
   Eigen::Vector3i cell_of(const Eigen::Vector3f& p) const {
     const Eigen::Vector3f f = (p - origin) / cell;

@@ -36,7 +36,6 @@ class DdsPredictionLink final : public PredictionLink {
   static platform::Status create(platform::dds::Participant& participant, std::unique_ptr<DdsPredictionLink>& out);
   platform::Status send_request(std::span<const std::uint8_t> message) override;
   bool receive_response(std::vector<std::uint8_t>& out, std::chrono::milliseconds timeout) override;
-  bool peer_present() const override;
 
  private:
   DdsPredictionLink() = default;
