@@ -285,10 +285,12 @@ void GeometricPredictor::remove_floaters() {
   }
 }
 
-void GeometricPredictor::snap_to_observed(const PredictionRequest& r, SolidMesh& mesh, float cell) const {
-  const PointBuckets observed(r.points, 2.0F * cell);
+void GeometricPredictor::snap_to_observed(const PredictionRequest& r, std::span<Eigen::Vector3f> points, float cell, float spacing) const {
+  // The neighbourhood spans several observed samples (the request holds at most 2048, about
+  // a metre apart on a building), or a plane is rarely found between them.
+  const PointBuckets observed(r.points, std::max(2.0F * cell, config_.snap_radius_spacings * spacing));
   std::vector<std::uint32_t> near;
-  for (auto& v : mesh.vertices) {
+  for (auto& v : points) {
     near.clear();
     observed.for_each_within(v, [&](std::uint32_t i) {
       near.push_back(i);
@@ -463,8 +465,11 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
     fill_diagonal_squares(solid_);
   }
   stats_.ms_mesh_and_visibility = lap();
-  snap_to_observed(r, mesh_, cell);
+  snap_to_observed(r, mesh_.vertices, cell, spacing);
   densify(r, mesh_, contradicted, out);
+  // The samples too: one between snapped vertices lies on their chord, off a curved or
+  // faceted patch by up to a cell, which is more than the scores' tolerance.
+  snap_to_observed(r, std::span<Eigen::Vector3f>(out.points).subspan(r.points.size()), cell, spacing);
   stats_.ms_densify = lap();
   // The planner's mesh: coarser copies of the solid until it fits the triangle budget.
   VoxelGrid coarse;
@@ -472,7 +477,7 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
     pool(solid_, factor, coarse);
     fill_diagonal_squares(coarse);
     mesh_solid(coarse, mesh_, {}, &mesher_);
-    snap_to_observed(r, mesh_, coarse.cell);
+    snap_to_observed(r, mesh_.vertices, coarse.cell, spacing);
     stats_.mesh_pooling = factor;
   }
   out.vertices = mesh_.vertices;

@@ -21,14 +21,16 @@
 //     of view, with no observed point near, would have been seen; its unobserved cells are
 //     carved and the solid remeshed (carving_rounds times).
 //  6. The solid is meshed watertight (solid_mesher.hpp), vertices near planar observed patches
-//     are snapped onto them, and the dense output is every observed point plus mesh samples
-//     at spacing rho_min where nothing was observed, none on seen-through surface or on the
-//     face the structure stands on (the paper's inference-time densification targets
-//     rho_min = 0.5 m). The planner's mesh comes from a coarser copy of the solid when the
+//     (planes fitted over snap_radius_spacings observed spacings; 5 was best of 3-8) are
+//     snapped onto them, and the dense output is every observed point plus mesh samples
+//     at spacing rho_min where nothing was observed, snapped the same way, none on
+//     seen-through surface or on the face the structure stands on (the paper's
+//     inference-time densification targets rho_min = 0.5 m). The planner's mesh comes from a coarser copy of the solid when the
 //     fine one has too many triangles.
 //
 // Hidden-point removal (Katz) is not applied: it removes points inside a cloud, and this
 // predictor's output is the boundary of a solid, which has none; floaters are step 4.
+#include <span>
 #include <vector>
 
 #include "flyco/prediction/predictor.hpp"
@@ -49,6 +51,7 @@ struct GeometricPredictorConfig {
   std::size_t max_mesh_triangles = 20000;  // for the planner
   std::uint32_t seed = 1;           // mesh sampling
   int carving_rounds = 2;           // of carving surface an observer saw through
+  float snap_radius_spacings = 5;   // plane fits for snapping span this many observed spacings
   // Where an observer could see (Livox Mid-360: 360 degrees around, -7 to +52 degrees up).
   double observer_range = 40.0;             // m
   double observer_min_elevation_deg = -7.0;
@@ -80,7 +83,7 @@ class GeometricPredictor final : public Predictor {
   void fill_cavities();
   // Moves mesh vertices near a planar patch of observed points onto it (at most one cell
   // along its normal): where the target was seen, the surface passes through what was seen.
-  void snap_to_observed(const PredictionRequest& r, SolidMesh& mesh, float cell) const;
+  void snap_to_observed(const PredictionRequest& r, std::span<Eigen::Vector3f> points, float cell, float spacing) const;
   void densify(const PredictionRequest& r, const SolidMesh& mesh, const std::vector<std::uint8_t>& contradicted,
                PredictedSurface& out) const;
   // Vertices that an observer had in line of sight, range and field of view with nothing
