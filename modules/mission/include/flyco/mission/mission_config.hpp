@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The mission's limits, as one parameter block ("mission", see mission_params.hpp). Times in
+// seconds, fractions 0..1, lengths in metres. Zero turns an optional limit off where noted.
+#include <cstdint>
+
+#include "flyco/platform/status.hpp"
+
+namespace flyco::mission {
+
+struct MissionConfig {
+  // Completion (issue: "the predicted surface is covered to a threshold and the prediction has
+  // stopped changing, or nothing reachable is left to see").
+  double coverage_threshold = 0.95;   // share of the predicted surface seen
+  double settled_change_m = 0.5;      // change between successive predictions counted as none
+  std::int64_t settled_predictions = 3;  // that many successive unchanged predictions: settled
+  double nothing_reachable_s = 5;     // no viewpoint left for this long (rides out a replan)
+  double target_search_s = 60;        // scanning without the target in the map for this long: return
+  double takeoff_timeout_s = 30;      // prompt accepted to airborne
+
+  // Failsafes.
+  double battery_return_reserve = 0.25;  // below it: return
+  double battery_critical = 0.10;        // below it: land where it is
+  double lidar_timeout_s = 0.5;          // no scan: land where it is (obstacles unseen)
+  double camera_timeout_s = 2.0;         // no frame: return (flying is safe, scanning pointless)
+  double telemetry_timeout_s = 0.5;      // no valid flight-controller state: land
+  double link_carry_on_s = 60;           // link down: scan on with the onboard predictor this long,
+  double link_hold_s = 30;               // then hover this long waiting for it, then return
+  double planner_hover_s = 5;            // no safe trajectory: hover this long, then land
+  double geofence_radius_m = 0;          // horizontal distance from take-off; 0: no fence
+  double geofence_max_height_m = 0;      // above take-off; 0: no ceiling
+  double home_radius_m = 1.5;            // this close (horizontally) above take-off counts as home
+};
+
+// Checks what the parameter ranges cannot: relations between fields. The error names them.
+platform::Status validate(const MissionConfig& c);
+
+}  // namespace flyco::mission

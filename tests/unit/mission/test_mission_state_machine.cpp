@@ -1,0 +1,200 @@
+// SPDX-License-Identifier: Apache-2.0
+// The mission's normal course and the ground's commands: prompt -> take-off -> scan -> return
+// -> land -> deliver; completion by coverage with a settled prediction or by nothing left to
+// reach; pause, resume and abort.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "mission_harness.hpp"
+
+namespace flyco::mission::test {
+namespace {
+
+// A new prediction each call, `change_m` from the one before, covering `coverage`.
+void predict(MissionHarness& h, double coverage, double change_m) {
+  h.in.predictions += 1;
+  h.in.predicted_coverage = coverage;
+  h.in.prediction_change_m = change_m;
+  h.run_for(1s);
+}
+
+std::vector<MissionState> states(const MissionStateMachine& sm) {
+  std::vector<MissionState> out;
+  for (std::uint64_t i = sm.first_event(); i < sm.event_count(); ++i) out.push_back(sm.event(i).to);
+  return out;
+}
+
+TEST(MissionStateMachine, FliesEveryPhaseInOrderAndEndsWhenCoveredAndSettled) {
+  MissionHarness h;
+  h.auto_home = true;
+  EXPECT_EQ(h.sm.action(), FlightAction::kStayOnGround);
+  h.in.target_in_map = true;
+  h.fly_to_scanning();
+  ASSERT_EQ(h.sm.state(), MissionState::kScanning);
+  EXPECT_EQ(h.sm.action(), FlightAction::kFollowRoute);
+  h.in.viewpoints_left = 12;
+  predict(h, 0.5, std::nan(""));  // the first has nothing to compare with
+  predict(h, 0.96, 0.1);
+  predict(h, 0.97, 0.1);
+  EXPECT_EQ(h.sm.state(), MissionState::kScanning) << "two unchanged predictions are not yet settled";
+  predict(h, 0.97, 0.1);
+  // Settled and covered: return, arrive, land, deliver.
+  EXPECT_EQ(h.sm.outcome(), Reason::kScanComplete);
+  h.run_for(1s);
+  ASSERT_EQ(h.sm.state(), MissionState::kDelivering);
+  EXPECT_EQ(h.sm.action(), FlightAction::kStayOnGround);
+  h.sm.delivery_finished(h.in.now, true);
+  EXPECT_EQ(h.sm.state(), MissionState::kDone);
+  const std::vector<MissionState> expected = {MissionState::kPromptReceived, MissionState::kTakingOff, MissionState::kScanning,
+                                              MissionState::kReturning,      MissionState::kLanding,   MissionState::kDelivering,
+                                              MissionState::kDone};
+  EXPECT_EQ(states(h.sm), expected);
+  EXPECT_TRUE(h.saw(Reason::kArrivedHome));
+  EXPECT_TRUE(h.saw(Reason::kLanded));
+  EXPECT_TRUE(h.saw(Reason::kDelivered));
+}
+
+TEST(MissionStateMachine, KeepsScanningWhileThePredictionStillChanges) {
+  MissionHarness h;
+  h.in.target_in_map = true;
+  h.fly_to_scanning();
+  predict(h, 0.99, std::nan(""));
+  for (int i = 0; i < 10; ++i) predict(h, 0.99, 2.0);  // covered, but the shape keeps moving
+  EXPECT_EQ(h.sm.state(), MissionState::kScanning);
+  predict(h, 0.99, 0.2);
+  predict(h, 0.99, 2.0);  // a change resets the run
+  predict(h, 0.99, 0.2);
+  predict(h, 0.99, 0.2);
+  EXPECT_EQ(h.sm.state(), MissionState::kScanning);
+  predict(h, 0.99, 0.2);
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning);
+  EXPECT_EQ(h.sm.outcome(), Reason::kScanComplete);
+}
+
+TEST(MissionStateMachine, EndsWhenNoViewpointIsLeftForItsDelayButNotBeforeAnyRoute) {
+  MissionHarness h;
+  h.in.target_in_map = true;
+  h.fly_to_scanning();
+  h.run_for(20s);  // no route yet (-1): the planner has not answered, nothing ends
+  EXPECT_EQ(h.sm.state(), MissionState::kScanning);
+  h.in.viewpoints_left = 0;
+  h.run_for(4s);
+  EXPECT_EQ(h.sm.state(), MissionState::kScanning) << "one empty route may be a replan";
+  h.in.viewpoints_left = 3;
+  h.run_for(1s);
+  h.in.viewpoints_left = 0;
+  h.run_for(4s);
+  EXPECT_EQ(h.sm.state(), MissionState::kScanning) << "the delay restarts when viewpoints come back";
+  h.run_for(2s);
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning);
+  EXPECT_EQ(h.sm.outcome(), Reason::kNothingReachable);
+}
+
+TEST(MissionStateMachine, PauseHoversAndResumeGoesBackToWhatItWasDoing) {
+  MissionHarness h;
+  h.in.target_in_map = true;
+  h.fly_to_scanning();
+  h.command(GroundCommand::kPause);
+  ASSERT_EQ(h.sm.state(), MissionState::kPaused);
+  EXPECT_EQ(h.sm.action(), FlightAction::kHover);
+  h.run_for(30s);
+  EXPECT_EQ(h.sm.state(), MissionState::kPaused) << "a pause lasts until resumed";
+  h.command(GroundCommand::kResume);
+  EXPECT_EQ(h.sm.state(), MissionState::kScanning);
+  // Paused on the way home, it resumes the way home.
+  h.command(GroundCommand::kAbort);
+  ASSERT_EQ(h.sm.state(), MissionState::kReturning);
+  h.command(GroundCommand::kPause);
+  ASSERT_EQ(h.sm.state(), MissionState::kPaused);
+  h.command(GroundCommand::kResume);
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning);
+  EXPECT_EQ(h.sm.outcome(), Reason::kAbortedFromGround);
+}
+
+TEST(MissionStateMachine, AbortReturnsAndASecondAbortLandsWhereItIs) {
+  MissionHarness h;
+  h.fly_to_scanning();
+  h.command(GroundCommand::kAbort);
+  ASSERT_EQ(h.sm.state(), MissionState::kReturning);
+  EXPECT_EQ(h.sm.action(), FlightAction::kReturnHome);
+  h.run_for(5s);
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning) << "not home yet";
+  h.command(GroundCommand::kAbort);
+  EXPECT_EQ(h.sm.state(), MissionState::kLanding);
+  h.run_for(1s);
+  EXPECT_EQ(h.sm.state(), MissionState::kDelivering);  // landed where it was (20 m out)
+  EXPECT_TRUE(h.saw(Reason::kLanded));
+  EXPECT_NEAR(h.in.position.x(), 20, 1e-9);
+}
+
+TEST(MissionStateMachine, AbortWhilePausedFromReturningLands) {
+  MissionHarness h;
+  h.fly_to_scanning();
+  h.command(GroundCommand::kAbort);
+  h.command(GroundCommand::kPause);
+  h.command(GroundCommand::kAbort);
+  EXPECT_EQ(h.sm.state(), MissionState::kLanding);
+}
+
+TEST(MissionStateMachine, AbortBeforeTakeOffEndsOnTheGround) {
+  MissionHarness h;
+  ASSERT_TRUE(h.sm.start(h.in.now));
+  h.in.command = GroundCommand::kAbort;
+  h.sm.step(h.in);
+  EXPECT_EQ(h.sm.state(), MissionState::kDone);
+  EXPECT_EQ(h.sm.outcome(), Reason::kAbortedFromGround);
+  EXPECT_EQ(h.in.flight_state, hal::FlightState::kOnGround);
+}
+
+TEST(MissionStateMachine, StartsOnlyFromIdleAndIgnoresCommandsThere) {
+  MissionHarness h;
+  h.command(GroundCommand::kPause);
+  h.command(GroundCommand::kAbort);
+  EXPECT_EQ(h.sm.state(), MissionState::kIdle);
+  EXPECT_EQ(h.sm.event_count(), 0U);
+  EXPECT_TRUE(h.sm.start(h.in.now));
+  EXPECT_FALSE(h.sm.start(h.in.now));
+}
+
+TEST(MissionStateMachine, TakeOffRefusedOrTooSlowEndsTheMission) {
+  MissionHarness refused;
+  refused.sm.start(refused.in.now);
+  refused.sm.take_off_refused(refused.in.now);
+  EXPECT_EQ(refused.sm.state(), MissionState::kDone);
+  EXPECT_EQ(refused.sm.outcome(), Reason::kTakeOffFailed);
+
+  // The aircraft never leaves the ground: the harness's take-off is overridden every step.
+  MissionHarness stuck;
+  stuck.sm.start(stuck.in.now);
+  stuck.run_for(29s, [](MissionInputs& in) { in.flight_state = hal::FlightState::kOnGround; });
+  EXPECT_EQ(stuck.sm.state(), MissionState::kPromptReceived);
+  stuck.run_for(2s, [](MissionInputs& in) { in.flight_state = hal::FlightState::kOnGround; });
+  EXPECT_EQ(stuck.sm.state(), MissionState::kDone);
+  EXPECT_EQ(stuck.sm.outcome(), Reason::kTakeOffFailed);
+}
+
+TEST(MissionStateMachine, EventRingKeepsTheNewestInOrder) {
+  MissionHarness h;
+  h.fly_to_scanning();
+  for (int i = 0; i < 50; ++i) {
+    h.command(GroundCommand::kPause);
+    h.command(GroundCommand::kResume);
+  }
+  ASSERT_EQ(h.sm.event_count(), 3U + 100U);
+  EXPECT_EQ(h.sm.first_event(), h.sm.event_count() - MissionStateMachine::kEventCapacity);
+  for (std::uint64_t i = h.sm.first_event() + 1; i < h.sm.event_count(); ++i) {
+    EXPECT_LE(h.sm.event(i - 1).t, h.sm.event(i).t);
+    EXPECT_EQ(h.sm.event(i - 1).to, h.sm.event(i).from);
+  }
+  EXPECT_EQ(h.sm.event(h.sm.event_count() - 1).reason, Reason::kResumedFromGround);
+}
+
+TEST(MissionStateMachine, EveryStateActionAndReasonHasAName) {
+  for (int s = 0; s <= int(MissionState::kDone); ++s) EXPECT_STRNE(to_string(MissionState(s)), "?");
+  for (int a = 0; a <= int(FlightAction::kLand); ++a) EXPECT_STRNE(to_string(FlightAction(a)), "?");
+  for (int r = 0; r <= int(Reason::kDeliveryFailed); ++r) EXPECT_STRNE(to_string(Reason(r)), "?");
+}
+
+}  // namespace
+}  // namespace flyco::mission::test
