@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "flyco/planning/camera_coverage_record.hpp"
+
+#include <cmath>
+
+namespace flyco::planning {
+
+Eigen::Vector3i CameraCoverageRecord::cell_of(const Eigen::Vector3f& p) const {
+  return (p / c_.cell).array().floor().cast<int>();
+}
+
+std::uint64_t CameraCoverageRecord::key(const Eigen::Vector3i& c) const {
+  const auto field = [](int v) { return std::uint64_t(std::int64_t(v) + (1 << 20)) & 0x1FFFFF; };
+  return field(c.x()) | (field(c.y()) << 21) | (field(c.z()) << 42);
+}
+
+std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const CoverageTargets& targets, const TriangleBvh& bvh) {
+  if (!view.world_from_camera.matrix().allFinite() || !(view.fx > 0 && view.fy > 0) || view.width <= 0 || view.height <= 0) return 0;
+  const Eigen::Isometry3d camera_from_world = view.world_from_camera.inverse(Eigen::Isometry);
+  const Eigen::Vector3f eye = view.world_from_camera.translation().cast<float>();
+  const float cos_max = std::cos(c_.max_incidence_deg * float(M_PI) / 180.0F);
+  std::size_t seen = 0;
+  for (std::size_t i = 0; i < targets.points.size(); ++i) {
+    const Eigen::Vector3f& p = targets.points[i];
+    const Eigen::Vector3f to_eye = eye - p;
+    const float range = to_eye.norm();
+    if (!(range >= c_.min_range && range <= c_.max_range)) continue;
+    if (targets.normals[i].dot(to_eye) < cos_max * range) continue;
+    const Eigen::Vector3d c = camera_from_world * p.cast<double>();
+    if (c.z() <= 0) continue;
+    const double u = view.fx * c.x() / c.z() + view.cx, v = view.fy * c.y() / c.z() + view.cy;
+    if (!(u >= 0 && v >= 0 && u < view.width && v < view.height)) continue;
+    // Occlusion: from just off the surface (the target's own triangle is not in the way).
+    const Eigen::Vector3f start = p + 0.05F * targets.normals[i];
+    if (bvh.first_crossing(start, eye) <= 1.0F) continue;
+    cells_.insert(key(cell_of(p)));
+    ++seen;
+  }
+  return seen;
+}
+
+bool CameraCoverageRecord::observed(const Eigen::Vector3f& p) const {
+  const Eigen::Vector3i c = cell_of(p);
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (cells_.count(key(c + Eigen::Vector3i(dx, dy, dz))) != 0) return true;
+  return false;
+}
+
+double CameraCoverageRecord::covered_share(const CoverageTargets& targets) const {
+  double total = 0, seen = 0;
+  for (std::size_t i = 0; i < targets.points.size(); ++i) {
+    total += targets.areas[i];
+    if (observed(targets.points[i])) seen += targets.areas[i];
+  }
+  return total > 0 ? seen / total : 0.0;
+}
+
+}  // namespace flyco::planning

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: Apache-2.0
+// The onboard record of what the camera has seen of the predicted surface: the face a camera
+// looks at is marked, the faces it cannot see (behind, or at a grazing angle) are not, and the
+// marks still count for the next prediction's targets nearby.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "flyco/planning/camera_coverage_record.hpp"
+#include "voxel_solids.hpp"
+
+namespace flyco::planning {
+namespace {
+
+// A 640 x 360 camera with an 84 degree horizontal field at `eye`, looking along +x.
+PinholeView looking_along_x(const Eigen::Vector3d& eye) {
+  PinholeView v;
+  Eigen::Matrix3d r;
+  r.col(0) = Eigen::Vector3d(0, -1, 0);  // image x: right of the heading
+  r.col(1) = Eigen::Vector3d(0, 0, -1);  // image y: down
+  r.col(2) = Eigen::Vector3d(1, 0, 0);   // optical axis
+  v.world_from_camera.linear() = r;
+  v.world_from_camera.translation() = eye;
+  v.width = 640;
+  v.height = 360;
+  v.fx = v.fy = 320.0 / std::tan(42.0 * M_PI / 180.0);
+  v.cx = 320;
+  v.cy = 180;
+  return v;
+}
+
+TEST(CameraCoverageRecord, MarksTheFaceInViewAndNotTheHiddenOrGrazingOnes) {
+  const SurfaceMesh box = test::box_block(4, 4, 4);  // x, y in [-2, 2], z in [0, 4]
+  TriangleBvh bvh;
+  bvh.build(box);
+  const CoverageTargets targets = sample_surface(box, 0.5F);
+  CameraCoverageRecord record;
+  const std::size_t seen = record.add_view(looking_along_x({-7.0, 0.0, 2.0}), targets, bvh);
+  std::size_t front = 0, front_seen = 0, other_seen = 0;
+  for (std::size_t i = 0; i < targets.points.size(); ++i) {
+    const bool is_front = targets.normals[i].x() < -0.9F;
+    const bool marked = record.observed(targets.points[i]);
+    front += is_front;
+    front_seen += is_front && marked;
+    // A mark reaches one cell (0.35 m) around: targets on the other faces within it of the
+    // front face's edge count too; none deeper than that.
+    if (!is_front && marked) {
+      ++other_seen;
+      EXPECT_LT(targets.points[i].x(), -2 + 2 * 0.35F + 0.05F) << "hidden or grazing target counted at x = " << targets.points[i].x();
+    }
+  }
+  EXPECT_GT(front, 0U);
+  EXPECT_EQ(front_seen, front) << "the whole face is in view, within range and head-on";
+  EXPECT_GT(seen, front / 2);
+  const double share = record.covered_share(targets);
+  EXPECT_GT(share, 1.0 / 6.0 - 0.01);
+  EXPECT_LT(share, 1.0 / 6.0 + 0.12);
+}
+
+TEST(CameraCoverageRecord, OutOfRangeBehindAndNonFiniteViewsMarkNothing) {
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  TriangleBvh bvh;
+  bvh.build(box);
+  const CoverageTargets targets = sample_surface(box, 0.5F);
+  CameraCoverageRecord record;
+  EXPECT_EQ(record.add_view(looking_along_x({-20.0, 0.0, 2.0}), targets, bvh), 0U) << "beyond max_range";
+  PinholeView away = looking_along_x({-7.0, 0.0, 2.0});
+  away.world_from_camera.linear() = -away.world_from_camera.linear();  // looking along -x
+  away.world_from_camera.linear().col(1) *= -1;
+  EXPECT_EQ(record.add_view(away, targets, bvh), 0U) << "behind the camera";
+  PinholeView bad = looking_along_x({-7.0, std::nan(""), 2.0});
+  EXPECT_EQ(record.add_view(bad, targets, bvh), 0U);
+  EXPECT_EQ(record.marked_cells(), 0U);
+  EXPECT_EQ(record.covered_share(targets), 0.0);
+}
+
+TEST(CameraCoverageRecord, MarksCountForTheNextPredictionsTargetsNearby) {
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  TriangleBvh bvh;
+  bvh.build(box);
+  CameraCoverageRecord record;
+  record.add_view(looking_along_x({-7.0, 0.0, 2.0}), sample_surface(box, 0.5F), bvh);
+  // The next prediction: the same box 15 cm further back, sampled differently.
+  SurfaceMesh moved = box;
+  for (auto& v : moved.vertices) v.x() += 0.15F;
+  CoverageTargets next = sample_surface(moved, 0.7F);
+  std::size_t front = 0, front_seen = 0;
+  for (std::size_t i = 0; i < next.points.size(); ++i) {
+    if (next.normals[i].x() > -0.9F) continue;
+    ++front;
+    front_seen += record.observed(next.points[i]);
+  }
+  EXPECT_EQ(front_seen, front);
+}
+
+}  // namespace
+}  // namespace flyco::planning
