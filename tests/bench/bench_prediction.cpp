@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "convex_hull.hpp"
+#include "flyco/planning/surface_mesh.hpp"
 #include "flyco/prediction/geometric_predictor.hpp"
 #include "flyco/prediction/request_builder.hpp"
 #include "flyco/prediction/wire_codec.hpp"
@@ -62,6 +63,7 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
+  int meshes_refused = 0;
   int trials = 8;
   bool verbose = false;
   const char* only = nullptr;
@@ -143,6 +145,8 @@ int main(int argc, char** argv) {
         continue;
       }
       row.predict_ms.push_back(ms_since(t0));
+      // The planner takes the mesh only if its own check passes.
+      if (!planning::check_mesh({response.surface.vertices, response.surface.triangles}).is_ok()) ++meshes_refused;
       response.normalisation = received.normalisation;
       if (!prediction::encode_response(response, bytes).is_ok()) return 1;
       row.response_bytes.push_back(double(bytes.size()));
@@ -220,6 +224,7 @@ int main(int argc, char** argv) {
     all_predict.insert(all_predict.end(), row.predict_ms.begin(), row.predict_ms.end());
     all_request.insert(all_request.end(), row.request_bytes.begin(), row.request_bytes.end());
   }
+  std::printf("all: planner meshes refused by check_mesh: %d\n", meshes_refused);
   std::printf("all: request median %.1f KB (max %.1f), encode+decode median %.2f ms, prediction median %.1f ms (max %.1f)\n",
               median(all_request) / 1024, all_request.empty() ? 0 : *std::max_element(all_request.begin(), all_request.end()) / 1024,
               median(all_codec), median(all_predict),

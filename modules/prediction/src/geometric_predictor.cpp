@@ -311,6 +311,34 @@ void GeometricPredictor::snap_to_observed(const PredictionRequest& r, std::span<
   }
 }
 
+void GeometricPredictor::snap_mesh_to_observed(const PredictionRequest& r, SolidMesh& mesh, float cell, float spacing) const {
+  const std::vector<Eigen::Vector3f> before = mesh.vertices;
+  snap_to_observed(r, mesh.vertices, cell, spacing);
+  // Projecting onto a plane can flatten a triangle or bring two vertices together (a wall's
+  // top vertices stacked under a roof land on the same roof point), and the response's 16-bit
+  // coordinates then merge them: the planner's mesh check refuses such a mesh. Triangles that
+  // come out thinner than a twentieth of a cell keep their vertices where the mesher put them;
+  // a restored vertex can spoil a neighbour, hence the rounds.
+  const float min_edge = 0.05F * cell, min_area = 0.5F * min_edge * cell;
+  const auto spoilt = [&](const std::array<std::uint32_t, 3>& t) {
+    const Eigen::Vector3f& a = mesh.vertices[t[0]];
+    const Eigen::Vector3f& b = mesh.vertices[t[1]];
+    const Eigen::Vector3f& c = mesh.vertices[t[2]];
+    return std::min({(b - a).norm(), (c - b).norm(), (a - c).norm()}) < min_edge || 0.5F * (b - a).cross(c - a).norm() < min_area;
+  };
+  for (int round = 0; round < 4; ++round) {
+    bool restored = false;
+    for (const auto& t : mesh.triangles) {
+      if (!spoilt(t)) continue;
+      for (std::uint32_t v : t) {
+        restored = restored || mesh.vertices[v] != before[v];
+        mesh.vertices[v] = before[v];
+      }
+    }
+    if (!restored) break;
+  }
+}
+
 void GeometricPredictor::mark_seen_but_empty(const PredictionRequest& r, const SolidMesh& mesh, float spacing,
                                              std::vector<std::uint8_t>& contradicted) {
   contradicted.assign(mesh.vertices.size(), 0);
@@ -465,7 +493,7 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
     fill_diagonal_squares(solid_);
   }
   stats_.ms_mesh_and_visibility = lap();
-  snap_to_observed(r, mesh_.vertices, cell, spacing);
+  snap_mesh_to_observed(r, mesh_, cell, spacing);
   densify(r, mesh_, contradicted, out);
   // The samples too: one between snapped vertices lies on their chord, off a curved or
   // faceted patch by up to a cell, which is more than the scores' tolerance.
@@ -477,7 +505,7 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
     pool(solid_, factor, coarse);
     fill_diagonal_squares(coarse);
     mesh_solid(coarse, mesh_, {}, &mesher_);
-    snap_to_observed(r, mesh_.vertices, coarse.cell, spacing);
+    snap_mesh_to_observed(r, mesh_, coarse.cell, spacing);
     stats_.mesh_pooling = factor;
   }
   out.vertices = mesh_.vertices;

@@ -190,7 +190,10 @@ void mesh_solid(const VoxelGrid& s, SolidMesh& out, const SolidMesherConfig& con
         for (std::uint32_t n : neighbours[v]) m += out.vertices[n];
         m /= float(std::max<std::size_t>(1, neighbours[v].size()));
         const Eigen::Vector3i& c = cube_of_vertex[v];
-        const Eigen::Vector3f lo = s.centre(c.x(), c.y(), c.z()), hi = lo + Eigen::Vector3f::Constant(s.cell);
+        // Kept a little inside its cube: two vertices clamped onto the face or corner their
+        // cubes share would coincide and leave a triangle of zero area.
+        const Eigen::Vector3f lo = s.centre(c.x(), c.y(), c.z()) + Eigen::Vector3f::Constant(0.02F * s.cell),
+                              hi = lo + Eigen::Vector3f::Constant(0.96F * s.cell);
         next[v] = 0.5F * out.vertices[v] + 0.5F * m.cwiseMax(lo).cwiseMin(hi);
       }
       out.vertices.swap(next);

@@ -9,6 +9,7 @@
 #include "box_target.hpp"
 #include "flyco/planning/surface_mesh.hpp"
 #include "flyco/prediction/geometric_predictor.hpp"
+#include "flyco/prediction/wire_codec.hpp"
 
 namespace flyco::prediction {
 namespace {
@@ -88,6 +89,19 @@ TEST(GeometricPredictor, CompletesTheHiddenSideAndKeepsTheObservedPoints) {
   const auto check = planning::check_mesh(world, &report);
   ASSERT_TRUE(check.is_ok()) << check.message();
   EXPECT_LE(out.triangles.size(), GeometricPredictorConfig{}.max_mesh_triangles);
+  // And still takes it after the trip to the drone: the response's 16-bit coordinates must not
+  // merge two vertices, as snapping stacked wall vertices onto a roof could.
+  PredictionResponse response;
+  response.request_id = 1;
+  response.normalisation = r.normalisation;
+  response.surface = out;
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(encode_response(response, bytes).is_ok());
+  PredictionResponse received;
+  ASSERT_TRUE(decode_response(bytes, received).is_ok());
+  denormalise(received.normalisation, received.surface);
+  const auto after_link = planning::check_mesh(as_planner_mesh(received.surface.vertices, received.surface.triangles));
+  EXPECT_TRUE(after_link.is_ok()) << after_link.message();
   // The back wall, never observed, has predicted points near it: the mean distance from the
   // hidden truth to the prediction is well under a metre (the box is 12 m deep).
   double sum = 0;

@@ -84,6 +84,8 @@ class GeometricPredictor final : public Predictor {
   // Moves mesh vertices near a planar patch of observed points onto it (at most one cell
   // along its normal): where the target was seen, the surface passes through what was seen.
   void snap_to_observed(const PredictionRequest& r, std::span<Eigen::Vector3f> points, float cell, float spacing) const;
+  // The same for a mesh's vertices, leaving any triangle it would flatten as it was.
+  void snap_mesh_to_observed(const PredictionRequest& r, SolidMesh& mesh, float cell, float spacing) const;
   void densify(const PredictionRequest& r, const SolidMesh& mesh, const std::vector<std::uint8_t>& contradicted,
                PredictedSurface& out) const;
   // Vertices that an observer had in line of sight, range and field of view with nothing
