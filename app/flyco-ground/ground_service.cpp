@@ -6,13 +6,9 @@
 
 namespace flyco::ground {
 
-namespace {
-constexpr std::uint64_t kReorderWindow = 64;  // ids this far below the newest are late copies
-}
-
 GroundService::GroundService(prediction::Predictor& predictor, platform::dds::PacketReader& requests,
                              platform::dds::PacketWriter& responses)
-    : predictor_(predictor), requests_(requests), responses_(responses) {}
+    : responder_(predictor), requests_(requests), responses_(responses) {}
 
 bool GroundService::serve_once(std::chrono::milliseconds timeout) {
   while (telemetry_ != nullptr && telemetry_->take(packet_, std::chrono::milliseconds(0))) {
@@ -25,54 +21,13 @@ bool GroundService::serve_once(std::chrono::milliseconds timeout) {
     }
   }
   if (!requests_.take(packet_, timeout)) return false;
-  ++stats_.received;
-  prediction::PredictionRequest request;
-  if (auto s = prediction::decode_request(packet_.payload, request); !s.is_ok()) {
-    ++stats_.rejected_corrupt;
-    std::uint64_t id = 0;
-    prediction::peek_message(packet_.payload, id);
-    FLYCO_LOG_WARN("ground", "request rejected (packet %llu, id %llu, %zu bytes): %s",
-                   static_cast<unsigned long long>(packet_.sequence), static_cast<unsigned long long>(id), packet_.payload.size(),
-                   s.message().c_str());
-    return true;
-  }
-  if (request.request_id <= newest_answered_ && request.request_id + kReorderWindow > newest_answered_) {
-    ++stats_.rejected_stale;
-    FLYCO_LOG_WARN("ground", "request %llu discarded as stale (newest answered: %llu)",
-                   static_cast<unsigned long long>(request.request_id), static_cast<unsigned long long>(newest_answered_));
-    return true;
-  }
-  newest_answered_ = request.request_id;
-  prediction::PredictionResponse response;
-  response.request_id = request.request_id;
-  response.normalisation = request.normalisation;
-  response.predictor = predictor_.name();
-  const auto t0 = std::chrono::steady_clock::now();
-  if (auto s = predictor_.predict(request, response.surface); !s.is_ok()) {
-    ++stats_.predictor_failures;
-    response.status = prediction::ResponseStatus::kPredictorFailed;
-    response.message = s.message().substr(0, 1024);
-    response.surface = {};
-    FLYCO_LOG_WARN("ground", "request %llu: %s", static_cast<unsigned long long>(request.request_id), s.message().c_str());
-  }
-  stats_.last_compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  response.compute_ms = float(stats_.last_compute_ms);
-  if (auto s = prediction::encode_response(response, out_); !s.is_ok()) {
-    ++stats_.predictor_failures;
-    FLYCO_LOG_ERROR("ground", "request %llu: response not encodable: %s", static_cast<unsigned long long>(request.request_id),
-                    s.message().c_str());
-    return true;
-  }
+  if (!responder_.answer(packet_.payload, packet_.sequence, out_)) return true;
   const auto now = std::chrono::steady_clock::now().time_since_epoch();
   if (auto s = responses_.write(out_, std::chrono::duration_cast<std::chrono::nanoseconds>(now).count()); !s.is_ok()) {
-    FLYCO_LOG_WARN("ground", "request %llu: response not sent: %s", static_cast<unsigned long long>(request.request_id),
+    responder_.unanswer();
+    FLYCO_LOG_WARN("ground", "packet %llu: response not sent: %s", static_cast<unsigned long long>(packet_.sequence),
                    s.message().c_str());
-    return true;
   }
-  ++stats_.answered;
-  FLYCO_LOG_INFO("ground", "request %llu: %zu points in, %zu points and %zu triangles out, %.1f ms, %zu bytes",
-                 static_cast<unsigned long long>(request.request_id), request.points.size(), response.surface.points.size(),
-                 response.surface.triangles.size(), stats_.last_compute_ms, out_.size());
   return true;
 }
 

@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
   while (g_stop == 0 && (duration_s == 0 || std::chrono::steady_clock::now() < end)) {
     service.serve_once(std::chrono::milliseconds(200));
   }
-  const auto& st = service.stats();
+  const ground::GroundServiceStats st = service.stats();
   std::printf("flyco-ground: received %llu answered %llu rejected_corrupt %llu rejected_stale %llu predictor_failures %llu "
               "telemetry %llu telemetry_rejected %llu telemetry_deadline_misses %u\n",
               static_cast<unsigned long long>(st.received), static_cast<unsigned long long>(st.answered),
