@@ -90,5 +90,25 @@ TEST(LocalPlanner, WhatCannotBeFlownIsAnErrorThatNamesTheReason) {
   EXPECT_TRUE(planner.plan(hovering_at_origin(), path, 0, open).is_ok());
 }
 
+TEST(LocalPlanner, APointItCannotReachYetEndsTheHorizonShortOfIt) {
+  // Something seen since the route was planned covers the second viewpoint (or it lies outside
+  // the map's window): the plan flies as far towards it as is free, and stops there.
+  const BoxWorld world({{{8.0, -1.0, 1.0}, {10.0, 1.0, 3.0}}});
+  GlobalPath path;
+  path.points[path.count++] = {4, 0, 2, 0, 0, 0};
+  path.points[path.count++] = {9, 0, 2, 0, 0, 1};  // inside the box
+  path.cycle = 1;
+  LocalPlanner planner;
+  const auto status = planner.plan(hovering_at_origin(), path, 0, world);
+  ASSERT_TRUE(status.is_ok()) << status.message();
+  EXPECT_EQ(planner.stats().viewpoints, 1U) << "only the first viewpoint is a fixed point";
+  const LocalPathPoint& end = planner.points().back();
+  EXPECT_FALSE(end.fixed);
+  const Eigen::Vector3d at = end.q.head<3>().transpose();
+  EXPECT_GE(world.clearance(at.cast<float>()), AstarOptions{}.safe_radius);
+  // The box's face is 1 m from the point and the drone keeps 0.75 m: it stops 1.75-2 m short.
+  EXPECT_LT((at - Eigen::Vector3d(9, 0, 2)).norm(), 2.1);
+}
+
 }  // namespace
 }  // namespace flyco::planning

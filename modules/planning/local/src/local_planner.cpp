@@ -82,6 +82,23 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
       fixed = false;
       source = -1;
     }
+    // A point the map cannot let the drone reach yet (outside the grid's window, or within
+    // the drone radius of something seen since the route was planned): fly as far towards it
+    // as is free and end the horizon there, as at the horizon's cut. The next replan, from
+    // further on with the window moved, goes on, and the global planner moves the point.
+    bool cut_short = false;
+    if (!astar_.passable(map, q.cast<float>(), at.cast<float>(), at.cast<float>())) {
+      const double step = 0.25 / leg;
+      double f = 1.0 - step;
+      while (f > 0 && !astar_.passable(map, (at + f * (q - at)).cast<float>(), at.cast<float>(), at.cast<float>())) f -= step;
+      if (f <= 2 * step) break;  // not even a step free towards it: end at the last point
+      q = at + f * (q - at);
+      pitch = at_pitch + f * (pitch - at_pitch);
+      yaw = at_yaw + f * (yaw - at_yaw);
+      fixed = false;
+      source = -1;
+      cut_short = true;
+    }
     if (!astar_.segment_free(map, at.cast<float>(), q.cast<float>())) {
       if (auto status = astar_.search(map, at.cast<float>(), q.cast<float>(), detour_); !status.is_ok())
         return platform::Status::error("local planner: " + status.message());
@@ -99,6 +116,7 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
     at = q;
     at_pitch = pitch;
     at_yaw = yaw;
+    if (cut_short) break;
   }
   if (points_.empty()) return platform::Status::error("local planner: the drone is at the end of the path");
   stats_.points = points_.size();
