@@ -27,10 +27,12 @@ void ScanAssembler::start_scan(platform::Nanos t) {
 // Closes the scan being assembled: its ray origin is the sensor's position at mid-scan.
 bool ScanAssembler::finish_scan(const PoseSource& poses) {
   DeskewedScan& s = scans_[current_];
-  if (s.points.empty()) return false;
   Pose mid;
-  const platform::Nanos t_mid = s.times[s.times.size() / 2];
-  if (poses.pose_at(t_mid, mid) != PoseLookup::kOk) {
+  if (s.points.empty()) {
+    // Nothing in range (above the Mid-360's -7 degree edge, open sky): still a scan, so that
+    // what runs per scan (perception's camera frame) goes on; it carves nothing.
+    if (poses.pose_at(s.t_begin + config_.period / 2, mid) != PoseLookup::kOk) return false;
+  } else if (const platform::Nanos t_mid = s.times[s.times.size() / 2]; poses.pose_at(t_mid, mid) != PoseLookup::kOk) {
     // The points were placed with poses from the same history, so this cannot fail in
     // practice; if it does, the first point's time is as good an origin time.
     if (poses.pose_at(s.times.front(), mid) != PoseLookup::kOk) return false;

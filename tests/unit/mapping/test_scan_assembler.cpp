@@ -92,5 +92,28 @@ TEST(ScanAssembler, DropsBadPointsAndPacketsWithoutPoses) {
   EXPECT_EQ(scans.completed().points.size(), 93U + 2U * 96U);
 }
 
+TEST(ScanAssembler, AScanWithNoReturnIsStillAScan) {
+  // Open sky or above the Mid-360's lower edge: packets arrive with no return in them. The
+  // scan completes empty, its origin the sensor at mid-period, so what runs per scan goes on.
+  const PoseHistory poses = telemetry_until(400ms);
+  ScanAssembler scans(config());
+  int completed = 0;
+  for (platform::Nanos t = 100ms; t < 300ms; t += 1ms) {
+    hal::LidarPacket pk = packet_seeing({10, 0, 2}, t);
+    for (auto& p : pk.points) p = {0.0F, 0.0F, 0.0F, p.t_offset_ns, 0, 0};
+    completed += scans.add(pk, poses);
+  }
+  ASSERT_EQ(completed, 1);
+  EXPECT_TRUE(scans.completed().points.empty());
+  EXPECT_NEAR(scans.completed().origin.x(), 0.15F, 0.002F);
+  // Without a pose for the period it does not complete.
+  ScanAssembler late(config());
+  for (platform::Nanos t = 500ms; t < 700ms; t += 1ms) {
+    hal::LidarPacket pk;
+    pk.t_sample = t;
+    EXPECT_FALSE(late.add(pk, poses));
+  }
+}
+
 }  // namespace
 }  // namespace flyco::mapping
