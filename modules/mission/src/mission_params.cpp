@@ -30,6 +30,8 @@ MissionParams::MissionParams() {
                "Scanning time without the target in the map after which the drone returns (target never found).");
   b.add_double("takeoff_timeout_s", config.takeoff_timeout_s, d.takeoff_timeout_s, 1.0, 600.0, "s",
                "From the accepted prompt to airborne; longer ends the mission (take-off failed).");
+  b.add_double("max_scan_s", config.max_scan_s, d.max_scan_s, 10.0, 36000.0, "s",
+               "Scanning time (pauses not counted) after which the drone returns whatever it has covered.");
   b.add_double("battery_return_reserve", config.battery_return_reserve, d.battery_return_reserve, 0.05, 0.9, "",
                "Battery fraction below which the drone stops scanning and returns.");
   b.add_double("battery_critical", config.battery_critical, d.battery_critical, 0.0, 0.5, "",

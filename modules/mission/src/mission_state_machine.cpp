@@ -142,6 +142,7 @@ void MissionStateMachine::scanning(const MissionInputs& in) {
   }
   if (!target_found_ && now - scan_started_ > seconds(c_.target_search_s))
     return end_scan(MissionState::kReturning, Reason::kTargetNotFound, now);
+  if (now - scan_started_ > seconds(c_.max_scan_s)) return end_scan(MissionState::kReturning, Reason::kScanTimeLimit, now);
   if (target_found_ && in.predicted_coverage >= c_.coverage_threshold && settled_run_ >= c_.settled_predictions)
     return end_scan(MissionState::kReturning, Reason::kScanComplete, now);
   if (unreachable_since_.count() >= 0 && now - unreachable_since_ >= seconds(c_.nothing_reachable_s))
@@ -185,7 +186,7 @@ void MissionStateMachine::paused(const MissionInputs& in) {
     return end_scan(MissionState::kReturning, Reason::kAbortedFromGround, now);
   }
   if (in.command == GroundCommand::kResume) {
-    // Time spent paused is not searching time.
+    // Time spent paused is neither searching nor scanning time.
     if (paused_from_ == MissionState::kScanning) scan_started_ += now - since_;
     return go(paused_from_, Reason::kResumedFromGround, now);
   }

@@ -52,6 +52,7 @@ const char* to_string(Reason r) {
     case Reason::kPlannerBack: return "safe trajectory again";
     case Reason::kGeofence: return "outside the geofence";
     case Reason::kTargetNotFound: return "target never found";
+    case Reason::kScanTimeLimit: return "scan time limit reached";
     case Reason::kTakeOffFailed: return "take-off failed";
     case Reason::kArrivedHome: return "over the take-off point";
     case Reason::kLanded: return "landed";

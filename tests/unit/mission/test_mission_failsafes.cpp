@@ -184,6 +184,20 @@ TEST(MissionFailsafe, TargetNeverFoundReturnsAndPausedTimeDoesNotCount) {
   EXPECT_EQ(h.sm.outcome(), Reason::kTargetNotFound);
 }
 
+TEST(MissionFailsafe, ScanningPastItsTimeLimitReturns) {
+  MissionHarness h;
+  h.in.target_in_map = true;
+  h.fly_to_scanning();
+  h.command(GroundCommand::kPause);
+  h.run_for(100s);  // not counted
+  h.command(GroundCommand::kResume);
+  h.run_for(890s);
+  EXPECT_EQ(h.sm.state(), MissionState::kScanning);
+  h.run_for(20s);
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning);
+  EXPECT_EQ(h.sm.outcome(), Reason::kScanTimeLimit);
+}
+
 TEST(MissionFailsafe, ATargetSeenOnceStaysFound) {
   MissionHarness h;
   h.fly_to_scanning();
@@ -211,7 +225,7 @@ TEST(MissionConfig, TheParameterBlockDescribesEveryFieldWithItsDefault) {
   MissionParams p;
   const platform::ParamBlock& b = p.block();
   EXPECT_EQ(b.module(), "mission");
-  EXPECT_EQ(b.specs().size(), 17U);
+  EXPECT_EQ(b.specs().size(), 18U);
   for (const auto& spec : b.specs()) EXPECT_FALSE(spec.description.empty()) << spec.name;
   EXPECT_DOUBLE_EQ(p.config.battery_return_reserve, 0.25);
   EXPECT_EQ(p.config.settled_predictions, 3);

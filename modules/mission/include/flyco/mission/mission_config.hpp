@@ -17,6 +17,8 @@ struct MissionConfig {
   double nothing_reachable_s = 5;     // no viewpoint left for this long (rides out a replan)
   double target_search_s = 60;        // scanning without the target in the map for this long: return
   double takeoff_timeout_s = 30;      // prompt accepted to airborne
+  double max_scan_s = 900;            // scanning longer than this: return (lands within the
+                                      // paper's 1,500 s success limit with time to spare)
 
   // Failsafes.
   double battery_return_reserve = 0.25;  // below it: return

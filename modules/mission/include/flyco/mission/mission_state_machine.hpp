@@ -16,7 +16,8 @@
 //   ground link down past carry-on + hold -> return (from any hover, too: no one can resume it)
 // and while scanning: no camera frame -> return; link down past carry-on -> hold (the onboard
 // predictor carried on until then), back when the link is; no safe trajectory -> hold, back
-// when there is one, land after planner_hover_s; target never in the map -> return.
+// when there is one, land after planner_hover_s; target never in the map -> return; scanning
+// longer than max_scan_s -> return.
 #include <array>
 #include <cstdint>
 
@@ -36,7 +37,7 @@ struct MissionInputs {
   hal::FlightState flight_state = hal::FlightState::kUnknown;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, world ENU, origin at take-off
   double battery_fraction = 1;                         // 0..1
-  // Sample times (stack clock) of the newest LiDAR scan and camera frame; negative: none yet.
+  // When (stack clock) the LiDAR last delivered data and the camera a frame; negative: never.
   platform::Nanos last_scan{-1}, last_frame{-1};
   bool target_in_map = false;  // perception has labeled target voxels
   bool link_up = true;         // the ground link answers (prediction client's view)

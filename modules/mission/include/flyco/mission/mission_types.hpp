@@ -53,6 +53,7 @@ enum class Reason : std::uint8_t {
   kPlannerBack,
   kGeofence,
   kTargetNotFound,
+  kScanTimeLimit,      // scanned for max_scan_s
   kTakeOffFailed,
   kArrivedHome,
   kLanded,
