@@ -9,6 +9,9 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
+#include <string>
+#include <vector>
 #include <thread>
 
 #include "flyco/hal/dji_rsdk/rsdk_gimbal.hpp"
@@ -83,6 +86,20 @@ class LockstepStack {
   LocalFlight* local_flight() { return local_.get(); }
   platform::LoopStats local_loop_stats() const { return local_loop_.stats(); }
 
+  // Before start(): one more periodic thread on the lockstep clock (the closed loop's
+  // prediction, global planning and mission threads).
+  void add_loop(const char* name, platform::Nanos period, platform::Nanos budget, std::function<void(platform::Nanos)> body) {
+    extra_.push_back({name, period, budget, std::move(body), std::make_unique<platform::RateLoop>(clock_, period, budget)});
+  }
+  // Before start(): called on the mapping thread after each cycle (the scan loop's snapshots).
+  void set_after_mapping(std::function<void(const mapping::MappingStage&, platform::Nanos)> hook) { after_mapping_ = std::move(hook); }
+  // After stop(): an added loop's statistics, by name (zeros for an unknown name).
+  platform::LoopStats loop_stats(const std::string& name) const {
+    for (const auto& e : extra_)
+      if (name == e.name) return e.loop->stats();
+    return {};
+  }
+
   platform::Status start(std::function<void(platform::Nanos)> control) {
     control_ = std::move(control);
     if (auto s = sim_.open(); !s) return s;
@@ -146,6 +163,7 @@ class LockstepStack {
                            while (pose_ring_->try_pop(pose)) mapping_->add_pose(pose);
                            while (packet_ring_->try_pop(packet_)) mapping_->add_packet(packet_);
                            if (local_) local_->after_mapping(*mapping_);
+                           if (after_mapping_) after_mapping_(*mapping_, clock_.now());
                            const std::int64_t cpu = (platform::cpu_stopwatch_now() - cpu0).count();
                            if (cpu > mapping_cpu_max_ns_.load()) mapping_cpu_max_ns_.store(cpu);
                            mapping_cpu_sum_ns_.fetch_add(cpu);
@@ -157,6 +175,12 @@ class LockstepStack {
       threads_.add({"local", SchedPolicy::kOther, 0, CpuSet::of({0}), 50ms, "", 512 * 1024, 10ms},
                    [this](const std::atomic<bool>& stop) {
                      local_loop_.run([this](platform::LoopContext& ctx) { local_->plan_cycle(ctx.now()); }, stop);
+                   });
+    }
+    for (auto& e : extra_) {
+      threads_.add({e.name, SchedPolicy::kOther, 0, CpuSet::of({0}), e.period, "", 8 * 1024 * 1024, e.budget},
+                   [&e](const std::atomic<bool>& stop) {
+                     e.loop->run([&e](platform::LoopContext& ctx) { e.body(ctx.now()); }, stop);
                    });
     }
     if (auto t = threads_.start(); !t) return t;
@@ -254,6 +278,14 @@ class LockstepStack {
   hal::Vec3 camera_offset_;  // and the gimbal
   std::unique_ptr<SimPerception> perception_;
   std::unique_ptr<LocalFlight> local_;
+  struct ExtraLoop {
+    const char* name;
+    platform::Nanos period, budget;
+    std::function<void(platform::Nanos)> body;
+    std::unique_ptr<platform::RateLoop> loop;
+  };
+  std::vector<ExtraLoop> extra_;
+  std::function<void(const mapping::MappingStage&, platform::Nanos)> after_mapping_;
   std::function<void(platform::Nanos)> control_;
   std::atomic<std::uint64_t> packets_{0}, imu_samples_{0};
   platform::Nanos now_{0};

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// flyco-sim: the onboard drivers against a simulated scene in lockstep. Until the flight stages
-// exist it flies a systems check (check_flight.hpp) and writes a delivery folder with the first
-// camera frame (prompt box drawn), the ground-truth camera coverage of the target, and a report.
+// flyco-sim: the onboard stack against a simulated scene in lockstep. By default the scan
+// mission (scan_mission.hpp): prompt, take-off, the closed perception -> prediction ->
+// planning loop, return, landing, delivery and report. With --hover, a systems-check flight
+// (check_flight.hpp) instead. Both write the first camera frame with the prompt drawn.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include "flyco/hal/sim/scene.hpp"
 #include "flyco/mapping/mission_octree.hpp"
 #include "lockstep_stack.hpp"
+#include "scan_mission.hpp"
 
 namespace {
 
@@ -24,30 +26,50 @@ namespace fs = std::filesystem;
 
 struct Options {
   std::string scene = FLYCO_DEFAULT_SCENE;
-  double hover_seconds = 20;
+  double hover_seconds = 0;  // > 0: the systems-check flight instead of the mission
   std::string out = "flyco-sim-out";
+  sim_app::ScanMissionOptions mission;
 };
 
 const char* kUsage =
-    "usage: flyco-sim [--scene FILE] [--hover SECONDS] [--out DIR]\n"
-    "  --scene FILE     scene file (default: the bundled fire-station scene)\n"
-    "  --hover SECONDS  hover time of the systems-check flight (default 20)\n"
-    "  --out DIR        delivery folder (default ./flyco-sim-out)\n";
+    "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--onboard-only] [--link-outage FROM:TO]... [--hover S]\n"
+    "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
+    "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
+    "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
+    "  --onboard-only        no ground station: the onboard predictor from the start\n"
+    "  --link-outage FROM:TO the ground link is down from FROM to TO s of simulated time\n"
+    "  --hover S             fly the systems check (take-off, S s hover with a gimbal sweep, landing)\n";
+
+bool number(const std::string& option, const std::string& v, double lo, double hi, double& out) {
+  char* end = nullptr;
+  out = std::strtod(v.c_str(), &end);
+  if (end == v.c_str() || *end != '\0' || !(out > lo && out < hi)) {
+    std::fprintf(stderr, "flyco-sim: %s: expected seconds in (%g, %g), got '%s'\n", option.c_str(), lo, hi, v.c_str());
+    return false;
+  }
+  return true;
+}
 
 bool parse(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if ((a == "--scene" || a == "--hover" || a == "--out") && i + 1 < argc) {
+    if (a == "--onboard-only") {
+      o.mission.onboard_only = true;
+    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--link-outage") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;
       if (a == "--out") o.out = v;
-      if (a == "--hover") {
-        char* end = nullptr;
-        o.hover_seconds = std::strtod(v.c_str(), &end);
-        if (end == v.c_str() || *end != '\0' || !(o.hover_seconds > 0 && o.hover_seconds < 3600)) {
-          std::fprintf(stderr, "flyco-sim: --hover: expected seconds in (0, 3600), got '%s'\n", v.c_str());
+      if (a == "--hover" && !number(a, v, 0, 3600, o.hover_seconds)) return false;
+      if (a == "--max-time" && !number(a, v, 0, 100000, o.mission.max_time_s)) return false;
+      if (a == "--link-outage") {
+        const std::size_t colon = v.find(':');
+        double from = 0, to = 0;
+        if (colon == std::string::npos || !number(a, v.substr(0, colon), -1, 100000, from) ||
+            !number(a, v.substr(colon + 1), from, 100000, to)) {
+          std::fprintf(stderr, "flyco-sim: --link-outage: expected FROM:TO seconds with FROM < TO, got '%s'\n", v.c_str());
           return false;
         }
+        o.mission.link_outages.emplace_back(from, to);
       }
     } else {
       std::fprintf(stderr, "flyco-sim: unknown or incomplete option '%s'\n%s", a.c_str(), kUsage);
@@ -89,6 +111,21 @@ int main(int argc, char** argv) {
   if (ec) {
     std::fprintf(stderr, "flyco-sim: cannot create %s: %s\n", opt.out.c_str(), ec.message().c_str());
     return 2;
+  }
+
+  if (opt.hover_seconds <= 0) {
+    hal::sim::SimulatorConfig first;
+    first.camera = scene.camera;
+    first.start = scene.takeoff_position;
+    first.start_yaw = scene.takeoff_yaw;
+    {
+      sim_app::LockstepStack view(world, first);
+      hal::sim::RenderedImage image;
+      view.sim().render({.colour = true}, image);
+      write_first_frame(image, scene, fs::path(opt.out) / "first_frame.png");
+    }
+    opt.mission.out = opt.out;
+    return sim_app::run_scan_mission(scene, world, target, opt.mission);
   }
 
   hal::sim::SimulatorConfig config;

@@ -14,7 +14,7 @@ target_include_directories(onboard_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests
 
 if(TARGET flyco-sim)
   flyco_test(sim_app_tests SOURCES test_flyco_sim.cpp LABELS app scenario TIMEOUT 180)
-  target_compile_definitions(sim_app_tests PRIVATE FLYCO_SIM_BINARY="$<TARGET_FILE:flyco-sim>")
+  target_compile_definitions(sim_app_tests PRIVATE FLYCO_SIM_BINARY="$<TARGET_FILE:flyco-sim>" FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(sim_app_tests flyco-sim)
 endif()
 

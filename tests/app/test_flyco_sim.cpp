@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Runs the real flyco-sim binary on the bundled scene: the systems-check flight lands, the
-// delivery folder is written, and bad input is refused with the reason.
+// delivery folder is written, and bad input (options, a bad prompt) is refused with the reason
+// before anything flies.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -39,12 +40,57 @@ TEST(FlycoSim, ChecksFlightOnTheDefaultSceneAndWritesTheDelivery) {
   fs::remove_all(out);
 }
 
+// The bundled scene with its prompt replaced, mesh paths made absolute so the copy can live
+// in a temporary folder.
+fs::path scene_with_prompt(const std::string& prompt_lines) {
+  const fs::path dir = fs::path(FLYCO_SOURCE_DIR) / "hal/sim/scenes/default";
+  std::ifstream in(dir / "scene.toml");
+  std::stringstream out;
+  std::string line;
+  bool in_prompt = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("[", 0) == 0) in_prompt = line == "[prompt]";
+    if (in_prompt) {
+      if (line == "[prompt]") out << line << "\n" << prompt_lines << "\n";
+      continue;
+    }
+    if (const auto at = line.find("mesh = \""); at != std::string::npos) line.insert(at + 8, (dir / "").string());
+    out << line << "\n";
+  }
+  const fs::path path = fs::temp_directory_path() / ("flyco-sim-scene-" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(path) << out.str();
+  return path;
+}
+
+TEST(FlycoSim, ABadPromptIsRefusedOnTheGroundWithItsReason) {
+  const fs::path out = fs::temp_directory_path() / ("flyco-sim-refused-" + std::to_string(::getpid()));
+  std::string log;
+  const fs::path empty = scene_with_prompt("text = \"  \"\nbox = [300, 6, 488, 186]");
+  EXPECT_EQ(run("--scene " + empty.string() + " --out " + out.string(), log), 2) << log;
+  EXPECT_NE(log.find("the text is empty"), std::string::npos) << log;
+  EXPECT_NE(log.find("not taking off"), std::string::npos) << log;
+  std::ifstream report(out / "report.json");
+  std::stringstream r;
+  r << report.rdbuf();
+  EXPECT_NE(r.str().find("\"result\": \"prompt refused\""), std::string::npos) << r.str();
+  const fs::path outside = scene_with_prompt("text = \"the station\"\nbox = [600, 6, 700, 186]");
+  EXPECT_EQ(run("--scene " + outside.string() + " --out " + out.string(), log), 2) << log;
+  EXPECT_NE(log.find("prompt.box"), std::string::npos) << "the scene file's own check names the key: " << log;
+  fs::remove(empty);
+  fs::remove(outside);
+  fs::remove_all(out);
+}
+
 TEST(FlycoSim, RefusesBadInput) {
   std::string log;
   EXPECT_EQ(run("--scene /nonexistent/scene.toml", log), 2);
   EXPECT_NE(log.find("/nonexistent/scene.toml"), std::string::npos) << log;
   EXPECT_EQ(run("--hover -3", log), 2);
   EXPECT_NE(log.find("--hover"), std::string::npos) << log;
+  EXPECT_EQ(run("--link-outage 30", log), 2);
+  EXPECT_NE(log.find("--link-outage"), std::string::npos) << log;
+  EXPECT_EQ(run("--max-time abc", log), 2);
+  EXPECT_NE(log.find("--max-time"), std::string::npos) << log;
 }
 
 }  // namespace

@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "mission_runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "flyco/platform/log.hpp"
+
+namespace flyco::sim_app {
+
+using mission::FlightAction;
+using mission::MissionState;
+using platform::Nanos;
+
+void MissionRunner::publish(planning::GlobalPath& path) {
+  path.cycle = ++route_cycle_;  // a new route for the local planner's progress count
+  routes_.publish(path);
+}
+
+// One point where the aircraft is, camera as it is: the local planner flies there and stays.
+void MissionRunner::publish_hold(const hal::FcTelemetry& t) {
+  route_.count = 1;
+  route_.truncated = false;
+  auto& p = route_.points[0];
+  p = {float(t.position.x), float(t.position.y), float(t.position.z), 0.0F, float(hal::yaw_of(t.attitude)), -1};
+  publish(route_);
+}
+
+// Up to the return height where it is, then across to above the take-off point.
+void MissionRunner::publish_home(const hal::FcTelemetry& t) {
+  const float z = float(std::max(t.position.z, return_height_));
+  const float heading = float(std::atan2(-t.position.y, -t.position.x));
+  route_.count = 2;
+  route_.truncated = false;
+  route_.points[0] = {float(t.position.x), float(t.position.y), z, 0.0F, heading, -1};
+  route_.points[1] = {0.0F, 0.0F, z, 0.0F, heading, -1};
+  publish(route_);
+}
+
+void MissionRunner::enter(FlightAction action, const hal::FcTelemetry& t, Nanos now) {
+  switch (action) {
+    case FlightAction::kTakeOff:
+      if (platform::Status s = fc_.request_authority(); !s.is_ok()) {
+        FLYCO_LOG_ERROR("mission", "no flight-control authority: %s", s.message().c_str());
+        machine_.take_off_refused(now);
+        return;
+      }
+      if (platform::Status s = fc_.take_off(); !s.is_ok()) {
+        FLYCO_LOG_ERROR("mission", "take-off refused: %s", s.message().c_str());
+        machine_.take_off_refused(now);
+        return;
+      }
+      take_off_ns_.store(now.count());
+      break;
+    case FlightAction::kFollowRoute:
+      if (flight_ != nullptr) flight_->control().set_active(true);
+      planned_cycle_ = 0;  // hand over the newest plan at once
+      break;
+    case FlightAction::kHover: publish_hold(t); break;
+    case FlightAction::kReturnHome: publish_home(t); break;
+    case FlightAction::kLand:
+      if (flight_ != nullptr) flight_->control().set_active(false);
+      if (platform::Status s = fc_.land(); !s.is_ok()) FLYCO_LOG_ERROR("mission", "landing refused: %s", s.message().c_str());
+      break;
+    case FlightAction::kStayOnGround:
+      if (landed_ns_.load() < 0 && take_off_ns_.load() >= 0) landed_ns_.store(now.count());
+      break;
+  }
+}
+
+void MissionRunner::step(Nanos now) {
+  const hal::FcTelemetry t = fc_.telemetry();
+  const ScanFigures f = scan_.figures();
+  if (const std::uint64_t n = frames_.published(); n != frames_published_) {
+    frames_published_ = n;
+    last_frame_ = now;
+  }
+  if (const std::uint64_t n = lidar_packets_ ? lidar_packets_() : 0; n != packets_seen_) {
+    packets_seen_ = n;
+    last_packets_ = now;
+  }
+  mission::MissionInputs in;
+  in.now = now;
+  in.telemetry_valid = t.valid;
+  in.flight_state = t.state;
+  in.position = {t.position.x, t.position.y, t.position.z};
+  in.battery_fraction = t.battery_fraction;
+  in.last_scan = last_packets_;
+  in.last_frame = last_frame_;
+  in.target_in_map = f.target_voxels > 0;
+  in.link_up = !f.on_fallback;
+  // Braking on a route it was given is a planner failure; before the first route there is
+  // nothing to plan.
+  if (flight_ != nullptr) {
+    const planning::LocalStageStats ls = flight_->planner().published_stats().latest();
+    in.trajectory_ok = !(ls.braking && route_cycle_ > 0);
+  }
+  in.predicted_coverage = f.predicted_coverage;
+  in.predictions = f.predictions;
+  in.prediction_change_m = f.prediction_change_m;
+  in.viewpoints_left = f.viewpoints_left;
+  const std::uint64_t events_before = machine_.event_count();
+  const FlightAction action = machine_.step(in);
+  for (std::uint64_t i = std::max(events_before, machine_.first_event()); i < machine_.event_count(); ++i) {
+    const mission::MissionEvent& e = machine_.event(i);
+    FLYCO_LOG_INFO("mission", "%s -> %s (%s); newest scan %.2f s old, frame %.2f s old, battery %.0f %%, coverage %.1f %%",
+                   mission::to_string(e.from), mission::to_string(e.to), mission::to_string(e.reason),
+                   1e-9 * double((now - in.last_scan).count()), 1e-9 * double((now - in.last_frame).count()),
+                   100 * in.battery_fraction, 100 * in.predicted_coverage);
+  }
+  if (action != action_) {
+    action_ = action;
+    enter(action, t, now);
+  }
+  // While scanning, the newest global route goes to the local planner as it is planned.
+  if (action_ == FlightAction::kFollowRoute) {
+    scan_.routes().read(planned_);
+    if (planned_.cycle != 0 && planned_.cycle != planned_cycle_) {
+      planned_cycle_ = planned_.cycle;
+      publish(planned_);
+    }
+  }
+  state_.store(machine_.state(), std::memory_order_release);
+}
+
+}  // namespace flyco::sim_app

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The mission thread (10 Hz): fills the mission core's inputs from the stages (telemetry, the
+// map's newest scan, the frames, the prediction client's link state, the local planner, the
+// scan loop's coverage and route) and carries out the action it returns. It is the only writer
+// of the route the local planner follows: the global planner's route while scanning, a point to
+// hold while hovering, the way home when returning. Flight-controller calls that may block
+// (authority, take-off, landing) are made here, never on the control thread.
+#include <atomic>
+#include <functional>
+
+#include "flyco/hal/flight_controller.hpp"
+#include "flyco/mission/mission_state_machine.hpp"
+#include "flyco/perception/segmented_frame_buffer.hpp"
+#include "local_flight.hpp"
+#include "scan_loop.hpp"
+
+namespace flyco::sim_app {
+
+class MissionRunner {
+ public:
+  MissionRunner(mission::MissionConfig config, hal::FlightController& fc, ScanLoop& scan, perception::SegmentedFrameBuffer& frames,
+                double return_height_m = 6.0)
+      : machine_(config), fc_(fc), scan_(scan), frames_(frames), return_height_(return_height_m) {}
+
+  // Before the threads start; the local flight reads routes() from then on. `lidar_packets`
+  // counts the packets the LiDAR driver delivered: the sensor is alive while it grows, even
+  // when a scan holds no return (above the Mid-360's -7 degree edge nothing is in range).
+  void attach(LocalFlight& flight, std::function<std::uint64_t()> lidar_packets) {
+    flight_ = &flight;
+    lidar_packets_ = std::move(lidar_packets);
+  }
+  const platform::LatestValue<planning::GlobalPath>& routes() const { return routes_; }
+
+  // The prompt was checked (mission::check_prompt); take off on the next step.
+  bool start(platform::Nanos now) { return machine_.start(now); }
+  // Mission thread.
+  void step(platform::Nanos now);
+  // Any thread: where the mission stands.
+  mission::MissionState state() const { return state_.load(std::memory_order_acquire); }
+
+  // Any thread once delivering, or after the threads stopped.
+  mission::MissionStateMachine& machine() { return machine_; }
+  platform::Nanos take_off_time() const { return platform::Nanos(take_off_ns_.load()); }
+  platform::Nanos landed_time() const { return platform::Nanos(landed_ns_.load()); }
+
+ private:
+  void enter(mission::FlightAction action, const hal::FcTelemetry& t, platform::Nanos now);
+  void publish_hold(const hal::FcTelemetry& t);
+  void publish_home(const hal::FcTelemetry& t);
+  void publish(planning::GlobalPath& path);
+
+  mission::MissionStateMachine machine_;
+  hal::FlightController& fc_;
+  ScanLoop& scan_;
+  perception::SegmentedFrameBuffer& frames_;
+  LocalFlight* flight_ = nullptr;
+  double return_height_;
+  platform::LatestValue<planning::GlobalPath> routes_;
+  planning::GlobalPath route_, planned_;
+  std::function<std::uint64_t()> lidar_packets_;
+  std::uint64_t route_cycle_ = 0, planned_cycle_ = 0, frames_published_ = 0, packets_seen_ = 0;
+  platform::Nanos last_frame_{-1}, last_packets_{-1};
+  mission::FlightAction action_ = mission::FlightAction::kStayOnGround;
+  std::atomic<mission::MissionState> state_{mission::MissionState::kIdle};
+  std::atomic<std::int64_t> take_off_ns_{-1}, landed_ns_{-1};
+};
+
+}  // namespace flyco::sim_app

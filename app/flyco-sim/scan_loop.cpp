@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "scan_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "flyco/mapping/clearance_export.hpp"
+#include "flyco/platform/log.hpp"
+
+namespace flyco::sim_app {
+
+using platform::Nanos;
+using namespace std::chrono_literals;
+
+namespace {
+constexpr std::size_t kMaxObservers = 256;
+constexpr std::size_t kChangeSamples = 2000;  // points per prediction compared with the last
+
+std::vector<Eigen::Vector3f> every_nth(const std::vector<Eigen::Vector3f>& points, std::size_t n) {
+  std::vector<Eigen::Vector3f> out;
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / n);
+  for (std::size_t i = 0; i < points.size(); i += stride) out.push_back(points[i]);
+  return out;
+}
+}  // namespace
+
+ScanLoop::ScanLoop(ScanLoopConfig config, prediction::PredictionLink& link, perception::SegmentedFrameBuffer& frames)
+    : config_(std::move(config)),
+      frames_(frames),
+      obstacle_grids_(config_.obstacle_grid),
+      onboard_(config_.onboard_predictor),
+      client_(config_.client, link, onboard_,
+              [this](std::uint64_t id, prediction::PredictionRequest& out) {
+                if (snapshot_ == nullptr || snapshot_->points.empty()) return platform::Status::error("no target in the map yet");
+                frames_.snapshot(request_frames_);
+                // No free-space grid yet: the occupancy map is the mapping thread's, and a copy of
+                // its window for the request is still to be built.
+                const prediction::RequestInputs in{snapshot_->points, request_frames_, snapshot_->observers, 0.0, &config_.text, {},
+                                                   id, prediction_now_.count()};
+                return builder_.build(in, out);
+              }),
+      stage_(config_.planner),
+      coverage_(config_.coverage) {}
+
+void ScanLoop::after_mapping(const mapping::MappingStage& mapping, const hal::FcTelemetry& t, Nanos now) {
+  if (mapping.counters().scans != last_scans_) {
+    last_scans_ = mapping.counters().scans;
+    last_scan_ns_.store(now.count(), std::memory_order_relaxed);
+  }
+  if (now < next_snapshot_ || !t.valid || !t.position.finite()) return;
+  next_snapshot_ = now + 1s;
+  const Eigen::Vector3f drone(float(t.position.x), float(t.position.y), float(t.position.z));
+  const std::uint64_t version = mapping.targets().version();
+  if (version > last_version_) {
+    last_version_ = version;
+    if (observers_.size() == kMaxObservers) {  // keep every other one: the spread matters, not the count
+      for (std::size_t i = 0; i < kMaxObservers / 2; ++i) observers_[i] = observers_[2 * i];
+      observers_.resize(kMaxObservers / 2);
+    }
+    observers_.push_back(drone);
+    mapping.targets().export_voxels(voxels_);
+    TargetSnapshot& s = snapshots_.back();
+    s.points.clear();
+    for (const auto& v : voxels_) s.points.push_back(v.centre);
+    s.observers = observers_;
+    s.version = version;
+    snapshots_.publish();
+    target_voxels_.store(voxels_.size(), std::memory_order_relaxed);
+  }
+  topics::ClearanceGrid& grid = obstacle_grids_.back();
+  mapping::export_clearance(mapping.map(), mapping.field(), drone, grid);
+  obstacle_grids_.publish();
+}
+
+void ScanLoop::prediction_cycle(Nanos now) {
+  prediction_now_ = now;
+  if (const TargetSnapshot* s = snapshots_.acquire(); s != nullptr) snapshot_ = s;
+  client_.step(now, snapshot_ != nullptr ? snapshot_->version : 0);
+  on_fallback_.store(client_.stats().on_fallback, std::memory_order_relaxed);
+}
+
+void ScanLoop::take_prediction(const prediction::PublishedPrediction& p) {
+  prediction_id_ = p.request_id;
+  planning::SurfaceMesh mesh{p.surface.vertices, p.surface.triangles};
+  if (platform::Status s = planning::check_mesh(mesh); !s.is_ok()) {
+    FLYCO_LOG_WARN("scan", "prediction %llu not planned on: %s", static_cast<unsigned long long>(p.request_id), s.message().c_str());
+    return;
+  }
+  mesh_ = std::move(mesh);
+  bvh_.build(mesh_);
+  const float spacing = config_.target_spacing > 0 ? config_.target_spacing : config_.planner.effective_target_spacing();
+  targets_ = planning::sample_surface(mesh_, spacing);
+  std::vector<Eigen::Vector3f> points = every_nth(p.surface.points, kChangeSamples);
+  const double change = previous_points_.empty() ? std::nan("") : double(planning::chamfer_distance(previous_points_, points));
+  previous_points_ = std::move(points);
+  change_m_.store(change, std::memory_order_relaxed);
+  predictions_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void ScanLoop::record_frames() {
+  frames_.snapshot(coverage_frames_);
+  for (const auto& f : coverage_frames_) {
+    if (frames_seen_ && f.frame <= last_frame_) continue;
+    planning::PinholeView view;
+    view.world_from_camera = f.view.world_from_camera;
+    view.fx = f.view.intrinsics.fx;
+    view.fy = f.view.intrinsics.fy;
+    view.cx = f.view.intrinsics.cx;
+    view.cy = f.view.intrinsics.cy;
+    view.width = f.view.intrinsics.width;
+    view.height = f.view.intrinsics.height;
+    if (!mesh_.triangles.empty()) coverage_.add_view(view, targets_, bvh_);
+    last_frame_ = std::max(last_frame_, f.frame);
+    frames_seen_ = true;
+  }
+}
+
+void ScanLoop::global_cycle(const planning::Viewpoint& drone, Nanos now) {
+  if (const auto p = client_.latest(); p != nullptr && p->request_id != prediction_id_) take_prediction(*p);
+  record_frames();
+  if (mesh_.triangles.empty()) return;
+  const double share = coverage_.covered_share(targets_);
+  coverage_share_.store(share, std::memory_order_relaxed);
+  coverage_history_.push_back(share);
+  if (const topics::ClearanceGrid* g = obstacle_grids_.acquire(); g != nullptr) obstacles_.grid = g;
+  planning::PlannerInput in;
+  in.mesh = &mesh_;
+  in.observed = &coverage_;
+  in.obstacles = &obstacles_;
+  in.drone = drone;
+  if (platform::Status s = stage_.run_cycle(in, now); !s.is_ok()) {
+    FLYCO_LOG_WARN("scan", "global planning cycle failed: %s", s.message().c_str());
+    return;
+  }
+  viewpoints_left_.store(int(stage_.last_plan().route.order.size()), std::memory_order_relaxed);
+}
+
+ScanFigures ScanLoop::figures() const {
+  ScanFigures f;
+  f.target_voxels = target_voxels_.load(std::memory_order_relaxed);
+  f.last_scan_ns = last_scan_ns_.load(std::memory_order_relaxed);
+  f.predictions = predictions_.load(std::memory_order_relaxed);
+  f.prediction_change_m = change_m_.load(std::memory_order_relaxed);
+  f.predicted_coverage = coverage_share_.load(std::memory_order_relaxed);
+  f.viewpoints_left = viewpoints_left_.load(std::memory_order_relaxed);
+  f.on_fallback = on_fallback_.load(std::memory_order_relaxed);
+  return f;
+}
+
+}  // namespace flyco::sim_app

@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The scanning half of the closed loop (paper, Fig. 2): the target map goes to prediction, the
+// predicted surface to the 1 Hz global planner, whose route the mission hands to the local
+// planner. Three threads touch it, each through its own method:
+//   mapping thread (10 Hz), after_mapping(): once a second, the target map's voxels and the
+//     places they were seen from go out as a snapshot (triple buffer), and the clearance
+//     around the drone as a grid for the global planner's obstacle checks;
+//   prediction thread (10 Hz), prediction_cycle(): the prediction client (ground station
+//     through `link`, the onboard predictor as its fallback) on the newest snapshot and the
+//     segmented frames;
+//   global thread (1 Hz), global_cycle(): the newest prediction as the planner's mesh, the
+//     camera frames since the last cycle into the coverage record, one planning cycle.
+// What the mission needs from it is published in atomics (figures()).
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flyco/hal/flight_controller.hpp"
+#include "flyco/mapping/mapping_stage.hpp"
+#include "flyco/perception/segmented_frame_buffer.hpp"
+#include "flyco/planning/camera_coverage_record.hpp"
+#include "flyco/planning/clearance_grid_map.hpp"
+#include "flyco/planning/global_planning_stage.hpp"
+#include "flyco/platform/triple_buffer.hpp"
+#include "flyco/prediction/geometric_predictor.hpp"
+#include "flyco/prediction/prediction_client.hpp"
+#include "flyco/prediction/request_builder.hpp"
+
+namespace flyco::sim_app {
+
+struct ScanFigures {
+  std::uint64_t target_voxels = 0;
+  std::int64_t last_scan_ns = -1;    // stack clock of the newest scan the map took
+  std::uint64_t predictions = 0;     // surfaces taken by the global planner
+  double prediction_change_m = 0;    // newest vs the one before (NaN for the first)
+  double predicted_coverage = 0;     // share of the newest predicted surface the camera saw
+  int viewpoints_left = -1;          // in the newest route; -1 before the first
+  bool on_fallback = false;          // the prediction client runs the onboard predictor
+};
+
+struct ScanLoopConfig {
+  prediction::PredictionClientConfig client;
+  prediction::GeometricPredictorConfig onboard_predictor;
+  planning::GlobalPlannerConfig planner;
+  planning::CameraCoverageConfig coverage;
+  topics::ClearanceGridConfig obstacle_grid{0.3F, {134, 134, 50}};  // 40 x 40 x 15 m around the drone
+  float target_spacing = 0;  // m, coverage targets on the predicted mesh; 0: the planner's
+  std::string text;          // the user's prompt, sent with each request
+};
+
+class ScanLoop {
+ public:
+  ScanLoop(ScanLoopConfig config, prediction::PredictionLink& link, perception::SegmentedFrameBuffer& frames);
+
+  // Mapping thread, after each cycle.
+  void after_mapping(const mapping::MappingStage& mapping, const hal::FcTelemetry& t, platform::Nanos now);
+  // Prediction thread, ~10 Hz.
+  void prediction_cycle(platform::Nanos now);
+  // Global thread, 1 Hz. `drone`: where the aircraft and gimbal are now.
+  void global_cycle(const planning::Viewpoint& drone, platform::Nanos now);
+
+  const platform::LatestValue<planning::GlobalPath>& routes() const { return stage_.output(); }
+  ScanFigures figures() const;
+
+  // After the threads stopped.
+  const prediction::PredictionClient& client() const { return client_; }
+  const planning::GlobalPlanningStage& stage() const { return stage_; }
+  std::shared_ptr<const prediction::PublishedPrediction> prediction() const { return client_.latest(); }
+  const planning::CameraCoverageRecord& coverage() const { return coverage_; }
+  const std::vector<double>& coverage_history() const { return coverage_history_; }  // per global cycle
+
+ private:
+  struct TargetSnapshot {
+    std::vector<Eigen::Vector3f> points;     // m, world: target voxel centres
+    std::vector<Eigen::Vector3f> observers;  // m, world: where the LiDAR was when it saw new target
+    std::uint64_t version = 0;
+  };
+  class GridObstacles final : public planning::ObstacleField {
+   public:
+    const topics::ClearanceGrid* grid = nullptr;
+    // Outside what the map knows the planner is optimistic; the local planner sees to safety.
+    float clearance(const Eigen::Vector3f& p) const override {
+      return grid != nullptr && grid->known(p) ? grid->clearance(p) : 5.0F;
+    }
+  };
+  void take_prediction(const prediction::PublishedPrediction& p);
+  void record_frames();
+
+  ScanLoopConfig config_;
+  perception::SegmentedFrameBuffer& frames_;
+  // Mapping thread.
+  platform::TripleBuffer<TargetSnapshot> snapshots_;
+  platform::TripleBuffer<topics::ClearanceGrid> obstacle_grids_;
+  std::vector<mapping::TargetVoxel> voxels_;
+  std::vector<Eigen::Vector3f> observers_;
+  platform::Nanos next_snapshot_{0};
+  std::uint64_t last_version_ = 0, last_scans_ = 0;
+  // Prediction thread.
+  prediction::GeometricPredictor onboard_;
+  prediction::RequestBuilder builder_;
+  prediction::PredictionClient client_;
+  std::vector<perception::SegmentedFrame> request_frames_;
+  const TargetSnapshot* snapshot_ = nullptr;
+  platform::Nanos prediction_now_{0};
+  // Global thread.
+  planning::GlobalPlanningStage stage_;
+  planning::CameraCoverageRecord coverage_;
+  planning::SurfaceMesh mesh_;
+  planning::TriangleBvh bvh_;
+  planning::CoverageTargets targets_;
+  std::vector<Eigen::Vector3f> previous_points_;
+  std::vector<perception::SegmentedFrame> coverage_frames_;
+  std::uint64_t prediction_id_ = 0, last_frame_ = 0;
+  bool frames_seen_ = false;
+  GridObstacles obstacles_;
+  std::vector<double> coverage_history_;
+  // Published.
+  std::atomic<std::uint64_t> target_voxels_{0}, predictions_{0};
+  std::atomic<std::int64_t> last_scan_ns_{-1};
+  std::atomic<double> change_m_{0}, coverage_share_{0};
+  std::atomic<int> viewpoints_left_{-1};
+  std::atomic<bool> on_fallback_{false};
+};
+
+}  // namespace flyco::sim_app

@@ -1,0 +1,235 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "scan_mission.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "flyco/hal/sim/coverage_evaluator.hpp"
+#include "flyco/mapping/mission_octree.hpp"
+#include "flyco/mission/mission_prompt.hpp"
+#include "flyco/platform/log.hpp"
+#include "lockstep_stack.hpp"
+#include "mission_runner.hpp"
+#include "scan_loop.hpp"
+#include "sim_ground_link.hpp"
+
+namespace flyco::sim_app {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+platform::Nanos seconds(double s) { return std::chrono::duration_cast<platform::Nanos>(std::chrono::duration<double>(s)); }
+double to_s(platform::Nanos t) { return 1e-9 * double(t.count()); }
+
+mission::MissionPrompt mission_prompt(const hal::sim::ScenePrompt& p) {
+  mission::MissionPrompt m;
+  m.text = p.text;
+  if (p.box) m.boxes.push_back({float((*p.box)[0]), float((*p.box)[1]), float((*p.box)[2]), float((*p.box)[3])});
+  for (const auto& c : p.clicks) m.clicks.push_back({float(c[0]), float(c[1])});
+  return m;
+}
+
+perception::Prompt perception_prompt(const mission::MissionPrompt& m) {
+  perception::Prompt p;
+  p.text = m.text;
+  for (const auto& b : m.boxes) p.boxes.emplace_back(b[0], b[1], b[2] - b[0], b[3] - b[1]);
+  for (const auto& c : m.clicks) p.points.push_back({cv::Point2f(c[0], c[1]), true});
+  return p;
+}
+
+// Installs a logger on the stack's clock for its lifetime and drains it into a file.
+class MissionLog {
+ public:
+  MissionLog(const platform::Clock& clock, const fs::path& path) : logger_(clock), file_(std::fopen(path.c_str(), "w")) {
+    if (file_ == nullptr) std::fprintf(stderr, "flyco-sim: cannot write %s; logging to stderr\n", path.c_str());
+    platform::install_logger(&logger_);
+    writer_ = std::thread([this] { platform::run_log_writer(logger_, stop_, file_ != nullptr ? file_ : stderr, 100ms); });
+  }
+  ~MissionLog() {
+    stop_ = true;
+    writer_.join();
+    platform::install_logger(nullptr);
+    if (file_ != nullptr) std::fclose(file_);
+  }
+  MissionLog(const MissionLog&) = delete;
+  MissionLog& operator=(const MissionLog&) = delete;
+  std::uint64_t dropped() const { return logger_.dropped(); }
+
+ private:
+  platform::Logger logger_;
+  std::FILE* file_;
+  std::atomic<bool> stop_{false};
+  std::thread writer_;
+};
+
+void write_refusal(const fs::path& out, const hal::sim::Scene& scene, const std::string& why) {
+  std::ofstream report(out / "report.json");
+  report << "{\n  \"scene\": \"" << scene.name << "\",\n  \"flight\": \"scan mission\",\n  \"result\": \"prompt refused\",\n"
+         << "  \"failure\": \"" << why << "\"\n}\n";
+}
+
+}  // namespace
+
+int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world, std::uint32_t target,
+                     const ScanMissionOptions& opt) {
+  const fs::path out(opt.out);
+  const mission::MissionPrompt prompt = mission_prompt(scene.prompt);
+  if (platform::Status s = mission::check_prompt(prompt, scene.camera.width, scene.camera.height); !s.is_ok()) {
+    std::fprintf(stderr, "flyco-sim: %s; not taking off\n", s.message().c_str());
+    write_refusal(out, scene, s.message());
+    return 2;
+  }
+  if (platform::Status s = mission::validate(opt.mission); !s.is_ok()) {
+    std::fprintf(stderr, "flyco-sim: %s\n", s.message().c_str());
+    return 2;
+  }
+
+  hal::sim::SimulatorConfig config;
+  config.lidar = scene.lidar;
+  config.camera = scene.camera;
+  config.vehicle = scene.vehicle;
+  config.start = scene.takeoff_position;
+  config.start_yaw = scene.takeoff_yaw;
+  LockstepStack stack(world, config);
+  // The mission log (delivered with the data): every stage's records, stamped with simulated
+  // time, written by a thread of its own so no stage waits for the file.
+  MissionLog log(stack.clock(), out / "mission.log");
+  stack.enable_mapping({});
+  perception::SimSegmenterConfig model;
+  model.seed = scene.seed;
+  for (const auto& o : world.objects())
+    if (o.role == hal::sim::ObjectRole::kGround) model.ignore_ids.push_back(std::uint16_t(o.id));
+  stack.enable_perception(model, {}, perception_prompt(prompt));
+  perception::SegmentedFrameBuffer& frames = stack.perception()->frames();
+
+  // The ground station: its own predictor, behind the simulated link.
+  prediction::GeometricPredictor ground_predictor;
+  SimGroundLink link(stack.clock(), ground_predictor);
+  for (const auto& [from, to] : opt.link_outages) link.add_outage(seconds(from), seconds(to));
+  if (opt.onboard_only) link.add_outage(0ns, seconds(1e9));
+  ScanLoopConfig scan_config;
+  scan_config.text = prompt.text;
+  ScanLoop scan(scan_config, link, frames);
+  MissionRunner runner(opt.mission, stack.fc(), scan, frames);
+  stack.enable_local_flight({}, {}, runner.routes());
+  runner.attach(*stack.local_flight(), [&stack] { return stack.packets(); });
+
+  mapping::MissionOctree octree(stack.mapping()->map().resolution());
+  stack.set_before_recenter([&](mapping::OccupancyMap& map) { octree.absorb(map); });
+  stack.set_after_mapping([&](const mapping::MappingStage& m, platform::Nanos now) { scan.after_mapping(m, stack.fc().telemetry(), now); });
+  stack.add_loop("prediction", 100ms, 100ms, [&](platform::Nanos now) { scan.prediction_cycle(now); });
+  stack.add_loop("global", 1s, 1s, [&](platform::Nanos now) {
+    const hal::FcTelemetry t = stack.fc().telemetry();
+    if (!t.valid || t.state != hal::FlightState::kInAir) return;
+    const hal::GimbalAttitude g = stack.gimbal().attitude();
+    planning::Viewpoint drone;
+    drone.position = Eigen::Vector3f(float(t.position.x), float(t.position.y), float(t.position.z));
+    drone.pitch = g.valid ? float(g.pitch) : 0.0F;
+    drone.yaw = float(hal::yaw_of(t.attitude) + (g.valid ? g.yaw : 0.0));
+    scan.global_cycle(drone, now);
+  });
+  stack.add_loop("mission", 100ms, 20ms, [&](platform::Nanos now) { runner.step(now); });
+
+  hal::sim::CoverageEvaluator coverage(world, target);
+  std::printf("flyco-sim: scene '%s' (%zu objects), prompt \"%s\"; ground station %s\n", scene.name.c_str(), scene.objects.size(),
+              prompt.text.c_str(), opt.onboard_only ? "off (onboard predictor only)" : "on the simulated link");
+  if (!runner.start(0ns)) return 1;
+  if (auto s = stack.start([](platform::Nanos) {}); !s) {
+    std::fprintf(stderr, "flyco-sim: %s\n", s.message().c_str());
+    return 1;
+  }
+  const auto wall_start = std::chrono::steady_clock::now();
+  platform::Nanos next_view{0}, next_line{0};
+  std::ofstream timeline(out / "coverage.csv");
+  timeline << "t_s,state,coverage_true,coverage_predicted,predictions,viewpoints_left,speed_mps\n";
+  double min_clearance = 1e9;
+  const platform::Nanos end = stack.run_until(
+      [&] {
+        const platform::Nanos now = stack.clock().now();
+        const hal::sim::VehicleState& v = stack.sim().vehicle();
+        if (v.flight == hal::FlightState::kInAir) min_clearance = std::min(min_clearance, world.clearance(v.position, 5.0));
+        if (now >= next_view) {  // ground-truth coverage at 2 Hz
+          const ScanFigures f = scan.figures();
+          if (v.flight == hal::FlightState::kInAir) coverage.observe(stack.sim().camera_pose(), stack.sim().camera_intrinsics());
+          timeline << to_s(now) << "," << mission::to_string(runner.state()) << "," << coverage.completeness() << ","
+                   << f.predicted_coverage << "," << f.predictions << "," << f.viewpoints_left << ","
+                   << std::hypot(v.velocity.x, v.velocity.y, v.velocity.z) << "\n";
+          next_view = now + 500ms;
+        }
+        if (now >= next_line) {
+          const ScanFigures f = scan.figures();
+          std::printf("\r  t=%6.1f s  %-15s  coverage %5.1f %% (onboard estimate %5.1f %%)  predictions %3llu%s  viewpoints left %3d   ",
+                      to_s(now), mission::to_string(runner.state()), 100 * coverage.completeness(), 100 * f.predicted_coverage,
+                      static_cast<unsigned long long>(f.predictions), f.on_fallback ? " (onboard)" : "", f.viewpoints_left);
+          std::fflush(stdout);
+          next_line = now + 1s;
+        }
+        const mission::MissionState s = runner.state();
+        return s == mission::MissionState::kDelivering || s == mission::MissionState::kDone || v.collided;
+      },
+      seconds(opt.max_time_s));
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  stack.stop();
+  std::printf("\n");
+
+  // Delivery.
+  const mapping::MappingStage& mapped = *stack.mapping();
+  octree.absorb(*stack.mutable_map());
+  octree.absorb_targets(mapped.targets());
+  const platform::Status written = octree.write((out / "map").string());
+  if (!written) std::fprintf(stderr, "flyco-sim: %s\n", written.message().c_str());
+  mission::MissionStateMachine& machine = runner.machine();
+  machine.delivery_finished(end, written.is_ok());
+
+  const auto& v = stack.sim().vehicle();
+  const bool landed = machine.state() == mission::MissionState::kDone && machine.outcome() != mission::Reason::kNone && !v.collided &&
+                      v.flight == hal::FlightState::kOnGround;
+  const bool completed = landed && (machine.outcome() == mission::Reason::kScanComplete || machine.outcome() == mission::Reason::kNothingReachable);
+  const double flight_s = runner.landed_time().count() > 0 ? to_s(runner.landed_time() - runner.take_off_time()) : to_s(end);
+  const prediction::PredictionClientStats& ps = scan.client().stats();
+  const hal::LidarCounters lidar = stack.lidar().counters();
+  const planning::GlobalStageStats& gs = scan.stage().stats();
+  const planning::LocalStageStats& ls = stack.local_flight()->planner().stats();
+  std::ofstream report(out / "report.json");
+  report << "{\n  \"scene\": \"" << scene.name << "\",\n  \"flight\": \"scan mission\",\n"
+         << "  \"result\": \"" << (v.collided ? "collision" : landed ? "landed" : "did not land") << "\",\n"
+         << "  \"outcome\": \"" << mission::to_string(machine.outcome()) << "\",\n"
+         << "  \"flight_time_s\": " << flight_s << ",\n  \"simulated_s\": " << to_s(end) << ",\n  \"wall_s\": " << wall_s << ",\n"
+         << "  \"coverage_true\": " << coverage.completeness() << ",\n"
+         << "  \"coverage_onboard_estimate\": " << scan.figures().predicted_coverage << ",\n"
+         << "  \"closest_approach_m\": " << min_clearance << ",\n"
+         << "  \"battery_left\": " << v.battery << ",\n"
+         << "  \"prediction\": {\"requests\": " << ps.requests_sent << ", \"ground_answers\": " << ps.responses_accepted
+         << ", \"onboard_runs\": " << ps.fallback_runs << ", \"timeouts\": " << ps.timeouts << ", \"to_fallback\": " << ps.switches_to_fallback
+         << ", \"to_ground\": " << ps.switches_to_ground << ", \"link_lost_messages\": " << link.lost() << "},\n"
+         << "  \"global_planner\": {\"cycles\": " << gs.cycles << ", \"failures\": " << gs.failures << ", \"max_ms\": " << gs.max_ms << "},\n"
+         << "  \"local_planner\": {\"cycles\": " << ls.cycles << ", \"failures\": " << ls.failures << ", \"brakes\": " << ls.brakes
+         << ", \"viewpoints_passed\": " << ls.viewpoints_passed << ", \"max_ms\": " << ls.max_ms << "},\n"
+         << "  \"mapping\": {\"scans\": " << mapped.counters().scans << ", \"target_voxels\": " << mapped.targets().voxel_count()
+         << ", \"ring_drops\": " << stack.mapping_drops() << "},\n"
+         << "  \"lidar\": {\"packets\": " << lidar.packets << ", \"lost\": " << lidar.lost << ", \"crc_errors\": " << lidar.crc_errors
+         << ", \"malformed\": " << lidar.malformed << "},\n"
+         << "  \"events\": [\n";
+  for (std::uint64_t i = machine.first_event(); i < machine.event_count(); ++i) {
+    const mission::MissionEvent& e = machine.event(i);
+    report << "    {\"t_s\": " << to_s(e.t) << ", \"from\": \"" << mission::to_string(e.from) << "\", \"to\": \""
+           << mission::to_string(e.to) << "\", \"reason\": \"" << mission::to_string(e.reason) << "\"}"
+           << (i + 1 < machine.event_count() ? "," : "") << "\n";
+  }
+  report << "  ]\n}\n";
+  std::printf("flyco-sim: %s (%s) after %.1f s of flight, %.1f s simulated in %.1f s; target coverage %.1f %%, closest approach %.2f m\n",
+              v.collided ? "COLLISION" : landed ? "landed" : "DID NOT LAND", mission::to_string(machine.outcome()), flight_s, to_s(end),
+              wall_s, 100 * coverage.completeness(), min_clearance);
+  std::printf("flyco-sim: %llu predictions (%llu from the ground, %llu onboard); %llu global cycles; %u viewpoints passed\n",
+              static_cast<unsigned long long>(scan.figures().predictions), static_cast<unsigned long long>(ps.responses_accepted),
+              static_cast<unsigned long long>(ps.fallback_runs), static_cast<unsigned long long>(gs.cycles), ls.viewpoints_passed);
+  std::printf("flyco-sim: wrote %s/{report.json,coverage.csv,mission.log,map.bt,map_target.bt}\n", opt.out.c_str());
+  (void)completed;
+  return landed ? 0 : 1;
+}
+
+}  // namespace flyco::sim_app

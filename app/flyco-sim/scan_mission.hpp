@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// flyco-sim's main job: the whole onboard loop against a scene in lockstep. Perception and
+// mapping on the mapping thread, prediction (the ground station's predictor behind the
+// simulated link, the onboard one as fallback), 1 Hz global planning, 20 Hz local planning,
+// 50 Hz control, and the 10 Hz mission from the prompt to the landing; then the delivery
+// folder and the report.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "flyco/hal/sim/scene.hpp"
+#include "flyco/hal/sim/world.hpp"
+#include "flyco/mission/mission_config.hpp"
+
+namespace flyco::sim_app {
+
+struct ScanMissionOptions {
+  std::string out = "flyco-sim-out";
+  double max_time_s = 1500;  // simulated; the paper's success limit
+  bool onboard_only = false;  // no ground station: the onboard predictor from the start
+  std::vector<std::pair<double, double>> link_outages;  // s, simulated: the ground link down
+  mission::MissionConfig mission;
+};
+
+// Returns the process exit code: 0 when the mission landed with its delivery written, 1 when
+// it flew but did not end well, 2 when it could not start (e.g. a refused prompt).
+int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world, std::uint32_t target,
+                     const ScanMissionOptions& options);
+
+}  // namespace flyco::sim_app
