@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <random>
 #include <opencv2/imgproc.hpp>
 
 #include "flyco/geometry/farthest_point_sampling.hpp"
@@ -114,9 +116,20 @@ Status RequestBuilder::build(const RequestInputs& in, PredictionRequest& out, Re
   for (const auto& p : in.target_points) {
     if (!p.allFinite()) return Status::error("prediction request: a target point is not finite");
   }
-  geometry::farthest_point_sample(in.target_points, config_.sample_count, chosen_, scratch_);
+  std::span<const Eigen::Vector3f> pool = in.target_points;
+  if (pool.size() > config_.fps_pool) {
+    pool_index_.resize(pool.size());
+    std::iota(pool_index_.begin(), pool_index_.end(), std::size_t{0});
+    std::mt19937 rng(1);  // the same map gives the same request
+    for (std::size_t i = 0; i < config_.fps_pool; ++i)
+      std::swap(pool_index_[i], pool_index_[std::uniform_int_distribution<std::size_t>(i, pool.size() - 1)(rng)]);
+    pool_points_.clear();
+    for (std::size_t i = 0; i < config_.fps_pool; ++i) pool_points_.push_back(in.target_points[pool_index_[i]]);
+    pool = pool_points_;
+  }
+  geometry::farthest_point_sample(pool, config_.sample_count, chosen_, scratch_);
   sampled_.clear();
-  for (std::size_t i : chosen_) sampled_.push_back(in.target_points[i]);
+  for (std::size_t i : chosen_) sampled_.push_back(pool[i]);
 
   PredictionRequest req;
   req.request_id = in.request_id;

@@ -17,6 +17,10 @@ namespace flyco::prediction {
 
 struct RequestBuilderConfig {
   std::size_t sample_count = 2048;  // N_i
+  // Farthest-point sampling costs points x N_i: a larger target map is first thinned to this
+  // many by a fixed-seed random draw (a whole building's map is 100k voxels, 200M distances a
+  // second at 1 Hz otherwise); FPS over 8 N_i uniform draws keeps its even spread.
+  std::size_t fps_pool = 16384;
   int crop_side = 252;              // px, long side of the crop as sent
   double crop_margin = 0.08;        // of the mask's box, each side
   std::size_t max_observers = 16;   // LiDAR positions kept, farthest-point sampled
@@ -56,7 +60,8 @@ class RequestBuilder {
 
  private:
   RequestBuilderConfig config_;
-  std::vector<std::size_t> chosen_;
+  std::vector<std::size_t> chosen_, pool_index_;
+  std::vector<Eigen::Vector3f> pool_points_;
   std::vector<float> scratch_;
   std::vector<Eigen::Vector3f> sampled_;
 };
