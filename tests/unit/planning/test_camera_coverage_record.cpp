@@ -39,22 +39,21 @@ TEST(CameraCoverageRecord, MarksTheFaceInViewAndNotTheHiddenOrGrazingOnes) {
   std::size_t front = 0, front_seen = 0, other_seen = 0;
   for (std::size_t i = 0; i < targets.points.size(); ++i) {
     const bool is_front = targets.normals[i].x() < -0.9F;
-    const bool marked = record.observed(targets.points[i]);
+    const bool marked = record.observed(targets.points[i], targets.normals[i]);
     front += is_front;
     front_seen += is_front && marked;
-    // A mark reaches one cell (0.35 m) around: targets on the other faces within it of the
-    // front face's edge count too; none deeper than that.
+    // A mark reaches one cell (0.35 m) around, for surface facing within 70 degrees of it:
+    // none of the other faces (all at 90 degrees or more) counts.
     if (!is_front && marked) {
       ++other_seen;
-      EXPECT_LT(targets.points[i].x(), -2 + 2 * 0.35F + 0.05F) << "hidden or grazing target counted at x = " << targets.points[i].x();
+      ADD_FAILURE() << "hidden or grazing target counted at " << targets.points[i].transpose();
     }
   }
   EXPECT_GT(front, 0U);
   EXPECT_EQ(front_seen, front) << "the whole face is in view, within range and head-on";
   EXPECT_GT(seen, front / 2);
   const double share = record.covered_share(targets);
-  EXPECT_GT(share, 1.0 / 6.0 - 0.01);
-  EXPECT_LT(share, 1.0 / 6.0 + 0.12);
+  EXPECT_NEAR(share, 1.0 / 6.0, 0.01);
 }
 
 TEST(CameraCoverageRecord, OutOfRangeBehindAndNonFiniteViewsMarkNothing) {
@@ -74,6 +73,23 @@ TEST(CameraCoverageRecord, OutOfRangeBehindAndNonFiniteViewsMarkNothing) {
   EXPECT_EQ(record.covered_share(targets), 0.0);
 }
 
+TEST(CameraCoverageRecord, TheFarSideOfAThinWallIsNotSeenFromTheNearSide) {
+  const SurfaceMesh wall = test::box_block(0.4F, 4, 4, 0.2F);  // x in [-0.2, 0.2]
+  TriangleBvh bvh;
+  bvh.build(wall);
+  const CoverageTargets targets = sample_surface(wall, 0.5F);
+  CameraCoverageRecord record;
+  ASSERT_GT(record.add_view(looking_along_x({-5.0, 0.0, 2.0}), targets, bvh), 0U);
+  std::size_t back = 0, back_seen = 0;
+  for (std::size_t i = 0; i < targets.points.size(); ++i) {
+    if (targets.normals[i].x() < 0.9F) continue;
+    ++back;
+    back_seen += record.observed(targets.points[i], targets.normals[i]);
+  }
+  EXPECT_GT(back, 0U);
+  EXPECT_EQ(back_seen, 0U) << "0.4 m behind the marks, facing away";
+}
+
 TEST(CameraCoverageRecord, MarksCountForTheNextPredictionsTargetsNearby) {
   const SurfaceMesh box = test::box_block(4, 4, 4);
   TriangleBvh bvh;
@@ -88,7 +104,7 @@ TEST(CameraCoverageRecord, MarksCountForTheNextPredictionsTargetsNearby) {
   for (std::size_t i = 0; i < next.points.size(); ++i) {
     if (next.normals[i].x() > -0.9F) continue;
     ++front;
-    front_seen += record.observed(next.points[i]);
+    front_seen += record.observed(next.points[i], next.normals[i]);
   }
   EXPECT_EQ(front_seen, front);
 }

@@ -72,7 +72,7 @@ TEST(GlobalPlanner, CoversAUShapeFromOutsideWithOneVisitEach) {
 
 TEST(GlobalPlanner, AFullyObservedSurfaceNeedsNoViewpoints) {
   struct All final : ObservedSurface {
-    bool observed(const Eigen::Vector3f&) const override { return true; }
+    bool observed(const Eigen::Vector3f&, const Eigen::Vector3f&) const override { return true; }
   } all;
   const SurfaceMesh box = test::box_block(4, 4, 4);
   GlobalPlanner planner(small_config());

@@ -9,9 +9,23 @@ Eigen::Vector3i CameraCoverageRecord::cell_of(const Eigen::Vector3f& p) const {
   return (p / c_.cell).array().floor().cast<int>();
 }
 
-std::uint64_t CameraCoverageRecord::key(const Eigen::Vector3i& c) const {
-  const auto field = [](int v) { return std::uint64_t(std::int64_t(v) + (1 << 20)) & 0x1FFFFF; };
-  return field(c.x()) | (field(c.y()) << 21) | (field(c.z()) << 42);
+namespace {
+// The six axis directions a mark's facing is one of: +x, -x, +y, -y, +z, -z.
+int facing_of(const Eigen::Vector3f& n) {
+  Eigen::Index axis = 0;
+  n.cwiseAbs().maxCoeff(&axis);
+  return 2 * int(axis) + (n[axis] < 0 ? 1 : 0);
+}
+Eigen::Vector3f facing_direction(int f) {
+  Eigen::Vector3f d = Eigen::Vector3f::Zero();
+  d[f / 2] = (f % 2) != 0 ? -1.0F : 1.0F;
+  return d;
+}
+}  // namespace
+
+std::uint64_t CameraCoverageRecord::key(const Eigen::Vector3i& c, int facing) const {
+  const auto field = [](int v) { return std::uint64_t(std::int64_t(v) + (1 << 19)) & 0xFFFFF; };
+  return field(c.x()) | (field(c.y()) << 20) | (field(c.z()) << 40) | (std::uint64_t(facing) << 60);
 }
 
 std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const CoverageTargets& targets, const TriangleBvh& bvh) {
@@ -33,18 +47,22 @@ std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const Covera
     // Occlusion: from just off the surface (the target's own triangle is not in the way).
     const Eigen::Vector3f start = p + 0.05F * targets.normals[i];
     if (bvh.first_crossing(start, eye) <= 1.0F) continue;
-    cells_.insert(key(cell_of(p)));
+    cells_.insert(key(cell_of(p), facing_of(targets.normals[i])));
     ++seen;
   }
   return seen;
 }
 
-bool CameraCoverageRecord::observed(const Eigen::Vector3f& p) const {
+bool CameraCoverageRecord::observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {
+  const float cos_max = std::cos(c_.max_incidence_deg * float(M_PI) / 180.0F);
   const Eigen::Vector3i c = cell_of(p);
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx)
-        if (cells_.count(key(c + Eigen::Vector3i(dx, dy, dz))) != 0) return true;
+  for (int f = 0; f < 6; ++f) {
+    if (facing_direction(f).dot(normal) < cos_max) continue;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (cells_.count(key(c + Eigen::Vector3i(dx, dy, dz), f)) != 0) return true;
+  }
   return false;
 }
 
@@ -52,7 +70,7 @@ double CameraCoverageRecord::covered_share(const CoverageTargets& targets) const
   double total = 0, seen = 0;
   for (std::size_t i = 0; i < targets.points.size(); ++i) {
     total += targets.areas[i];
-    if (observed(targets.points[i])) seen += targets.areas[i];
+    if (observed(targets.points[i], targets.normals[i])) seen += targets.areas[i];
   }
   return total > 0 ? seen / total : 0.0;
 }

@@ -71,7 +71,7 @@ ViewpointSet generate_viewpoints(const CoverageProblem& problem, const Viewpoint
   // down below the lowest allowed viewpoint, which no camera above it can see).
   std::vector<std::uint32_t> targets;
   for (std::uint32_t g = 0; g < all.points.size(); ++g) {
-    if (problem.observed != nullptr && problem.observed->observed(all.points[g])) continue;
+    if (problem.observed != nullptr && problem.observed->observed(all.points[g], all.normals[g])) continue;
     if (all.normals[g].z() < -0.5F && all.points[g].z() < options.min_height) continue;
     targets.push_back(g);
   }

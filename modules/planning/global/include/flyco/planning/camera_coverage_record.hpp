@@ -4,9 +4,11 @@
 // plans only for the rest) and the mission's completion measure (the share of the predicted
 // surface seen). Each camera view marks the coverage targets of the current predicted mesh it
 // sees as the paper's completeness counts them: in the image, within range, at an incidence of
-// at most max_incidence_deg, with no mesh triangle in between. Marks are kept per world cell,
-// so they outlive the prediction that produced them: the next prediction's targets fall near,
-// not on, the old ones, and a target counts as seen when a marked cell is next to it.
+// at most max_incidence_deg, with no mesh triangle in between. Marks are kept per world cell
+// and facing (the normal's nearest of six axis directions), so they outlive the prediction
+// that produced them: the next prediction's targets fall near, not on, the old ones, and a
+// target counts as seen when a cell next to it holds a mark facing within 70 degrees of its
+// normal. The facing keeps the far side of a thin predicted wall from counting as seen.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <unordered_set>
@@ -37,14 +39,14 @@ class CameraCoverageRecord final : public ObservedSurface {
   // mesh). Returns how many targets it saw. A view that is not finite is ignored.
   std::size_t add_view(const PinholeView& view, const CoverageTargets& targets, const TriangleBvh& bvh);
 
-  bool observed(const Eigen::Vector3f& p) const override;
+  bool observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const override;
   // Area-weighted share of `targets` observed (0 for none).
   double covered_share(const CoverageTargets& targets) const;
   std::size_t marked_cells() const { return cells_.size(); }
   void clear() { cells_.clear(); }
 
  private:
-  std::uint64_t key(const Eigen::Vector3i& c) const;
+  std::uint64_t key(const Eigen::Vector3i& c, int facing) const;
   Eigen::Vector3i cell_of(const Eigen::Vector3f& p) const;
 
   CameraCoverageConfig c_;

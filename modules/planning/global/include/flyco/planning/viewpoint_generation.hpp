@@ -31,7 +31,9 @@ class ObstacleField {
 class ObservedSurface {
  public:
   virtual ~ObservedSurface() = default;
-  virtual bool observed(const Eigen::Vector3f& p) const = 0;
+  // The surface at `p` facing `normal` (unit, outward): the far side of a thin wall is not
+  // the near side.
+  virtual bool observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const = 0;
 };
 
 // The surface points the viewpoints must cover: the mesh sampled evenly (each triangle split
