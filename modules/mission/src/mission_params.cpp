@@ -9,6 +9,9 @@ platform::Status validate(const MissionConfig& c) {
   if (!(c.battery_critical < c.battery_return_reserve))
     return platform::Status::error("mission: battery_critical (" + std::to_string(c.battery_critical) +
                                    ") must be below battery_return_reserve (" + std::to_string(c.battery_return_reserve) + ")");
+  if (!(c.planner_recover_s < c.planner_hover_s))
+    return platform::Status::error("mission: planner_recover_s (" + std::to_string(c.planner_recover_s) +
+                                   ") must be below planner_hover_s (" + std::to_string(c.planner_hover_s) + ")");
   if (c.geofence_radius_m > 0 && !(c.home_radius_m < c.geofence_radius_m))
     return platform::Status::error("mission: home_radius_m (" + std::to_string(c.home_radius_m) +
                                    ") must be inside geofence_radius_m (" + std::to_string(c.geofence_radius_m) + ")");
@@ -48,6 +51,8 @@ MissionParams::MissionParams() {
                "After link_carry_on_s, hover this long waiting for the link, then return.");
   b.add_double("planner_hover_s", config.planner_hover_s, d.planner_hover_s, 0.0, 600.0, "s",
                "No safe trajectory: hover this long waiting for one, then land where it is.");
+  b.add_double("planner_recover_s", config.planner_recover_s, d.planner_recover_s, 0.0, 60.0, "s",
+               "A hover for want of a safe trajectory ends once the planner has had one for this long.");
   b.add_double("geofence_radius_m", config.geofence_radius_m, d.geofence_radius_m, 0.0, 100000.0, "m",
                "Horizontal distance from the take-off point beyond which the drone returns; 0: no fence.");
   b.add_double("geofence_max_height_m", config.geofence_max_height_m, d.geofence_max_height_m, 0.0, 10000.0, "m",

@@ -77,8 +77,10 @@ void MissionStateMachine::track(const MissionInputs& in) {
   }
   if (in.trajectory_ok) {
     trajectory_bad_since_ = Nanos{-1};
-  } else if (trajectory_bad_since_.count() < 0) {
-    trajectory_bad_since_ = in.now;
+    if (trajectory_good_since_.count() < 0) trajectory_good_since_ = in.now;
+  } else {
+    trajectory_good_since_ = Nanos{-1};
+    if (trajectory_bad_since_.count() < 0) trajectory_bad_since_ = in.now;
   }
   if (in.viewpoints_left != 0) {
     unreachable_since_ = Nanos{-1};
@@ -160,10 +162,11 @@ void MissionStateMachine::holding(const MissionInputs& in) {
     if (in.link_up) return go(MissionState::kScanning, Reason::kLinkBack, now);
     return;  // the return after link_hold_s is a failsafe: it applies to a pause as well
   }
-  // The planner keeps trying while the aircraft hovers.
-  if (in.trajectory_ok) return go(MissionState::kScanning, Reason::kPlannerBack, now);
-  if (trajectory_bad_since_.count() >= 0 && now - trajectory_bad_since_ > seconds(c_.planner_hover_s))
-    return end_scan(MissionState::kLanding, Reason::kPlannerFailed, now);
+  // The planner keeps trying while the aircraft hovers. A trajectory that comes and goes is
+  // not a recovery: it must last, and the hold's own length decides the landing.
+  if (trajectory_good_since_.count() >= 0 && now - trajectory_good_since_ >= seconds(c_.planner_recover_s))
+    return go(MissionState::kScanning, Reason::kPlannerBack, now);
+  if (now - since_ > seconds(c_.planner_hover_s)) return end_scan(MissionState::kLanding, Reason::kPlannerFailed, now);
 }
 
 void MissionStateMachine::returning(const MissionInputs& in) {

@@ -129,9 +129,23 @@ TEST(MissionFailsafe, NoSafeTrajectoryHoversAndResumesWhenOneComesBack) {
   EXPECT_EQ(h.sm.hold_reason(), Reason::kPlannerFailed);
   h.run_for(3s);
   h.in.trajectory_ok = true;
-  h.run_for(100ms);
+  h.run_for(500ms);
+  EXPECT_EQ(h.sm.state(), MissionState::kHolding) << "one good plan is not yet a recovery";
+  h.run_for(600ms);
   EXPECT_EQ(h.sm.state(), MissionState::kScanning);
   EXPECT_TRUE(h.saw(Reason::kPlannerBack));
+}
+
+TEST(MissionFailsafe, ATrajectoryThatFlickersDoesNotPutTheLandingOff) {
+  MissionHarness h;
+  h.fly_to_scanning();
+  h.in.trajectory_ok = false;
+  h.run_for(100ms);
+  ASSERT_EQ(h.sm.state(), MissionState::kHolding);
+  int step = 0;
+  h.run_for(5200ms, [&step](MissionInputs& in) { in.trajectory_ok = (++step % 3) == 0; });
+  EXPECT_EQ(h.sm.state(), MissionState::kLanding);
+  EXPECT_EQ(h.sm.outcome(), Reason::kPlannerFailed);
 }
 
 TEST(MissionFailsafe, NoSafeTrajectoryForTooLongLands) {
@@ -225,7 +239,7 @@ TEST(MissionConfig, TheParameterBlockDescribesEveryFieldWithItsDefault) {
   MissionParams p;
   const platform::ParamBlock& b = p.block();
   EXPECT_EQ(b.module(), "mission");
-  EXPECT_EQ(b.specs().size(), 18U);
+  EXPECT_EQ(b.specs().size(), 19U);
   for (const auto& spec : b.specs()) EXPECT_FALSE(spec.description.empty()) << spec.name;
   EXPECT_DOUBLE_EQ(p.config.battery_return_reserve, 0.25);
   EXPECT_EQ(p.config.settled_predictions, 3);

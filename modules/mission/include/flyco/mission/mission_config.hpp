@@ -29,6 +29,7 @@ struct MissionConfig {
   double link_carry_on_s = 60;           // link down: scan on with the onboard predictor this long,
   double link_hold_s = 30;               // then hover this long waiting for it, then return
   double planner_hover_s = 5;            // no safe trajectory: hover this long, then land
+  double planner_recover_s = 1;          // a safe trajectory this long ends the hover
   double geofence_radius_m = 0;          // horizontal distance from take-off; 0: no fence
   double geofence_max_height_m = 0;      // above take-off; 0: no ceiling
   double home_radius_m = 1.5;            // this close (horizontally) above take-off counts as home

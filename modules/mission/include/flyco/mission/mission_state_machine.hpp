@@ -15,8 +15,9 @@
 //   outside the geofence             -> return
 //   ground link down past carry-on + hold -> return (from any hover, too: no one can resume it)
 // and while scanning: no camera frame -> return; link down past carry-on -> hold (the onboard
-// predictor carried on until then), back when the link is; no safe trajectory -> hold, back
-// when there is one, land after planner_hover_s; target never in the map -> return; scanning
+// predictor carried on until then), back when the link is; no safe trajectory -> hold (the
+// planner keeps trying the route), back once it has had one for planner_recover_s, land after
+// planner_hover_s in the hold however it flickers; target never in the map -> return; scanning
 // longer than max_scan_s -> return.
 #include <array>
 #include <cstdint>
@@ -108,7 +109,7 @@ class MissionStateMachine {
   platform::Nanos scan_started_{0};
   platform::Nanos last_telemetry_{0};  // newest valid, finite telemetry
   platform::Nanos link_down_since_{-1};
-  platform::Nanos trajectory_bad_since_{-1};
+  platform::Nanos trajectory_bad_since_{-1}, trajectory_good_since_{-1};
   platform::Nanos unreachable_since_{-1};
   std::uint64_t predictions_seen_ = 0;
   std::int64_t settled_run_ = 0;       // successive predictions that changed less than settled_change_m
