@@ -32,10 +32,11 @@ struct Options {
 };
 
 const char* kUsage =
-    "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--onboard-only] [--link-outage FROM:TO]... [--hover S]\n"
+    "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--hover S]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
+    "  --max-scan S          scanning time after which the mission returns (default 900)\n"
     "  --onboard-only        no ground station: the onboard predictor from the start\n"
     "  --link-outage FROM:TO the ground link is down from FROM to TO s of simulated time\n"
     "  --hover S             fly the systems check (take-off, S s hover with a gimbal sweep, landing)\n";
@@ -55,12 +56,13 @@ bool parse(int argc, char** argv, Options& o) {
     const std::string a = argv[i];
     if (a == "--onboard-only") {
       o.mission.onboard_only = true;
-    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--link-outage") && i + 1 < argc) {
+    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;
       if (a == "--out") o.out = v;
       if (a == "--hover" && !number(a, v, 0, 3600, o.hover_seconds)) return false;
       if (a == "--max-time" && !number(a, v, 0, 100000, o.mission.max_time_s)) return false;
+      if (a == "--max-scan" && !number(a, v, 10, 36000, o.mission.mission.max_scan_s)) return false;
       if (a == "--link-outage") {
         const std::size_t colon = v.find(':');
         double from = 0, to = 0;

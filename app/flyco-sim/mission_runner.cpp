@@ -56,7 +56,11 @@ void MissionRunner::enter(FlightAction action, const hal::FcTelemetry& t, Nanos 
       if (flight_ != nullptr) flight_->control().set_active(true);
       planned_cycle_ = 0;  // hand over the newest plan at once
       break;
-    case FlightAction::kHover: publish_hold(t); break;
+    case FlightAction::kHover:
+      // Waiting for a safe trajectory, the planner keeps trying the route (the local stage
+      // brakes and hovers while it has none); any other hover holds the point it is at.
+      if (!(machine_.state() == MissionState::kHolding && machine_.hold_reason() == mission::Reason::kPlannerFailed)) publish_hold(t);
+      break;
     case FlightAction::kReturnHome: publish_home(t); break;
     case FlightAction::kLand:
       if (flight_ != nullptr) flight_->control().set_active(false);

@@ -43,7 +43,13 @@ struct ScanFigures {
 struct ScanLoopConfig {
   prediction::PredictionClientConfig client;
   prediction::GeometricPredictorConfig onboard_predictor;
-  planning::GlobalPlannerConfig planner;
+  // Viewpoints no lower than 2.5 m: with the drone radius, the trajectory's clearance and
+  // tracking error, 1 m (the planner's own floor) put flights at the ground.
+  planning::GlobalPlannerConfig planner = [] {
+    planning::GlobalPlannerConfig c;
+    c.viewpoints.min_height = 2.5F;
+    return c;
+  }();
   planning::CameraCoverageConfig coverage;
   topics::ClearanceGridConfig obstacle_grid{0.3F, {134, 134, 50}};  // 40 x 40 x 15 m around the drone
   float target_spacing = 0;  // m, coverage targets on the predicted mesh; 0: the planner's

@@ -66,6 +66,12 @@ class MissionLog {
   std::thread writer_;
 };
 
+std::string object_name(const hal::sim::World& world, std::uint32_t id) {
+  for (const auto& o : world.objects())
+    if (o.id == id) return o.name;
+  return "object " + std::to_string(id);
+}
+
 void write_refusal(const fs::path& out, const hal::sim::Scene& scene, const std::string& why) {
   std::ofstream report(out / "report.json");
   report << "{\n  \"scene\": \"" << scene.name << "\",\n  \"flight\": \"scan mission\",\n  \"result\": \"prompt refused\",\n"
@@ -115,7 +121,13 @@ int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world,
   scan_config.text = prompt.text;
   ScanLoop scan(scan_config, link, frames);
   MissionRunner runner(opt.mission, stack.fc(), scan, frames);
-  stack.enable_local_flight({}, {}, runner.routes());
+  // Among the scene's trees and walls the trajectory keeps the drone radius plus what tracking
+  // and gusts take (control error up to 0.3 m in the HIL flights): 0.55 m alone let a wall
+  // flight touch.
+  planning::LocalStageConfig local;
+  local.planner.limits.clearance = 0.85;
+  local.planner.astar.safe_radius = std::max(local.planner.astar.safe_radius, 1.0F);
+  stack.enable_local_flight(local, {}, runner.routes());
   runner.attach(*stack.local_flight(), [&stack] { return stack.packets(); });
 
   mapping::MissionOctree octree(stack.mapping()->map().resolution());
@@ -202,6 +214,7 @@ int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world,
          << "  \"coverage_true\": " << coverage.completeness() << ",\n"
          << "  \"coverage_onboard_estimate\": " << scan.figures().predicted_coverage << ",\n"
          << "  \"closest_approach_m\": " << min_clearance << ",\n"
+         << "  \"collided_with\": \"" << (v.collided ? object_name(world, v.collided_with) : "") << "\",\n"
          << "  \"battery_left\": " << v.battery << ",\n"
          << "  \"prediction\": {\"requests\": " << ps.requests_sent << ", \"ground_answers\": " << ps.responses_accepted
          << ", \"onboard_runs\": " << ps.fallback_runs << ", \"timeouts\": " << ps.timeouts << ", \"to_fallback\": " << ps.switches_to_fallback

@@ -16,6 +16,15 @@ if(TARGET flyco-sim)
   flyco_test(sim_app_tests SOURCES test_flyco_sim.cpp LABELS app scenario TIMEOUT 180)
   target_compile_definitions(sim_app_tests PRIVATE FLYCO_SIM_BINARY="$<TARGET_FILE:flyco-sim>" FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(sim_app_tests flyco-sim)
+  # One short mission end to end (three minutes of simulated flight, about two of wall time in
+  # an optimised build): only in optimised, unsanitised builds, where it is quick enough (a
+  # debug build flies it 4x slower than real time). CI runs it from the host-release preset
+  # (`ctest --preset host-release -L flight`).
+  if(NOT FLYCO_SANITIZE AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+    flyco_test(sim_mission_tests SOURCES test_flyco_sim_mission.cpp LABELS flight TIMEOUT 900)
+    target_compile_definitions(sim_mission_tests PRIVATE FLYCO_SIM_BINARY="$<TARGET_FILE:flyco-sim>" FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(sim_mission_tests flyco-sim)
+  endif()
 endif()
 
 # Not under the sanitizers: Cyclone's own threads are not instrumented, and the prediction
