@@ -43,10 +43,6 @@ ScanLoop::ScanLoop(ScanLoopConfig config, prediction::PredictionLink& link, perc
       coverage_(config_.coverage) {}
 
 void ScanLoop::after_mapping(const mapping::MappingStage& mapping, const hal::FcTelemetry& t, Nanos now) {
-  if (mapping.counters().scans != last_scans_) {
-    last_scans_ = mapping.counters().scans;
-    last_scan_ns_.store(now.count(), std::memory_order_relaxed);
-  }
   if (now < next_snapshot_ || !t.valid || !t.position.finite()) return;
   next_snapshot_ = now + 1s;
   const Eigen::Vector3f drone(float(t.position.x), float(t.position.y), float(t.position.z));
@@ -138,7 +134,6 @@ void ScanLoop::global_cycle(const planning::Viewpoint& drone, Nanos now) {
 ScanFigures ScanLoop::figures() const {
   ScanFigures f;
   f.target_voxels = target_voxels_.load(std::memory_order_relaxed);
-  f.last_scan_ns = last_scan_ns_.load(std::memory_order_relaxed);
   f.predictions = predictions_.load(std::memory_order_relaxed);
   f.prediction_change_m = change_m_.load(std::memory_order_relaxed);
   f.predicted_coverage = coverage_share_.load(std::memory_order_relaxed);

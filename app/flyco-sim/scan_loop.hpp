@@ -32,7 +32,6 @@ namespace flyco::sim_app {
 
 struct ScanFigures {
   std::uint64_t target_voxels = 0;
-  std::int64_t last_scan_ns = -1;    // stack clock of the newest scan the map took
   std::uint64_t predictions = 0;     // surfaces taken by the global planner
   double prediction_change_m = 0;    // newest vs the one before (NaN for the first)
   double predicted_coverage = 0;     // share of the newest predicted surface the camera saw
@@ -102,7 +101,7 @@ class ScanLoop {
   std::vector<mapping::TargetVoxel> voxels_;
   std::vector<Eigen::Vector3f> observers_;
   platform::Nanos next_snapshot_{0};
-  std::uint64_t last_version_ = 0, last_scans_ = 0;
+  std::uint64_t last_version_ = 0;
   // Prediction thread.
   prediction::GeometricPredictor onboard_;
   prediction::RequestBuilder builder_;
@@ -124,7 +123,6 @@ class ScanLoop {
   std::vector<double> coverage_history_;
   // Published.
   std::atomic<std::uint64_t> target_voxels_{0}, predictions_{0};
-  std::atomic<std::int64_t> last_scan_ns_{-1};
   std::atomic<double> change_m_{0}, coverage_share_{0};
   std::atomic<int> viewpoints_left_{-1};
   std::atomic<bool> on_fallback_{false};

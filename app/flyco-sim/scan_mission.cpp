@@ -200,7 +200,6 @@ int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world,
   const auto& v = stack.sim().vehicle();
   const bool landed = machine.state() == mission::MissionState::kDone && machine.outcome() != mission::Reason::kNone && !v.collided &&
                       v.flight == hal::FlightState::kOnGround;
-  const bool completed = landed && (machine.outcome() == mission::Reason::kScanComplete || machine.outcome() == mission::Reason::kNothingReachable);
   const double flight_s = runner.landed_time().count() > 0 ? to_s(runner.landed_time() - runner.take_off_time()) : to_s(end);
   const prediction::PredictionClientStats& ps = scan.client().stats();
   const hal::LidarCounters lidar = stack.lidar().counters();
@@ -241,7 +240,6 @@ int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world,
               static_cast<unsigned long long>(scan.figures().predictions), static_cast<unsigned long long>(ps.responses_accepted),
               static_cast<unsigned long long>(ps.fallback_runs), static_cast<unsigned long long>(gs.cycles), ls.viewpoints_passed);
   std::printf("flyco-sim: wrote %s/{report.json,coverage.csv,mission.log,map.bt,map_target.bt}\n", opt.out.c_str());
-  (void)completed;
   return landed ? 0 : 1;
 }
 
