@@ -17,6 +17,7 @@
 #include "flyco/mapping/mission_octree.hpp"
 #include "lockstep_stack.hpp"
 #include "scan_mission.hpp"
+#include "scene_setup.hpp"
 
 namespace {
 
@@ -81,17 +82,6 @@ bool parse(int argc, char** argv, Options& o) {
   return true;
 }
 
-void write_first_frame(const hal::sim::RenderedImage& img, const hal::sim::Scene& scene, const fs::path& path) {
-  cv::Mat m(img.intrinsics.height, img.intrinsics.width, CV_8UC3, const_cast<std::uint8_t*>(img.bgr.data()));
-  cv::Mat out = m.clone();
-  if (scene.prompt.box) {
-    const auto& b = *scene.prompt.box;
-    cv::rectangle(out, {b[0], b[1]}, {b[2], b[3]}, {0, 255, 0}, 2);
-  }
-  for (const auto& c : scene.prompt.clicks) cv::circle(out, {c[0], c[1]}, 4, {0, 255, 0}, -1);
-  cv::imwrite(path.string(), out);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -116,42 +106,15 @@ int main(int argc, char** argv) {
   }
 
   if (opt.hover_seconds <= 0) {
-    hal::sim::SimulatorConfig first;
-    first.camera = scene.camera;
-    first.start = scene.takeoff_position;
-    first.start_yaw = scene.takeoff_yaw;
-    {
-      sim_app::LockstepStack view(world, first);
-      hal::sim::RenderedImage image;
-      view.sim().render({.colour = true}, image);
-      write_first_frame(image, scene, fs::path(opt.out) / "first_frame.png");
-    }
     opt.mission.out = opt.out;
     return sim_app::run_scan_mission(scene, world, target, opt.mission);
   }
 
-  hal::sim::SimulatorConfig config;
-  config.lidar = scene.lidar;
-  config.camera = scene.camera;
-  config.vehicle = scene.vehicle;
-  config.start = scene.takeoff_position;
-  config.start_yaw = scene.takeoff_yaw;
-  sim_app::LockstepStack stack(world, config);
+  sim_app::LockstepStack stack(world, sim_app::simulator_config(scene));
   // Mapping and perception in the loop: the map and the target map the flight builds, exported
   // as OctoMap files. The mission octree follows the window (absorbed before every move).
   stack.enable_mapping({});
-  perception::Prompt prompt;
-  prompt.text = scene.prompt.text;
-  if (scene.prompt.box) {
-    const auto& b = *scene.prompt.box;
-    prompt.boxes.emplace_back(float(b[0]), float(b[1]), float(b[2] - b[0]), float(b[3] - b[1]));
-  }
-  for (const auto& c : scene.prompt.clicks) prompt.points.push_back({cv::Point2f(float(c[0]), float(c[1])), true});
-  perception::SimSegmenterConfig model;
-  model.seed = scene.seed;
-  for (const auto& o : world.objects())
-    if (o.role == hal::sim::ObjectRole::kGround) model.ignore_ids.push_back(std::uint16_t(o.id));
-  stack.enable_perception(model, {}, prompt);
+  stack.enable_perception(sim_app::segmenter_config(scene, world), {}, sim_app::perception_prompt(sim_app::mission_prompt(scene.prompt)));
   mapping::MissionOctree octree(stack.mapping()->map().resolution());
   stack.set_before_recenter([&](mapping::OccupancyMap& map) { octree.absorb(map); });
   sim_app::CheckFlight flight(stack.fc(), stack.gimbal(), std::chrono::duration_cast<platform::Nanos>(
@@ -160,11 +123,8 @@ int main(int argc, char** argv) {
 
   std::printf("flyco-sim: scene '%s' (%zu objects), prompt \"%s\"\n", scene.name.c_str(), scene.objects.size(),
               scene.prompt.text.c_str());
-  std::printf("flyco-sim: systems-check flight (take-off, hover with gimbal sweep, landing); the flight stages "
-              "that scan the target are not built yet\n");
-  hal::sim::RenderedImage image;
-  stack.sim().render({.colour = true}, image);
-  write_first_frame(image, scene, fs::path(opt.out) / "first_frame.png");
+  std::printf("flyco-sim: systems-check flight (take-off, hover with gimbal sweep, landing), no scanning\n");
+  sim_app::write_first_frame(stack, scene, fs::path(opt.out) / "first_frame.png");
 
   if (auto s = stack.start([&](platform::Nanos now) { flight.step(now); }); !s) {
     std::fprintf(stderr, "flyco-sim: %s\n", s.message().c_str());
@@ -202,10 +162,7 @@ int main(int argc, char** argv) {
 
   // The mission map as OctoMap files, next to the report.
   const mapping::MappingStage& mapped = *stack.mapping();
-  octree.absorb(*stack.mutable_map());
-  octree.absorb_targets(mapped.targets());
-  const platform::Status written = octree.write((fs::path(opt.out) / "map").string());
-  if (!written) std::fprintf(stderr, "flyco-sim: %s\n", written.message().c_str());
+  (void)sim_app::write_mission_map(stack, octree, fs::path(opt.out) / "map");
   const perception::RefinerCounters& pc = stack.perception()->refiner().counters();
 
   const hal::LidarCounters c = stack.lidar().counters();

@@ -12,6 +12,7 @@
 #include "flyco/mission/mission_prompt.hpp"
 #include "flyco/platform/log.hpp"
 #include "lockstep_stack.hpp"
+#include "scene_setup.hpp"
 #include "mission_runner.hpp"
 #include "scan_loop.hpp"
 #include "sim_ground_link.hpp"
@@ -24,22 +25,6 @@ namespace fs = std::filesystem;
 
 platform::Nanos seconds(double s) { return std::chrono::duration_cast<platform::Nanos>(std::chrono::duration<double>(s)); }
 double to_s(platform::Nanos t) { return 1e-9 * double(t.count()); }
-
-mission::MissionPrompt mission_prompt(const hal::sim::ScenePrompt& p) {
-  mission::MissionPrompt m;
-  m.text = p.text;
-  if (p.box) m.boxes.push_back({float((*p.box)[0]), float((*p.box)[1]), float((*p.box)[2]), float((*p.box)[3])});
-  for (const auto& c : p.clicks) m.clicks.push_back({float(c[0]), float(c[1])});
-  return m;
-}
-
-perception::Prompt perception_prompt(const mission::MissionPrompt& m) {
-  perception::Prompt p;
-  p.text = m.text;
-  for (const auto& b : m.boxes) p.boxes.emplace_back(b[0], b[1], b[2] - b[0], b[3] - b[1]);
-  for (const auto& c : m.clicks) p.points.push_back({cv::Point2f(c[0], c[1]), true});
-  return p;
-}
 
 // Installs a logger on the stack's clock for its lifetime and drains it into a file.
 class MissionLog {
@@ -94,22 +79,12 @@ int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world,
     return 2;
   }
 
-  hal::sim::SimulatorConfig config;
-  config.lidar = scene.lidar;
-  config.camera = scene.camera;
-  config.vehicle = scene.vehicle;
-  config.start = scene.takeoff_position;
-  config.start_yaw = scene.takeoff_yaw;
-  LockstepStack stack(world, config);
+  LockstepStack stack(world, simulator_config(scene));
   // The mission log (delivered with the data): every stage's records, stamped with simulated
   // time, written by a thread of its own so no stage waits for the file.
   MissionLog log(stack.clock(), out / "mission.log");
   stack.enable_mapping({});
-  perception::SimSegmenterConfig model;
-  model.seed = scene.seed;
-  for (const auto& o : world.objects())
-    if (o.role == hal::sim::ObjectRole::kGround) model.ignore_ids.push_back(std::uint16_t(o.id));
-  stack.enable_perception(model, {}, perception_prompt(prompt));
+  stack.enable_perception(segmenter_config(scene, world), {}, perception_prompt(prompt));
   perception::SegmentedFrameBuffer& frames = stack.perception()->frames();
 
   // The ground station: its own predictor, behind the simulated link.
@@ -149,6 +124,7 @@ int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world,
   hal::sim::CoverageEvaluator coverage(world, target);
   std::printf("flyco-sim: scene '%s' (%zu objects), prompt \"%s\"; ground station %s\n", scene.name.c_str(), scene.objects.size(),
               prompt.text.c_str(), opt.onboard_only ? "off (onboard predictor only)" : "on the simulated link");
+  write_first_frame(stack, scene, out / "first_frame.png");
   if (!runner.start(0ns)) return 1;
   if (auto s = stack.start([](platform::Nanos) {}); !s) {
     std::fprintf(stderr, "flyco-sim: %s\n", s.message().c_str());
@@ -190,10 +166,7 @@ int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world,
 
   // Delivery.
   const mapping::MappingStage& mapped = *stack.mapping();
-  octree.absorb(*stack.mutable_map());
-  octree.absorb_targets(mapped.targets());
-  const platform::Status written = octree.write((out / "map").string());
-  if (!written) std::fprintf(stderr, "flyco-sim: %s\n", written.message().c_str());
+  const platform::Status written = write_mission_map(stack, octree, out / "map");
   mission::MissionStateMachine& machine = runner.machine();
   machine.delivery_finished(end, written.is_ok());
 
@@ -239,7 +212,7 @@ int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world,
   std::printf("flyco-sim: %llu predictions (%llu from the ground, %llu onboard); %llu global cycles; %u viewpoints passed\n",
               static_cast<unsigned long long>(scan.figures().predictions), static_cast<unsigned long long>(ps.responses_accepted),
               static_cast<unsigned long long>(ps.fallback_runs), static_cast<unsigned long long>(gs.cycles), ls.viewpoints_passed);
-  std::printf("flyco-sim: wrote %s/{report.json,coverage.csv,mission.log,map.bt,map_target.bt}\n", opt.out.c_str());
+  std::printf("flyco-sim: wrote %s/{first_frame.png,report.json,coverage.csv,mission.log,map.bt,map_target.bt}\n", opt.out.c_str());
   return landed ? 0 : 1;
 }
 

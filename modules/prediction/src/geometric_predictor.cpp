@@ -285,10 +285,14 @@ void GeometricPredictor::remove_floaters() {
   }
 }
 
-void GeometricPredictor::snap_to_observed(const PredictionRequest& r, std::span<Eigen::Vector3f> points, float cell, float spacing) const {
+float GeometricPredictor::snap_radius(float cell, float spacing) const {
   // The neighbourhood spans several observed samples (the request holds at most 2048, about
   // a metre apart on a building), or a plane is rarely found between them.
-  const PointBuckets observed(r.points, std::max(2.0F * cell, config_.snap_radius_spacings * spacing));
+  return std::max(2.0F * cell, config_.snap_radius_spacings * spacing);
+}
+
+void GeometricPredictor::snap_to_observed(const PredictionRequest& r, const PointBuckets& observed, std::span<Eigen::Vector3f> points,
+                                          float cell) const {
   std::vector<std::uint32_t> near;
   for (auto& v : points) {
     near.clear();
@@ -311,9 +315,10 @@ void GeometricPredictor::snap_to_observed(const PredictionRequest& r, std::span<
   }
 }
 
-void GeometricPredictor::snap_mesh_to_observed(const PredictionRequest& r, SolidMesh& mesh, float cell, float spacing) const {
+void GeometricPredictor::snap_mesh_to_observed(const PredictionRequest& r, const PointBuckets& observed, SolidMesh& mesh,
+                                               float cell) const {
   const std::vector<Eigen::Vector3f> before = mesh.vertices;
-  snap_to_observed(r, mesh.vertices, cell, spacing);
+  snap_to_observed(r, observed, mesh.vertices, cell);
   // Projecting onto a plane can flatten a triangle or bring two vertices together (a wall's
   // top vertices stacked under a roof land on the same roof point), and the response's 16-bit
   // coordinates then merge them: the planner's mesh check refuses such a mesh. Triangles that
@@ -493,11 +498,12 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
     fill_diagonal_squares(solid_);
   }
   stats_.ms_mesh_and_visibility = lap();
-  snap_mesh_to_observed(r, mesh_, cell, spacing);
+  const PointBuckets snap_points(r.points, snap_radius(cell, spacing));
+  snap_mesh_to_observed(r, snap_points, mesh_, cell);
   densify(r, mesh_, contradicted, out);
   // The samples too: one between snapped vertices lies on their chord, off a curved or
   // faceted patch by up to a cell, which is more than the scores' tolerance.
-  snap_to_observed(r, std::span<Eigen::Vector3f>(out.points).subspan(r.points.size()), cell, spacing);
+  snap_to_observed(r, snap_points, std::span<Eigen::Vector3f>(out.points).subspan(r.points.size()), cell);
   stats_.ms_densify = lap();
   // The planner's mesh: coarser copies of the solid until it fits the triangle budget.
   VoxelGrid coarse;
@@ -505,7 +511,7 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
     pool(solid_, factor, coarse);
     fill_diagonal_squares(coarse);
     mesh_solid(coarse, mesh_, {}, &mesher_);
-    snap_mesh_to_observed(r, mesh_, coarse.cell, spacing);
+    snap_mesh_to_observed(r, PointBuckets(r.points, snap_radius(coarse.cell, spacing)), mesh_, coarse.cell);
     stats_.mesh_pooling = factor;
   }
   out.vertices = mesh_.vertices;

@@ -39,6 +39,8 @@
 
 namespace flyco::prediction {
 
+class PointBuckets;  // src/point_buckets.hpp
+
 struct GeometricPredictorConfig {
   double rho_min = 0.5;             // m, output point spacing (paper, Implementation Details)
   int max_cells_per_axis = 192;     // working grid, along its longest side
@@ -81,11 +83,14 @@ class GeometricPredictor final : public Predictor {
   void carve_mapped_free_space(const FreeSpaceGrid& free_space);
   void remove_floaters();
   void fill_cavities();
-  // Moves mesh vertices near a planar patch of observed points onto it (at most one cell
-  // along its normal): where the target was seen, the surface passes through what was seen.
-  void snap_to_observed(const PredictionRequest& r, std::span<Eigen::Vector3f> points, float cell, float spacing) const;
+  // The neighbourhood `observed` (the request's points) is bucketed at for snapping.
+  float snap_radius(float cell, float spacing) const;
+  // Moves points near a planar patch of observed points onto it (at most one cell along its
+  // normal): where the target was seen, the surface passes through what was seen.
+  void snap_to_observed(const PredictionRequest& r, const PointBuckets& observed, std::span<Eigen::Vector3f> points,
+                        float cell) const;
   // The same for a mesh's vertices, leaving any triangle it would flatten as it was.
-  void snap_mesh_to_observed(const PredictionRequest& r, SolidMesh& mesh, float cell, float spacing) const;
+  void snap_mesh_to_observed(const PredictionRequest& r, const PointBuckets& observed, SolidMesh& mesh, float cell) const;
   void densify(const PredictionRequest& r, const SolidMesh& mesh, const std::vector<std::uint8_t>& contradicted,
                PredictedSurface& out) const;
   // Vertices that an observer had in line of sight, range and field of view with nothing
