@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-# modules: one folder per stage (perception, mapping, prediction, planning, control, mission),
+# modules: one folder per stage (perception, mapping, prediction, planning, control, mission, delivery),
 # each a pure core plus a thin runtime wrapper, declared with flyco_library().
 add_subdirectory(common)
 add_subdirectory(mapping)
@@ -8,3 +8,4 @@ add_subdirectory(planning)
 add_subdirectory(control)
 add_subdirectory(prediction)
 add_subdirectory(mission)
+add_subdirectory(delivery)

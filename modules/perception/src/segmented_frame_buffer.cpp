@@ -37,12 +37,16 @@ bool SegmentedFrameBuffer::publish(std::uint64_t frame, platform::Nanos t, const
   return false;
 }
 
-void SegmentedFrameBuffer::snapshot(std::vector<SegmentedFrame>& out) {
+void SegmentedFrameBuffer::snapshot(std::vector<SegmentedFrame>& out, std::optional<std::uint64_t> after_frame) {
   out.clear();
   std::vector<std::pair<std::uint64_t, SegmentedFrame>> taken;
   for (Slot& s : slots_) {
     std::uint32_t expected = kReady;
     if (!s.state.compare_exchange_strong(expected, kReading, std::memory_order_acq_rel)) continue;
+    if (after_frame && s.data.frame <= *after_frame) {
+      s.state.store(kReady, std::memory_order_release);
+      continue;
+    }
     SegmentedFrame copy;
     copy.frame = s.data.frame;
     copy.t = s.data.t;

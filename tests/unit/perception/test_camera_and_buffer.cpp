@@ -72,6 +72,21 @@ TEST(SegmentedFrameBuffer, KeepsTheNewestFramesForTheReader) {
   }
 }
 
+TEST(SegmentedFrameBuffer, CopiesOnlyFramesAfterTheOneAReaderLastSaw) {
+  SegmentedFrameBuffer buffer;
+  const cv::Mat3b image(36, 64, cv::Vec3b(1, 2, 3));
+  for (std::uint64_t k = 0; k < 10; ++k) ASSERT_TRUE(buffer.publish(k, platform::Nanos(0), image, mask_with(1), CameraView{}));
+  std::vector<SegmentedFrame> frames;
+  buffer.snapshot(frames, 7);
+  ASSERT_EQ(frames.size(), 2U);
+  EXPECT_EQ(frames[0].frame, 8U);
+  EXPECT_EQ(frames[1].frame, 9U);
+  buffer.snapshot(frames, 9);
+  EXPECT_TRUE(frames.empty());
+  buffer.snapshot(frames);
+  EXPECT_EQ(frames.size(), SegmentedFrameBuffer::kSlots) << "the skipped slots are ready again for the next reader";
+}
+
 TEST(SegmentedFrameBuffer, ReaderAndWriterNeverWaitAndNeverTear) {
   SegmentedFrameBuffer buffer;
   const cv::Mat3b image(36, 64, cv::Vec3b(0, 0, 0));

@@ -13,6 +13,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "flyco/perception/camera_view.hpp"
@@ -35,8 +36,10 @@ class SegmentedFrameBuffer {
   // Perception thread. False (and counted) only if every slot is being read.
   bool publish(std::uint64_t frame, platform::Nanos t, const cv::Mat3b& image, const cv::Mat1b& mask,
                const CameraView& view);
-  // Any other thread: copies of the ready frames, oldest first.
-  void snapshot(std::vector<SegmentedFrame>& out);
+  // Any other thread: copies of the ready frames, oldest first; with `after_frame`, only those
+  // with a later frame number (a reader that polls faster than slots turn over copies each
+  // frame once instead of all eight every time).
+  void snapshot(std::vector<SegmentedFrame>& out, std::optional<std::uint64_t> after_frame = std::nullopt);
 
   std::uint64_t published() const { return published_.load(std::memory_order_relaxed); }
   std::uint64_t skipped() const { return skipped_.load(std::memory_order_relaxed); }
