@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "flyco/hal/sim/coverage_evaluator.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 namespace flyco::hal::sim {
 namespace {
@@ -50,16 +52,35 @@ CoverageEvaluator::CoverageEvaluator(const World& world, std::uint32_t target_id
     }
     total_area_ += area;
   }
+  build_cells();
+}
+
+void CoverageEvaluator::build_cells() {
+  // Cells of the grid the paper voxelises on, keyed by their integer coordinates (21 bits
+  // each: +-52 km at 0.05 m), numbered densely in sample order.
+  std::unordered_map<std::uint64_t, std::uint32_t> index;
+  index.reserve(samples_.size());
+  const auto key = [&](const std::array<float, 3>& p) {
+    std::uint64_t k = 0;
+    for (int a = 0; a < 3; ++a) k = (k << 21) | (std::uint64_t(std::int64_t(std::floor(p[a] / config_.grid)) + (1 << 20)) & 0x1FFFFF);
+    return k;
+  };
+  for (SurfaceSample& s : samples_) s.cell = index.try_emplace(key(s.position), std::uint32_t(index.size())).first->second;
+  cell_views_.assign(index.size(), 0);
+  cell_last_view_.assign(index.size(), 0);
+  cells_recalled_ = 0;
 }
 
 std::size_t CoverageEvaluator::observe(const SensorPose& pose, const CameraIntrinsics& K) {
   const auto& R = pose.rotation;  // columns: optical x, y, z in the world
   const double cos_limit = std::cos(config_.max_incidence_deg * M_PI / 180.0);
+  const auto needed = std::uint16_t(std::max(1, config_.min_views));
+  ++view_number_;
   candidates_.clear();
   rays_.clear();
   for (std::uint32_t i = 0; i < samples_.size(); ++i) {
     const SurfaceSample& s = samples_[i];
-    if (s.observed) continue;
+    if (s.observed && cell_views_[s.cell] >= needed) continue;
     const V3 d{s.position[0] - pose.position.x, s.position[1] - pose.position.y, s.position[2] - pose.position.z};
     const double dist = norm(d);
     if (dist > config_.max_range || dist < 1e-3) continue;
@@ -89,10 +110,15 @@ std::size_t CoverageEvaluator::observe(const SensorPose& pose, const CameraIntri
     // float error at grazing angles).
     const float dist = rays_[k].t_max - 0.05F;
     const bool own = h.object_id == target_id_ && h.triangle == s.triangle;
-    if (h.object_id == 0 || own || h.distance >= dist - 0.02F) {
+    if (!(h.object_id == 0 || own || h.distance >= dist - 0.02F)) continue;
+    if (!s.observed && ++s.views >= needed) {
       s.observed = true;
       observed_area_ += s.area;
       ++newly;
+    }
+    if (cell_last_view_[s.cell] != view_number_ && cell_views_[s.cell] < needed) {  // each view counts once per cell
+      cell_last_view_[s.cell] = view_number_;
+      if (++cell_views_[s.cell] == needed) ++cells_recalled_;
     }
   }
   return newly;

@@ -54,5 +54,24 @@ TEST(Coverage, OccludersRangeAndFrustumCount) {
   EXPECT_NEAR(eval.completeness(), 1.0 / 6.0, 0.01);
 }
 
+TEST(Coverage, TheGridMeasureNeedsTwoDistinctViewsPerCell) {
+  World w;
+  const auto id = w.add_mesh("cube", ObjectRole::kTarget, test::box(10, -1, 0, 12, 1, 2));
+  ASSERT_TRUE(w.commit());
+  CoverageEvaluator eval(w, id, {.max_incidence_deg = 60, .min_views = 2});
+  // 0.05 m cells over a 2 m cube: 40 x 40 per face, shared along the edges.
+  EXPECT_NEAR(double(eval.cell_count()), 6 * 40 * 40, 6 * 40 * 40 * 0.06);
+  eval.observe(looking_east({0, 0, 1}), wide());
+  EXPECT_EQ(eval.grid_completeness(), 0.0) << "one image cannot triangulate";
+  EXPECT_EQ(eval.completeness(), 0.0);
+  eval.observe(looking_east({0, 0, 1}), wide());
+  EXPECT_NEAR(eval.grid_completeness(), 1.0 / 6.0, 0.02) << "the second view recalls the west face";
+  EXPECT_NEAR(eval.completeness(), 1.0 / 6.0, 0.01);
+  eval.observe(looking_west({22, 0, 1}), wide());
+  EXPECT_NEAR(eval.grid_completeness(), 1.0 / 6.0, 0.02) << "the east face seen once only";
+  eval.observe(looking_west({21, 0.5, 1.5}), wide());
+  EXPECT_NEAR(eval.grid_completeness(), 2.0 / 6.0, 0.03);
+}
+
 }  // namespace
 }  // namespace flyco::hal::sim

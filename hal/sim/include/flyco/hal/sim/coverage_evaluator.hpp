@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Ground truth for how much of the target the camera has seen, kept outside the onboard stack.
-// The target's surface is sampled on a grid of about 0.05 m; a sample counts as observed once
-// it has been inside the camera frustum, in line of sight, within range, and seen at no more
-// than the incidence limit from its surface normal. Completeness is the observed share of the
-// surface area.
+// The target's surface is sampled at about 0.05 m; a view sees a sample when it is inside the
+// camera frustum, in line of sight, within range, and at no more than the incidence limit from
+// its surface normal. A sample counts as observed once `min_views` views have seen it.
+//  - completeness(): the observed share of the surface area;
+//  - grid_completeness(): the paper's information completeness ("Comparisons with
+//    State-of-the-Art Methods"): the surface voxelised on a 0.05 m grid, a cell recalled when
+//    `min_views` distinct views see some part of it in line of sight (two for photogrammetry:
+//    a point needs two rays to be triangulated), as a share of all occupied cells.
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -19,6 +23,7 @@ struct CoverageConfig {
   double grid = 0.05;               // m, sample spacing
   double max_range = 30.0;          // m, beyond this a view does not count
   double max_incidence_deg = 70.0;  // between the view ray and the surface normal
+  int min_views = 1;                // views a sample (or cell) needs to count
 };
 
 struct SurfaceSample {
@@ -26,7 +31,9 @@ struct SurfaceSample {
   std::array<float, 3> normal{};
   float area = 0;  // m^2 this sample stands for
   std::uint32_t triangle = 0;
-  bool observed = false;
+  std::uint32_t cell = 0;    // index of its 0.05 m grid cell
+  std::uint16_t views = 0;   // views that saw it (saturates at min_views)
+  bool observed = false;     // views >= min_views
 };
 
 class CoverageEvaluator {
@@ -39,6 +46,7 @@ class CoverageEvaluator {
 
   // Leaves out the samples `keep` refuses, from the surface and from what counts as observed:
   // for meshes with faces no camera outside can see (interior floors, walls inside the shell).
+  // Call before the first observe(): cells are rebuilt from the samples kept.
   template <class Keep>
   void restrict_to(Keep keep) {
     std::vector<SurfaceSample> kept;
@@ -50,9 +58,12 @@ class CoverageEvaluator {
       if (s.observed) observed_area_ += s.area;
     }
     samples_ = std::move(kept);
+    build_cells();
   }
 
   double completeness() const { return total_area_ > 0 ? observed_area_ / total_area_ : 0.0; }
+  double grid_completeness() const { return cell_views_.empty() ? 0.0 : double(cells_recalled_) / double(cell_views_.size()); }
+  std::size_t cell_count() const { return cell_views_.size(); }
   double surface_area() const { return total_area_; }
   const std::vector<SurfaceSample>& samples() const { return samples_; }
 
@@ -60,7 +71,13 @@ class CoverageEvaluator {
   const World& world_;
   std::uint32_t target_id_;
   CoverageConfig config_;
+  void build_cells();
+
   std::vector<SurfaceSample> samples_;
+  std::vector<std::uint16_t> cell_views_;     // distinct views per cell (saturating)
+  std::vector<std::uint32_t> cell_last_view_; // the view that last counted for the cell
+  std::uint32_t view_number_ = 0;
+  std::size_t cells_recalled_ = 0;
   double total_area_ = 0;
   double observed_area_ = 0;
   std::vector<Ray> rays_;
