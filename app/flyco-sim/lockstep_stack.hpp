@@ -22,6 +22,7 @@
 #include "flyco/platform/spsc_ring.hpp"
 #include "flyco/platform/sim_clock.hpp"
 #include "flyco/platform/thread_group.hpp"
+#include "latency_record.hpp"
 #include "local_flight.hpp"
 #include "sim_perception.hpp"
 
@@ -91,6 +92,8 @@ class LockstepStack {
   void add_loop(const char* name, platform::Nanos period, platform::Nanos budget, std::function<void(platform::Nanos)> body) {
     extra_.push_back({name, period, budget, std::move(body), std::make_unique<platform::RateLoop>(clock_, period, budget)});
   }
+  // Before start(): the local planner's per-cycle CPU times go to `record` (the report's plot).
+  void record_local_latency(LatencyRecord* record) { local_latency_ = record; }
   // Before start(): called on the mapping thread after each cycle (the scan loop's snapshots).
   void set_after_mapping(std::function<void(const mapping::MappingStage&, platform::Nanos)> hook) { after_mapping_ = std::move(hook); }
   // After stop(): an added loop's statistics, by name (zeros for an unknown name).
@@ -174,7 +177,14 @@ class LockstepStack {
     if (local_) {
       threads_.add({"local", SchedPolicy::kOther, 0, CpuSet::of({0}), 50ms, "", 512 * 1024, 10ms},
                    [this](const std::atomic<bool>& stop) {
-                     local_loop_.run([this](platform::LoopContext& ctx) { local_->plan_cycle(ctx.now()); }, stop);
+                     local_loop_.run(
+                         [this](platform::LoopContext& ctx) {
+                           if (local_latency_ != nullptr)
+                             local_latency_->time(ctx.now(), [&] { local_->plan_cycle(ctx.now()); });
+                           else
+                             local_->plan_cycle(ctx.now());
+                         },
+                         stop);
                    });
     }
     for (auto& e : extra_) {
@@ -278,6 +288,7 @@ class LockstepStack {
   hal::Vec3 camera_offset_;  // and the gimbal
   std::unique_ptr<SimPerception> perception_;
   std::unique_ptr<LocalFlight> local_;
+  LatencyRecord* local_latency_ = nullptr;
   struct ExtraLoop {
     const char* name;
     platform::Nanos period, budget;

@@ -94,9 +94,8 @@ void ScanLoop::take_prediction(const prediction::PublishedPrediction& p) {
 }
 
 void ScanLoop::record_frames() {
-  frames_.snapshot(coverage_frames_);
+  frames_.snapshot(coverage_frames_, frames_seen_ ? std::optional<std::uint64_t>(last_frame_) : std::nullopt);
   for (const auto& f : coverage_frames_) {
-    if (frames_seen_ && f.frame <= last_frame_) continue;
     planning::PinholeView view;
     view.world_from_camera = f.view.world_from_camera;
     view.fx = f.view.intrinsics.fx;

@@ -7,11 +7,15 @@
 #include <fstream>
 #include <thread>
 
+#include "flyco/delivery/image_recorder.hpp"
 #include "flyco/hal/sim/coverage_evaluator.hpp"
 #include "flyco/mapping/mission_octree.hpp"
 #include "flyco/mission/mission_prompt.hpp"
 #include "flyco/platform/log.hpp"
+#include "delivery_evaluation.hpp"
 #include "lockstep_stack.hpp"
+#include "mission_report.hpp"
+#include "scan_report.hpp"
 #include "scene_setup.hpp"
 #include "mission_runner.hpp"
 #include "scan_loop.hpp"
@@ -108,6 +112,15 @@ int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world,
   mapping::MissionOctree octree(stack.mapping()->map().resolution());
   stack.set_before_recenter([&](mapping::OccupancyMap& map) { octree.absorb(map); });
   stack.set_after_mapping([&](const mapping::MappingStage& m, platform::Nanos now) { scan.after_mapping(m, stack.fc().telemetry(), now); });
+  // The delivered images: keyframes of the target written by the storage thread as they are
+  // kept, with the COLMAP model beside them.
+  delivery::ImageRecorder recorder({}, out);
+  if (platform::Status s = recorder.open(); !s.is_ok()) {
+    std::fprintf(stderr, "flyco-sim: %s\n", s.message().c_str());
+    return 2;
+  }
+  LatencyRecord global_latency(std::size_t(opt.max_time_s) + 16), local_latency(std::size_t(20 * opt.max_time_s) + 64);
+  stack.record_local_latency(&local_latency);
   stack.add_loop("prediction", 100ms, 100ms, [&](platform::Nanos now) { scan.prediction_cycle(now); });
   stack.add_loop("global", 1s, 1s, [&](platform::Nanos now) {
     const hal::FcTelemetry t = stack.fc().telemetry();
@@ -117,11 +130,19 @@ int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world,
     drone.position = Eigen::Vector3f(float(t.position.x), float(t.position.y), float(t.position.z));
     drone.pitch = g.valid ? float(g.pitch) : 0.0F;
     drone.yaw = float(hal::yaw_of(t.attitude) + (g.valid ? g.yaw : 0.0));
-    scan.global_cycle(drone, now);
+    global_latency.time(now, [&] { scan.global_cycle(drone, now); });
   });
   stack.add_loop("mission", 100ms, 20ms, [&](platform::Nanos now) { runner.step(now); });
+  stack.add_loop("storage", 200ms, 200ms, [&](platform::Nanos) { recorder.step(frames); });
 
-  hal::sim::CoverageEvaluator coverage(world, target);
+  // Evaluation, outside the onboard stack: what the camera has seen (live, for the progress
+  // line), and how much of the true surface each prediction reaches.
+  hal::sim::CoverageEvaluator coverage(world, target, {.max_range = scan_config.coverage.max_range});
+  drop_ground_faces(coverage);
+  const PredictionScorer scorer(world, target);
+  std::vector<TimedValue> predicted_curve;
+  std::uint64_t scored_prediction = 0;
+
   std::printf("flyco-sim: scene '%s' (%zu objects), prompt \"%s\"; ground station %s\n", scene.name.c_str(), scene.objects.size(),
               prompt.text.c_str(), opt.onboard_only ? "off (onboard predictor only)" : "on the simulated link");
   write_first_frame(stack, scene, out / "first_frame.png");
@@ -132,27 +153,32 @@ int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world,
   }
   const auto wall_start = std::chrono::steady_clock::now();
   platform::Nanos next_view{0}, next_line{0};
-  std::ofstream timeline(out / "coverage.csv");
-  timeline << "t_s,state,coverage_true,coverage_predicted,predictions,viewpoints_left,speed_mps\n";
+  std::ofstream timeline(out / "timeline.csv");
+  timeline << kTimelineHeader << "\n";
   double min_clearance = 1e9;
   const platform::Nanos end = stack.run_until(
       [&] {
         const platform::Nanos now = stack.clock().now();
         const hal::sim::VehicleState& v = stack.sim().vehicle();
         if (v.flight == hal::FlightState::kInAir) min_clearance = std::min(min_clearance, world.clearance(v.position, 5.0));
-        if (now >= next_view) {  // ground-truth coverage at 2 Hz
+        if (now >= next_view) {  // the timeline at 2 Hz
           const ScanFigures f = scan.figures();
           if (v.flight == hal::FlightState::kInAir) coverage.observe(stack.sim().camera_pose(), stack.sim().camera_intrinsics());
-          timeline << to_s(now) << "," << mission::to_string(runner.state()) << "," << coverage.completeness() << ","
-                   << f.predicted_coverage << "," << f.predictions << "," << f.viewpoints_left << ","
-                   << std::hypot(v.velocity.x, v.velocity.y, v.velocity.z) << "\n";
+          if (const auto p = scan.prediction(); p != nullptr && p->request_id != scored_prediction) {
+            scored_prediction = p->request_id;
+            predicted_curve.push_back({to_s(now), scorer.score(p->surface.points)});
+          }
+          timeline << to_s(now) << "," << mission::to_string(runner.state()) << "," << v.position.x << "," << v.position.y << ","
+                   << v.position.z << "," << std::hypot(v.velocity.x, v.velocity.y, v.velocity.z) << "," << coverage.completeness()
+                   << "," << f.predicted_coverage << "," << f.predictions << "," << f.viewpoints_left << "," << recorder.kept() << "\n";
           next_view = now + 500ms;
         }
         if (now >= next_line) {
           const ScanFigures f = scan.figures();
-          std::printf("\r  t=%6.1f s  %-15s  coverage %5.1f %% (onboard estimate %5.1f %%)  predictions %3llu%s  viewpoints left %3d   ",
+          std::printf("\r  t=%6.1f s  %-15s  camera has seen %5.1f %% (onboard estimate %5.1f %%)  images %4llu  predictions %3llu%s  viewpoints left %3d   ",
                       to_s(now), mission::to_string(runner.state()), 100 * coverage.completeness(), 100 * f.predicted_coverage,
-                      static_cast<unsigned long long>(f.predictions), f.on_fallback ? " (onboard)" : "", f.viewpoints_left);
+                      static_cast<unsigned long long>(recorder.kept()), static_cast<unsigned long long>(f.predictions),
+                      f.on_fallback ? " (onboard)" : "", f.viewpoints_left);
           std::fflush(stdout);
           next_line = now + 1s;
         }
@@ -162,58 +188,64 @@ int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world,
       seconds(opt.max_time_s));
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   stack.stop();
+  recorder.close();
+  timeline.close();
   std::printf("\n");
 
-  // Delivery.
+  // Delivery: the map, the target cloud, the images' model (already on storage), the report.
   const mapping::MappingStage& mapped = *stack.mapping();
-  const platform::Status written = write_mission_map(stack, octree, out / "map");
+  std::vector<std::string> problems;
+  const auto note = [&](const platform::Status& s) {
+    if (!s.is_ok()) problems.push_back(s.message());
+    return s.is_ok();
+  };
+  note(write_mission_map(stack, octree, out / "map"));
+  note(write_target_cloud(mapped.targets(), out / "target.ply"));
+  const DeliveryEvaluation delivered = evaluate_delivery(world, target, out, recorder.images(), scan_config.coverage.max_range);
+  note(delivered.model);
+  PlotInputs plots;
+  plots.timeline_csv = out / "timeline.csv";
+  plots.target_points = scorer.truth();
+  plots.observed = delivered.curve;
+  if (!plots.observed.empty()) plots.observed.push_back({to_s(end), delivered.completeness});  // flat to the end of the flight
+  plots.predicted = predicted_curve;
+  plots.global_ms = &global_latency.samples();
+  plots.local_ms = &local_latency.samples();
+  note(write_plots(out, plots));
   mission::MissionStateMachine& machine = runner.machine();
-  machine.delivery_finished(end, written.is_ok());
+  machine.delivery_finished(end, problems.empty());
+  for (const std::string& p : problems) std::fprintf(stderr, "flyco-sim: delivery: %s\n", p.c_str());
 
   const auto& v = stack.sim().vehicle();
   const bool landed = machine.state() == mission::MissionState::kDone && machine.outcome() != mission::Reason::kNone && !v.collided &&
                       v.flight == hal::FlightState::kOnGround;
   const double flight_s = runner.landed_time().count() > 0 ? to_s(runner.landed_time() - runner.take_off_time()) : to_s(end);
-  const prediction::PredictionClientStats& ps = scan.client().stats();
-  const hal::LidarCounters lidar = stack.lidar().counters();
-  const planning::GlobalStageStats& gs = scan.stage().stats();
-  const planning::LocalStageStats& ls = stack.local_flight()->planner().stats();
-  std::ofstream report(out / "report.json");
-  report << "{\n  \"scene\": \"" << scene.name << "\",\n  \"flight\": \"scan mission\",\n"
-         << "  \"result\": \"" << (v.collided ? "collision" : landed ? "landed" : "did not land") << "\",\n"
-         << "  \"outcome\": \"" << mission::to_string(machine.outcome()) << "\",\n"
-         << "  \"flight_time_s\": " << flight_s << ",\n  \"simulated_s\": " << to_s(end) << ",\n  \"wall_s\": " << wall_s << ",\n"
-         << "  \"coverage_true\": " << coverage.completeness() << ",\n"
-         << "  \"coverage_onboard_estimate\": " << scan.figures().predicted_coverage << ",\n"
-         << "  \"closest_approach_m\": " << min_clearance << ",\n"
-         << "  \"collided_with\": \"" << (v.collided ? object_name(world, v.collided_with) : "") << "\",\n"
-         << "  \"battery_left\": " << v.battery << ",\n"
-         << "  \"prediction\": {\"requests\": " << ps.requests_sent << ", \"ground_answers\": " << ps.responses_accepted
-         << ", \"onboard_runs\": " << ps.fallback_runs << ", \"timeouts\": " << ps.timeouts << ", \"to_fallback\": " << ps.switches_to_fallback
-         << ", \"to_ground\": " << ps.switches_to_ground << ", \"link_lost_messages\": " << link.lost() << "},\n"
-         << "  \"global_planner\": {\"cycles\": " << gs.cycles << ", \"failures\": " << gs.failures << ", \"max_ms\": " << gs.max_ms << "},\n"
-         << "  \"local_planner\": {\"cycles\": " << ls.cycles << ", \"failures\": " << ls.failures << ", \"brakes\": " << ls.brakes
-         << ", \"viewpoints_passed\": " << ls.viewpoints_passed << ", \"max_ms\": " << ls.max_ms << "},\n"
-         << "  \"mapping\": {\"scans\": " << mapped.counters().scans << ", \"target_voxels\": " << mapped.targets().voxel_count()
-         << ", \"ring_drops\": " << stack.mapping_drops() << "},\n"
-         << "  \"lidar\": {\"packets\": " << lidar.packets << ", \"lost\": " << lidar.lost << ", \"crc_errors\": " << lidar.crc_errors
-         << ", \"malformed\": " << lidar.malformed << "},\n"
-         << "  \"events\": [\n";
-  for (std::uint64_t i = machine.first_event(); i < machine.event_count(); ++i) {
-    const mission::MissionEvent& e = machine.event(i);
-    report << "    {\"t_s\": " << to_s(e.t) << ", \"from\": \"" << mission::to_string(e.from) << "\", \"to\": \""
-           << mission::to_string(e.to) << "\", \"reason\": \"" << mission::to_string(e.reason) << "\"}"
-           << (i + 1 < machine.event_count() ? "," : "") << "\n";
-  }
-  report << "  ]\n}\n";
-  std::printf("flyco-sim: %s (%s) after %.1f s of flight, %.1f s simulated in %.1f s; target coverage %.1f %%, closest approach %.2f m\n",
-              v.collided ? "COLLISION" : landed ? "landed" : "DID NOT LAND", mission::to_string(machine.outcome()), flight_s, to_s(end),
-              wall_s, 100 * coverage.completeness(), min_clearance);
-  std::printf("flyco-sim: %llu predictions (%llu from the ground, %llu onboard); %llu global cycles; %u viewpoints passed\n",
-              static_cast<unsigned long long>(scan.figures().predictions), static_cast<unsigned long long>(ps.responses_accepted),
-              static_cast<unsigned long long>(ps.fallback_runs), static_cast<unsigned long long>(gs.cycles), ls.viewpoints_passed);
-  std::printf("flyco-sim: wrote %s/{first_frame.png,report.json,coverage.csv,mission.log,map.bt,map_target.bt}\n", opt.out.c_str());
-  return landed ? 0 : 1;
+  const bool success = landed && flight_s <= 1500.0 && min_clearance >= 0.55;  // the paper's success, the issue's contact radius
+  ScanReport r;
+  r.scene = scene.name;
+  r.result = v.collided ? "collision" : landed ? "landed" : "did not land";
+  r.outcome = mission::to_string(machine.outcome());
+  r.success = success;
+  r.flight_s = flight_s;
+  r.simulated_s = to_s(end);
+  r.wall_s = wall_s;
+  r.completeness = delivered.completeness;
+  r.surface_cells = delivered.surface_cells;
+  r.images = delivered.images;
+  r.image_bytes = recorder.stats().bytes;
+  r.camera_seen = coverage.completeness();
+  r.onboard_estimate = scan.figures().predicted_coverage;
+  r.final_prediction = predicted_curve.empty() ? 0.0 : predicted_curve.back().value;
+  r.min_clearance = min_clearance;
+  r.collided_with = v.collided ? object_name(world, v.collided_with) : "";
+  r.battery = v.battery;
+  r.delivery_problems = problems;
+  write_scan_report(out, r, scan, stack, link, machine);
+  std::printf("flyco-sim: %s (%s) after %.1f s of flight, %.1f s simulated in %.1f s; completeness %.1f %% (%zu images), closest approach %.2f m\n",
+              r.result.c_str(), r.outcome.c_str(), flight_s, to_s(end), wall_s, 100 * delivered.completeness, delivered.images, min_clearance);
+  std::printf("flyco-sim: delivery in %s/: images/ + COLMAP model, target.ply, map.bt, mission.log, report.json, report.md, plots/%s\n",
+              opt.out.c_str(), problems.empty() ? "" : " (INCOMPLETE, see above)");
+  return landed && problems.empty() ? 0 : 1;
 }
 
 }  // namespace flyco::sim_app

@@ -6,6 +6,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "flyco/delivery/point_cloud_ply.hpp"
+
 namespace flyco::sim_app {
 
 hal::sim::SimulatorConfig simulator_config(const hal::sim::Scene& scene) {
@@ -61,6 +63,18 @@ platform::Status write_mission_map(LockstepStack& stack, mapping::MissionOctree&
   platform::Status written = octree.write(base.string());
   if (!written) std::fprintf(stderr, "flyco-sim: %s\n", written.message().c_str());
   return written;
+}
+
+platform::Status write_target_cloud(const mapping::TargetMap& targets, const std::filesystem::path& path) {
+  std::vector<mapping::TargetVoxel> voxels;
+  targets.export_voxels(voxels);
+  std::vector<Eigen::Vector3f> points;
+  std::vector<float> shares;
+  for (const mapping::TargetVoxel& v : voxels) {
+    points.push_back(v.centre);
+    shares.push_back(v.share);
+  }
+  return delivery::write_point_cloud_ply(path, points, shares, "target_share");
 }
 
 }  // namespace flyco::sim_app

@@ -24,5 +24,7 @@ void write_first_frame(LockstepStack& stack, const hal::sim::Scene& scene, const
 // After stop(): the map still in the window and the target map into `octree`, written as
 // `base`.bt and `base`_target.bt; an error is also printed.
 platform::Status write_mission_map(LockstepStack& stack, mapping::MissionOctree& octree, const std::filesystem::path& base);
+// The mission's target cloud (voxel centres with their target share) as PLY.
+platform::Status write_target_cloud(const mapping::TargetMap& targets, const std::filesystem::path& path);
 
 }  // namespace flyco::sim_app

@@ -2,7 +2,8 @@
 // Scenario (issue "The closed loop", item 7): the real flyco-sim binary flies one short mission
 // end to end on the small scene (a shed, a pine, one seed): prompt, take-off, the closed loop,
 // return, landing; it must land without contact, have covered most of the shed, and write the
-// delivery folder complete. The scan is cut at 150 s (the mission's scan time limit, the same
+// delivery folder complete (images with their COLMAP model, target cloud, map, log, report and
+// plots). The scan is cut at 150 s (the mission's scan time limit, the same
 // path as its own 900 s default) so that the run stays within a few minutes.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -43,9 +44,21 @@ TEST(FlycoSimMission, FliesTheSmallSceneLandsAndDelivers) {
   EXPECT_NE(report.find("\"result\": \"landed\""), std::string::npos) << report;
   EXPECT_EQ(report.find("\"collided_with\": \"shed\""), std::string::npos) << report;
   EXPECT_GE(number_after(report, "closest_approach_m"), 0.55) << report;
-  EXPECT_GT(number_after(report, "coverage_true"), 0.5) << "the scan covered the shed: " << report;
-  for (const char* file : {"first_frame.png", "coverage.csv", "mission.log", "map.bt", "map_target.bt", "report.json"})
+  EXPECT_NE(report.find("\"success\": true"), std::string::npos) << report;
+  EXPECT_GT(number_after(report, "completeness"), 0.6) << "two delivered images saw most of the shed: " << report;
+  EXPECT_GE(number_after(report, "images"), 20) << report;
+  EXPECT_NE(report.find("\"delivery_problems\": []"), std::string::npos) << report;
+  // The delivery folder, complete: the images and their COLMAP model, the target cloud, the
+  // map, the log, the report with its plots.
+  for (const char* file : {"first_frame.png", "timeline.csv", "mission.log", "map.bt", "map_target.bt", "report.json", "report.md",
+                           "cameras.txt", "images.txt", "points3D.txt", "target.ply", "images/000001.jpg", "plots/trajectory_top.png",
+                           "plots/trajectory_side.png", "plots/completeness.png", "plots/speed.png", "plots/latency.png"})
     EXPECT_GT(fs::exists(out / file) ? fs::file_size(out / file) : 0U, 100U) << file;
+  const std::string images = read(out / "images.txt");
+  std::size_t entries = 0;
+  for (std::size_t at = images.find(".jpg\n"); at != std::string::npos; at = images.find(".jpg\n", at + 1)) ++entries;
+  EXPECT_EQ(double(entries), number_after(report, "images")) << "one model entry per delivered image";
+  EXPECT_NE(read(out / "report.md").find("![completeness](plots/completeness.png)"), std::string::npos);
   fs::remove_all(out);
   fs::remove(log);
 }

@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "delivery_evaluation.hpp"
+
+#include <algorithm>
+#include <unordered_map>
+
+#include "flyco/delivery/colmap_model.hpp"
+
+namespace flyco::sim_app {
+
+void drop_ground_faces(hal::sim::CoverageEvaluator& evaluator) {
+  evaluator.restrict_to([](const hal::sim::SurfaceSample& s) { return !(s.position[2] < 0.3F && s.normal[2] < -0.5F); });
+}
+
+DeliveryEvaluation evaluate_delivery(const hal::sim::World& world, std::uint32_t target, const std::filesystem::path& dir,
+                                     const std::vector<delivery::RecordedImage>& recorded, double camera_range_m) {
+  DeliveryEvaluation e;
+  hal::sim::CoverageConfig config;
+  config.grid = 0.05;
+  config.max_range = camera_range_m;
+  config.max_incidence_deg = 70.0;
+  config.min_views = 2;
+  hal::sim::CoverageEvaluator evaluator(world, target, config);
+  drop_ground_faces(evaluator);
+  e.surface_cells = evaluator.cell_count();
+  delivery::ColmapModel model;
+  e.model = read_colmap_model(dir, model);
+  if (!e.model.is_ok()) return e;
+  std::unordered_map<std::uint32_t, double> time_of;
+  for (const auto& r : recorded) time_of[r.colmap.id] = 1e-9 * double(r.t.count());
+  std::sort(model.images.begin(), model.images.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  hal::CameraIntrinsics K = model.camera;
+  for (const delivery::ColmapImage& image : model.images) {
+    hal::sim::SensorPose pose;
+    const Eigen::Vector3d c = image.world_from_camera.translation();
+    pose.position = {c.x(), c.y(), c.z()};
+    const Eigen::Matrix3d R = image.world_from_camera.linear();
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) pose.rotation[3 * r + k] = R(r, k);
+    evaluator.observe(pose, K);
+    const auto t = time_of.find(image.id);
+    e.curve.push_back({t != time_of.end() ? t->second : double(e.curve.size()), evaluator.grid_completeness()});
+  }
+  e.images = model.images.size();
+  e.completeness = evaluator.grid_completeness();
+  return e;
+}
+
+PredictionScorer::PredictionScorer(const hal::sim::World& world, std::uint32_t target, double tolerance_m)
+    : tolerance_(float(tolerance_m)) {
+  hal::sim::CoverageConfig config;
+  config.grid = 0.2;
+  hal::sim::CoverageEvaluator surface(world, target, config);
+  drop_ground_faces(surface);
+  for (const auto& s : surface.samples()) truth_.emplace_back(s.position[0], s.position[1], s.position[2]);
+}
+
+double PredictionScorer::score(const std::vector<Eigen::Vector3f>& predicted) const {
+  if (truth_.empty() || predicted.empty()) return 0.0;
+  planning::PointKdTree tree;
+  tree.build(predicted);
+  std::size_t reached = 0;
+  for (const Eigen::Vector3f& p : truth_) reached += (tree.point(tree.nearest(p)) - p).norm() <= tolerance_;
+  return double(reached) / double(truth_.size());
+}
+
+}  // namespace flyco::sim_app

@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "scan_report.hpp"
+
+#include <cstdio>
+#include <fstream>
+
+#include "mission_report.hpp"
+
+namespace flyco::sim_app {
+namespace {
+
+double to_s(platform::Nanos t) { return 1e-9 * double(t.count()); }
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+}  // namespace
+
+void write_scan_report(const std::filesystem::path& out, const ScanReport& r, const ScanLoop& scan, LockstepStack& stack,
+                       const SimGroundLink& link, const mission::MissionStateMachine& machine) {
+  const prediction::PredictionClientStats& ps = scan.client().stats();
+  const hal::LidarCounters lidar = stack.lidar().counters();
+  const planning::GlobalStageStats& gs = scan.stage().stats();
+  const planning::LocalStageStats& ls = stack.local_flight()->planner().stats();
+  const mapping::MappingStage& mapped = *stack.mapping();
+  std::ofstream report(out / "report.json");
+  report << "{\n  \"scene\": " << json_string(r.scene) << ",\n  \"flight\": \"scan mission\",\n"
+         << "  \"result\": " << json_string(r.result) << ",\n"
+         << "  \"outcome\": " << json_string(r.outcome) << ",\n"
+         << "  \"success\": " << (r.success ? "true" : "false") << ",\n"
+         << "  \"flight_time_s\": " << r.flight_s << ",\n  \"simulated_s\": " << r.simulated_s << ",\n  \"wall_s\": " << r.wall_s << ",\n"
+         << "  \"completeness\": " << r.completeness << ",\n"
+         << "  \"completeness_definition\": \"0.05 m cells of the true surface seen by >= 2 delivered images, <= 70 deg incidence, within the camera range\",\n"
+         << "  \"surface_cells\": " << r.surface_cells << ",\n"
+         << "  \"images\": " << r.images << ",\n  \"image_bytes\": " << r.image_bytes << ",\n"
+         << "  \"camera_seen\": " << r.camera_seen << ",\n"
+         << "  \"coverage_onboard_estimate\": " << r.onboard_estimate << ",\n"
+         << "  \"final_prediction_completeness\": " << r.final_prediction << ",\n"
+         << "  \"closest_approach_m\": " << r.min_clearance << ",\n"
+         << "  \"collided_with\": " << json_string(r.collided_with) << ",\n"
+         << "  \"battery_left\": " << r.battery << ",\n"
+         << "  \"delivery_problems\": [";
+  for (std::size_t i = 0; i < r.delivery_problems.size(); ++i) report << (i ? ", " : "") << json_string(r.delivery_problems[i]);
+  report << "],\n"
+         << "  \"prediction\": {\"requests\": " << ps.requests_sent << ", \"ground_answers\": " << ps.responses_accepted
+         << ", \"onboard_runs\": " << ps.fallback_runs << ", \"timeouts\": " << ps.timeouts << ", \"to_fallback\": " << ps.switches_to_fallback
+         << ", \"to_ground\": " << ps.switches_to_ground << ", \"link_lost_messages\": " << link.lost() << "},\n"
+         << "  \"global_planner\": {\"cycles\": " << gs.cycles << ", \"failures\": " << gs.failures << ", \"max_ms\": " << gs.max_ms << "},\n"
+         << "  \"local_planner\": {\"cycles\": " << ls.cycles << ", \"failures\": " << ls.failures << ", \"brakes\": " << ls.brakes
+         << ", \"viewpoints_passed\": " << ls.viewpoints_passed << ", \"max_ms\": " << ls.max_ms << "},\n"
+         << "  \"mapping\": {\"scans\": " << mapped.counters().scans << ", \"target_voxels\": " << mapped.targets().voxel_count()
+         << ", \"ring_drops\": " << stack.mapping_drops() << "},\n"
+         << "  \"lidar\": {\"packets\": " << lidar.packets << ", \"lost\": " << lidar.lost << ", \"crc_errors\": " << lidar.crc_errors
+         << ", \"malformed\": " << lidar.malformed << "},\n"
+         << "  \"events\": [\n";
+  for (std::uint64_t i = machine.first_event(); i < machine.event_count(); ++i) {
+    const mission::MissionEvent& e = machine.event(i);
+    report << "    {\"t_s\": " << to_s(e.t) << ", \"from\": \"" << mission::to_string(e.from) << "\", \"to\": \""
+           << mission::to_string(e.to) << "\", \"reason\": \"" << mission::to_string(e.reason) << "\"}"
+           << (i + 1 < machine.event_count() ? "," : "") << "\n";
+  }
+  report << "  ]\n}\n";
+
+  std::vector<std::pair<std::string, std::string>> rows{
+      {"Result", r.result + " (" + r.outcome + ")" + (r.success ? ", success" : ", not a success")},
+      {"Flight time (take-off to landing)", fixed(r.flight_s, 1) + " s"},
+      {"Information completeness", fixed(100 * r.completeness, 1) + " % of " + std::to_string(r.surface_cells) + " cells (0.05 m)"},
+      {"Delivered images", std::to_string(r.images) + " (" + fixed(double(r.image_bytes) / 1e6, 1) + " MB)"},
+      {"Last prediction's shape completeness", fixed(100 * r.final_prediction, 1) + " %"},
+      {"Onboard coverage estimate", fixed(100 * r.onboard_estimate, 1) + " % of the predicted surface"},
+      {"Closest approach to any object", fixed(r.min_clearance, 2) + " m"},
+      {"Predictions", std::to_string(ps.responses_accepted) + " from the ground station, " + std::to_string(ps.fallback_runs) + " onboard"},
+      {"Battery left", fixed(100 * r.battery, 0) + " %"},
+      {"Simulated / wall time", fixed(r.simulated_s, 1) + " s / " + fixed(r.wall_s, 1) + " s"},
+  };
+  std::vector<std::string> notes;
+  if (!r.collided_with.empty()) notes.push_back("Collided with " + r.collided_with + ".");
+  for (const std::string& p : r.delivery_problems) notes.push_back("Delivery problem: " + p);
+  notes.push_back("Completeness: a 0.05 m cell of the true target surface counts when at least two delivered images see it in line of "
+                  "sight, within the camera range, at no more than 70 degrees incidence (paper, 'Comparisons with State-of-the-Art Methods').");
+  write_markdown_summary(out, "FlyCo scan mission: " + r.scene, rows, notes);
+}
+
+}  // namespace flyco::sim_app

@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The scan mission's report: report.json (every figure, the stages' counters, the mission's
+// events) and report.md (the summary a person reads first, with the plots).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "flyco/mission/mission_state_machine.hpp"
+#include "lockstep_stack.hpp"
+#include "scan_loop.hpp"
+#include "sim_ground_link.hpp"
+
+namespace flyco::sim_app {
+
+struct ScanReport {
+  std::string scene, result, outcome, collided_with;
+  bool success = false;          // landed, no contact within 0.55 m, within 1500 s
+  double flight_s = 0, simulated_s = 0, wall_s = 0;
+  double completeness = 0;       // the paper's measure from the delivered images
+  std::size_t surface_cells = 0;
+  std::size_t images = 0;
+  std::uint64_t image_bytes = 0;
+  double camera_seen = 0;        // share of the surface the camera saw once (live evaluator)
+  double onboard_estimate = 0;   // the mission's own coverage of its predicted surface
+  double final_prediction = 0;   // shape completeness of the last prediction
+  double min_clearance = 0, battery = 0;
+  std::vector<std::string> delivery_problems;
+};
+
+void write_scan_report(const std::filesystem::path& out, const ScanReport& r, const ScanLoop& scan, LockstepStack& stack,
+                       const SimGroundLink& link, const mission::MissionStateMachine& machine);
+
+}  // namespace flyco::sim_app
