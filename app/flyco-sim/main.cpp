@@ -33,13 +33,14 @@ struct Options {
 };
 
 const char* kUsage =
-    "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--hover S]\n"
+    "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--hover S]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
     "  --max-scan S          scanning time after which the mission returns (default 900)\n"
     "  --onboard-only        no ground station: the onboard predictor from the start\n"
     "  --link-outage FROM:TO the ground link is down from FROM to TO s of simulated time\n"
+    "  --seed N              benchmark seed: moves the take-off point, the user's box, sensor noise and model failures (0: as written)\n"
     "  --hover S             fly the systems check (take-off, S s hover with a gimbal sweep, landing)\n";
 
 bool number(const std::string& option, const std::string& v, double lo, double hi, double& out) {
@@ -57,13 +58,21 @@ bool parse(int argc, char** argv, Options& o) {
     const std::string a = argv[i];
     if (a == "--onboard-only") {
       o.mission.onboard_only = true;
-    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage") && i + 1 < argc) {
+    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;
       if (a == "--out") o.out = v;
       if (a == "--hover" && !number(a, v, 0, 3600, o.hover_seconds)) return false;
       if (a == "--max-time" && !number(a, v, 0, 100000, o.mission.max_time_s)) return false;
       if (a == "--max-scan" && !number(a, v, 10, 36000, o.mission.mission.max_scan_s)) return false;
+      if (a == "--seed") {
+        char* end = nullptr;
+        o.mission.seed = std::strtoull(v.c_str(), &end, 10);
+        if (v.empty() || v[0] == '-' || end == v.c_str() || *end != '\0') {
+          std::fprintf(stderr, "flyco-sim: --seed: expected a non-negative integer, got '%s'\n", v.c_str());
+          return false;
+        }
+      }
       if (a == "--link-outage") {
         const std::size_t colon = v.find(':');
         double from = 0, to = 0;

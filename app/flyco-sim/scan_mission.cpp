@@ -16,6 +16,7 @@
 #include "lockstep_stack.hpp"
 #include "mission_report.hpp"
 #include "scan_report.hpp"
+#include "scene_seed.hpp"
 #include "scene_setup.hpp"
 #include "mission_runner.hpp"
 #include "scan_loop.hpp"
@@ -69,21 +70,31 @@ void write_refusal(const fs::path& out, const hal::sim::Scene& scene, const std:
 
 }  // namespace
 
-int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world, std::uint32_t target,
+int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::World& world, std::uint32_t target,
                      const ScanMissionOptions& opt) {
   const fs::path out(opt.out);
+  if (platform::Status s = mission::validate(opt.mission); !s.is_ok()) {
+    std::fprintf(stderr, "flyco-sim: %s\n", s.message().c_str());
+    return 2;
+  }
+  hal::sim::Scene scene = seeded_scene(scene_as_written, world, opt.seed);
+  LockstepStack stack(world, simulator_config(scene));
+  if (opt.seed != 0) {
+    // The user draws the box on the first frame the drone sends from where it stands.
+    hal::sim::RenderedImage first;
+    stack.sim().render({.colour = false, .object_ids = true}, first);
+    if (const auto box = seeded_box(first, target, opt.seed)) {
+      scene.prompt.box = *box;
+      scene.prompt.clicks.clear();
+    }
+  }
   const mission::MissionPrompt prompt = mission_prompt(scene.prompt);
   if (platform::Status s = mission::check_prompt(prompt, scene.camera.width, scene.camera.height); !s.is_ok()) {
     std::fprintf(stderr, "flyco-sim: %s; not taking off\n", s.message().c_str());
     write_refusal(out, scene, s.message());
     return 2;
   }
-  if (platform::Status s = mission::validate(opt.mission); !s.is_ok()) {
-    std::fprintf(stderr, "flyco-sim: %s\n", s.message().c_str());
-    return 2;
-  }
 
-  LockstepStack stack(world, simulator_config(scene));
   // The mission log (delivered with the data): every stage's records, stamped with simulated
   // time, written by a thread of its own so no stage waits for the file.
   MissionLog log(stack.clock(), out / "mission.log");
@@ -223,6 +234,7 @@ int run_scan_mission(const hal::sim::Scene& scene, const hal::sim::World& world,
   const bool success = landed && flight_s <= 1500.0 && min_clearance >= 0.55;  // the paper's success, the contact radius
   ScanReport r;
   r.scene = scene.name;
+  r.seed = opt.seed;
   r.result = v.collided ? "collision" : landed ? "landed" : "did not land";
   r.outcome = mission::to_string(machine.outcome());
   r.success = success;

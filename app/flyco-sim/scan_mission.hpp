@@ -20,6 +20,7 @@ struct ScanMissionOptions {
   double max_time_s = 1500;  // simulated; the paper's success limit
   bool onboard_only = false;  // no ground station: the onboard predictor from the start
   std::vector<std::pair<double, double>> link_outages;  // s, simulated: the ground link down
+  std::uint64_t seed = 0;  // 0: the scene as written; else take-off, box, noise and model failures drawn from it
   mission::MissionConfig mission;
 };
 
