@@ -10,7 +10,8 @@ build_packages=(
   build-essential cmake ninja-build ccache git pkg-config
   clang libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for the fuzz preset
   googletest libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox                # the PNG plots of flyco-sim's mission report
+  gnuplot-nox                # the PNG plots of flyco-sim's mission report and the mission benchmark
+  nlohmann-json3-dev         # reading the missions' report.json in tests/bench/bench_missions
 )
 # Libraries the onboard code links (header-only ones cross-build for free).
 library_packages=(

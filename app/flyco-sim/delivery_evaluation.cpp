@@ -7,6 +7,9 @@
 #include "flyco/delivery/colmap_model.hpp"
 
 namespace flyco::sim_app {
+namespace {
+constexpr std::size_t kMaxTruth = 20000;
+}  // namespace
 
 void drop_ground_faces(hal::sim::CoverageEvaluator& evaluator) {
   evaluator.restrict_to([](const hal::sim::SurfaceSample& s) { return !(s.position[2] < 0.3F && s.normal[2] < -0.5F); });
@@ -52,7 +55,13 @@ PredictionScorer::PredictionScorer(const hal::sim::World& world, std::uint32_t t
   config.grid = 0.2;
   hal::sim::CoverageEvaluator surface(world, target, config);
   drop_ground_faces(surface);
-  for (const auto& s : surface.samples()) truth_.emplace_back(s.position[0], s.position[1], s.position[2]);
+  // At most kMaxTruth points, evenly strided: the score runs on the lockstep driver's thread,
+  // and a large structure at 0.2 m has hundreds of thousands.
+  const std::size_t stride = std::max<std::size_t>(1, (surface.samples().size() + kMaxTruth - 1) / kMaxTruth);
+  for (std::size_t i = 0; i < surface.samples().size(); i += stride) {
+    const auto& s = surface.samples()[i];
+    truth_.emplace_back(s.position[0], s.position[1], s.position[2]);
+  }
 }
 
 double PredictionScorer::score(const std::vector<Eigen::Vector3f>& predicted) const {

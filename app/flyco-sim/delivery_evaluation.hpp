@@ -40,8 +40,8 @@ void drop_ground_faces(hal::sim::CoverageEvaluator& evaluator);
 DeliveryEvaluation evaluate_delivery(const hal::sim::World& world, std::uint32_t target, const std::filesystem::path& dir,
                                      const std::vector<delivery::RecordedImage>& recorded, double camera_range_m);
 
-// Shape completeness of predictions: the share of the true surface (sampled every 0.2 m or
-// so) that has a predicted point within `tolerance_m`.
+// Shape completeness of predictions: the share of the true surface (up to 20,000 points
+// spread evenly over it) that has a predicted point within `tolerance_m`.
 class PredictionScorer {
  public:
   PredictionScorer(const hal::sim::World& world, std::uint32_t target, double tolerance_m = 0.3);

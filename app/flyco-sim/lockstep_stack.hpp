@@ -92,6 +92,9 @@ class LockstepStack {
   void add_loop(const char* name, platform::Nanos period, platform::Nanos budget, std::function<void(platform::Nanos)> body) {
     extra_.push_back({name, period, budget, std::move(body), std::make_unique<platform::RateLoop>(clock_, period, budget)});
   }
+  // Before start(): runs on the local planner's thread before each of its cycles, its compute
+  // charged to that cycle (the benchmark's synchronous ablation runs global planning here).
+  void set_before_local_cycle(std::function<void(platform::Nanos)> hook) { before_local_ = std::move(hook); }
   // Before start(): the local planner's per-cycle CPU times go to `record` (the report's plot).
   void record_local_latency(LatencyRecord* record) { local_latency_ = record; }
   // Before start(): called on the mapping thread after each cycle (the scan loop's snapshots).
@@ -179,6 +182,7 @@ class LockstepStack {
                    [this](const std::atomic<bool>& stop) {
                      local_loop_.run(
                          [this](platform::LoopContext& ctx) {
+                           if (before_local_) before_local_(ctx.now());
                            if (local_latency_ != nullptr)
                              local_latency_->time(ctx.now(), [&] { local_->plan_cycle(ctx.now()); });
                            else
@@ -289,6 +293,7 @@ class LockstepStack {
   std::unique_ptr<SimPerception> perception_;
   std::unique_ptr<LocalFlight> local_;
   LatencyRecord* local_latency_ = nullptr;
+  std::function<void(platform::Nanos)> before_local_;
   struct ExtraLoop {
     const char* name;
     platform::Nanos period, budget;

@@ -33,7 +33,8 @@ struct Options {
 };
 
 const char* kUsage =
-    "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--hover S]\n"
+    "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N]\n"
+    "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous] [--hover S]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
@@ -41,6 +42,10 @@ const char* kUsage =
     "  --onboard-only        no ground station: the onboard predictor from the start\n"
     "  --link-outage FROM:TO the ground link is down from FROM to TO s of simulated time\n"
     "  --seed N              benchmark seed: moves the take-off point, the user's box, sensor noise and model failures (0: as written)\n"
+    "  --true-mesh FILE      upper bound: the target's true closed mesh is the prediction (e.g. tests/data/closed/)\n"
+    "  --no-consistency      ablation: the global planner's consistency steps off\n"
+    "  --free-viewpoints     ablation: the local planner may move the viewpoints like free waypoints\n"
+    "  --synchronous         ablation: global planning runs serially on the local planner's thread\n"
     "  --hover S             fly the systems check (take-off, S s hover with a gimbal sweep, landing)\n";
 
 bool number(const std::string& option, const std::string& v, double lo, double hi, double& out) {
@@ -58,10 +63,17 @@ bool parse(int argc, char** argv, Options& o) {
     const std::string a = argv[i];
     if (a == "--onboard-only") {
       o.mission.onboard_only = true;
-    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed") && i + 1 < argc) {
+    } else if (a == "--no-consistency") {
+      o.mission.consistency = false;
+    } else if (a == "--free-viewpoints") {
+      o.mission.viewpoints_fixed = false;
+    } else if (a == "--synchronous") {
+      o.mission.synchronous = true;
+    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;
       if (a == "--out") o.out = v;
+      if (a == "--true-mesh") o.mission.true_mesh = v;
       if (a == "--hover" && !number(a, v, 0, 3600, o.hover_seconds)) return false;
       if (a == "--max-time" && !number(a, v, 0, 100000, o.mission.max_time_s)) return false;
       if (a == "--max-scan" && !number(a, v, 10, 36000, o.mission.mission.max_scan_s)) return false;

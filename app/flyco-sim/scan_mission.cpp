@@ -17,6 +17,7 @@
 #include "mission_report.hpp"
 #include "scan_report.hpp"
 #include "scene_seed.hpp"
+#include "truth_predictor.hpp"
 #include "scene_setup.hpp"
 #include "mission_runner.hpp"
 #include "scan_loop.hpp"
@@ -103,12 +104,30 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   perception::SegmentedFrameBuffer& frames = stack.perception()->frames();
 
   // The ground station: its own predictor, behind the simulated link.
-  prediction::GeometricPredictor ground_predictor;
+  // The ground station: its own predictor, behind the simulated link; for the benchmark's
+  // upper bound, the true surface instead.
+  prediction::GeometricPredictor geometric;
+  std::unique_ptr<TruthPredictor> truth;
+  if (!opt.true_mesh.empty()) {
+    const hal::sim::SceneObject* t = nullptr;
+    for (const auto& o : scene.objects)
+      if (o.role == hal::sim::ObjectRole::kTarget) t = &o;
+    if (t == nullptr) {
+      std::fprintf(stderr, "flyco-sim: --true-mesh: the scene has no target object\n");
+      return 2;
+    }
+    if (auto s = TruthPredictor::load(opt.true_mesh, t->placement, truth); !s) {
+      std::fprintf(stderr, "flyco-sim: --true-mesh: %s\n", s.message().c_str());
+      return 2;
+    }
+  }
+  prediction::Predictor& ground_predictor = truth ? static_cast<prediction::Predictor&>(*truth) : geometric;
   SimGroundLink link(stack.clock(), ground_predictor);
   for (const auto& [from, to] : opt.link_outages) link.add_outage(seconds(from), seconds(to));
   if (opt.onboard_only) link.add_outage(0ns, seconds(1e9));
   ScanLoopConfig scan_config;
   scan_config.text = prompt.text;
+  scan_config.planner.consistency = opt.consistency;
   ScanLoop scan(scan_config, link, frames);
   MissionRunner runner(opt.mission, stack.fc(), scan, frames);
   // Among the scene's trees and walls the trajectory keeps the drone radius plus what tracking
@@ -117,6 +136,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   planning::LocalStageConfig local;
   local.planner.limits.clearance = 0.85;
   local.planner.astar.safe_radius = std::max(local.planner.astar.safe_radius, 1.0F);
+  local.planner.viewpoints_fixed = opt.viewpoints_fixed;
   stack.enable_local_flight(local, {}, runner.routes());
   runner.attach(*stack.local_flight(), [&stack] { return stack.packets(); });
 
@@ -133,7 +153,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   LatencyRecord global_latency(std::size_t(opt.max_time_s) + 16), local_latency(std::size_t(20 * opt.max_time_s) + 64);
   stack.record_local_latency(&local_latency);
   stack.add_loop("prediction", 100ms, 100ms, [&](platform::Nanos now) { scan.prediction_cycle(now); });
-  stack.add_loop("global", 1s, 1s, [&](platform::Nanos now) {
+  const auto global_cycle = [&](platform::Nanos now) {
     const hal::FcTelemetry t = stack.fc().telemetry();
     if (!t.valid || t.state != hal::FlightState::kInAir) return;
     const hal::GimbalAttitude g = stack.gimbal().attitude();
@@ -142,17 +162,32 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
     drone.pitch = g.valid ? float(g.pitch) : 0.0F;
     drone.yaw = float(hal::yaw_of(t.attitude) + (g.valid ? g.yaw : 0.0));
     global_latency.time(now, [&] { scan.global_cycle(drone, now); });
-  });
+  };
+  if (opt.synchronous) {
+    // The paper's ablation of the asynchronous framework: the local planner waits for each
+    // global cycle (run on its thread, once a second) before it plans again.
+    platform::Nanos next_global{0};
+    stack.set_before_local_cycle([&, next_global](platform::Nanos now) mutable {
+      if (now < next_global) return;
+      next_global = now + 1s;
+      global_cycle(now);
+    });
+  } else {
+    stack.add_loop("global", 1s, 1s, global_cycle);
+  }
   stack.add_loop("mission", 100ms, 20ms, [&](platform::Nanos now) { runner.step(now); });
   stack.add_loop("storage", 200ms, 200ms, [&](platform::Nanos) { recorder.step(frames); });
 
   // Evaluation, outside the onboard stack: what the camera has seen (live, for the progress
   // line), and how much of the true surface each prediction reaches.
-  hal::sim::CoverageEvaluator coverage(world, target, {.max_range = scan_config.coverage.max_range});
+  // The live measure samples at 0.1 m (a quarter of the samples of the delivery's 0.05 m grid):
+  // it runs at 2 Hz on the thread that drives the lockstep clock.
+  hal::sim::CoverageEvaluator coverage(world, target, {.grid = 0.1, .max_range = scan_config.coverage.max_range});
   drop_ground_faces(coverage);
   const PredictionScorer scorer(world, target);
   std::vector<TimedValue> predicted_curve;
   std::uint64_t scored_prediction = 0;
+  platform::Nanos next_score{0};  // predictions are scored at most every 5 s
 
   std::printf("flyco-sim: scene '%s' (%zu objects), prompt \"%s\"; ground station %s\n", scene.name.c_str(), scene.objects.size(),
               prompt.text.c_str(), opt.onboard_only ? "off (onboard predictor only)" : "on the simulated link");
@@ -175,8 +210,9 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
         if (now >= next_view) {  // the timeline at 2 Hz
           const ScanFigures f = scan.figures();
           if (v.flight == hal::FlightState::kInAir) coverage.observe(stack.sim().camera_pose(), stack.sim().camera_intrinsics());
-          if (const auto p = scan.prediction(); p != nullptr && p->request_id != scored_prediction) {
+          if (const auto p = scan.prediction(); p != nullptr && p->request_id != scored_prediction && now >= next_score) {
             scored_prediction = p->request_id;
+            next_score = now + 5s;
             predicted_curve.push_back({to_s(now), scorer.score(p->surface.points)});
           }
           timeline << to_s(now) << "," << mission::to_string(runner.state()) << "," << v.position.x << "," << v.position.y << ","
@@ -235,6 +271,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   ScanReport r;
   r.scene = scene.name;
   r.seed = opt.seed;
+  r.method = opt.method_name();
   r.result = v.collided ? "collision" : landed ? "landed" : "did not land";
   r.outcome = mission::to_string(machine.outcome());
   r.success = success;

@@ -20,7 +20,20 @@ struct ScanMissionOptions {
   double max_time_s = 1500;  // simulated; the paper's success limit
   bool onboard_only = false;  // no ground station: the onboard predictor from the start
   std::vector<std::pair<double, double>> link_outages;  // s, simulated: the ground link down
-  std::uint64_t seed = 0;  // 0: the scene as written; else take-off, box, noise and model failures drawn from it
+  std::uint64_t seed = 0;
+  // The benchmark's variants: the upper bound (the true closed surface as the prediction) and
+  // the paper's ablations.
+  std::string true_mesh;        // path of the target's closed mesh; empty: our predictors
+  bool consistency = true;      // false: consistency off (Algorithm 2's reuse, seeding, matching)
+  bool viewpoints_fixed = true; // false: viewpoints as free waypoints in the local planner
+  bool synchronous = false;     // true: global planning on the local planner's thread, serially
+  std::string method_name() const {
+    if (!true_mesh.empty()) return "upper-bound";
+    if (!consistency) return "no-consistency";
+    if (!viewpoints_fixed) return "free-viewpoints";
+    if (synchronous) return "synchronous";
+    return "ours";
+  }  // 0: the scene as written; else take-off, box, noise and model failures drawn from it
   mission::MissionConfig mission;
 };
 

@@ -42,7 +42,7 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
   const planning::LocalStageStats& ls = stack.local_flight()->planner().stats();
   const mapping::MappingStage& mapped = *stack.mapping();
   std::ofstream report(out / "report.json");
-  report << "{\n  \"scene\": " << json_string(r.scene) << ",\n  \"seed\": " << r.seed << ",\n  \"flight\": \"scan mission\",\n"
+  report << "{\n  \"scene\": " << json_string(r.scene) << ",\n  \"seed\": " << r.seed << ",\n  \"method\": " << json_string(r.method) << ",\n  \"flight\": \"scan mission\",\n"
          << "  \"result\": " << json_string(r.result) << ",\n"
          << "  \"outcome\": " << json_string(r.outcome) << ",\n"
          << "  \"success\": " << (r.success ? "true" : "false") << ",\n"

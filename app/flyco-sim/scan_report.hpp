@@ -17,6 +17,7 @@ namespace flyco::sim_app {
 struct ScanReport {
   std::string scene, result, outcome, collided_with;
   std::uint64_t seed = 0;
+  std::string method;
   bool success = false;          // landed, no contact within 0.55 m, within 1500 s
   double flight_s = 0, simulated_s = 0, wall_s = 0;
   double completeness = 0;       // the paper's measure from the delivered images

@@ -58,3 +58,13 @@ if(TARGET flyco-ground AND TARGET flyco_fake_cellular_link)
   target_include_directories(bench_prediction_link PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   add_dependencies(bench_prediction_link flyco-ground)
 endif()
+
+# The mission benchmark: runs flyco-sim per scene, method and seed (reads tests/bench/missions).
+if(TARGET flyco-sim)
+  find_package(nlohmann_json QUIET)
+  if(nlohmann_json_FOUND)
+    flyco_bench(bench_missions SOURCES bench_missions.cpp DEPS nlohmann_json::nlohmann_json flyco_tomlpp)
+    target_compile_definitions(bench_missions PRIVATE FLYCO_SIM_BINARY="$<TARGET_FILE:flyco-sim>" FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(bench_missions flyco-sim)
+  endif()
+endif()

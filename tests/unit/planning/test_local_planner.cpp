@@ -110,5 +110,32 @@ TEST(LocalPlanner, APointItCannotReachYetEndsTheHorizonShortOfIt) {
   EXPECT_LT((at - Eigen::Vector3d(9, 0, 2)).norm(), 2.1);
 }
 
+TEST(LocalPlanner, ADroneInsideTheClearanceMayFlyAwayButNotCloser) {
+  // A wall face at x = 5; the drone hovers 0.7 m from it, inside the 0.85 m clearance the
+  // trajectory must keep (a gust, or the wall seen late). Flying away is planned; every plan
+  // that kept 0.85 m from its first metre would be refused, and the drone would hover there.
+  const BoxWorld world({{{5.0, -5.0, 0.0}, {6.0, 5.0, 5.0}}});
+  LocalPlannerConfig config;
+  config.limits.clearance = 0.85;
+  LocalPlanner planner(config);
+  LocalState s;
+  s.position = {4.3, 0, 2};
+  GlobalPath path;
+  path.points[path.count++] = {1, 0, 2, 0, 0, 0};
+  path.cycle = 1;
+  const auto status = planner.plan(s, path, 0, world);
+  ASSERT_TRUE(status.is_ok()) << status.message();
+  EXPECT_NEAR(planner.stats().required_clearance, 0.68, 0.03);
+  EXPECT_GE(planner.stats().min_clearance, planner.stats().required_clearance);
+  // Towards the wall instead: refused, and the message says what was required.
+  path.points[0] = {4.6F, 3, 2, 0, 0, 0};
+  const auto closer = planner.plan(s, path, 0, world);
+  if (!closer.is_ok()) {
+    EXPECT_NE(closer.message().find("required"), std::string::npos) << closer.message();
+  } else {
+    EXPECT_GE(planner.stats().min_clearance, planner.stats().required_clearance) << "a plan that is kept never gets closer";
+  }
+}
+
 }  // namespace
 }  // namespace flyco::planning

@@ -65,7 +65,7 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
     double pitch = g.pitch, yaw = unwrap(g.yaw);
     if (!q.allFinite() || !std::isfinite(pitch) || !std::isfinite(yaw))
       return platform::Status::error("local planner: path point " + std::to_string(k) + " is not finite");
-    bool fixed = g.viewpoint >= 0;
+    bool fixed = config_.viewpoints_fixed && g.viewpoint >= 0;
     auto source = std::int32_t(k);
     const double leg = (q - at).norm();
     if (leg < 1e-3) continue;  // already there
@@ -159,8 +159,8 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
   // corner through a tree) gets the same second chance with the clearance it broke added to the
   // margin and the collision penalty four times as heavy.
   if (check(map)) return platform::Status::ok();
-  if (stats_.min_clearance < hard.clearance) {
-    soft.clearance += hard.clearance - stats_.min_clearance;
+  if (stats_.min_clearance < stats_.required_clearance) {
+    soft.clearance += stats_.required_clearance - stats_.min_clearance;
     TrajectoryWeights heavier = config_.weights;
     heavier.collision *= 4;
     cost_.set_weights(heavier);
@@ -180,7 +180,7 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
     return platform::Status::error("local planner: the optimiser found no finite trajectory");
   for (int attempt = 0;; ++attempt) {
     if (check(map)) return platform::Status::ok();
-    const bool dynamic_only = stats_.min_clearance >= hard.clearance;
+    const bool dynamic_only = stats_.min_clearance >= stats_.required_clearance;
     if (!dynamic_only || attempt == 2 || !cost_.stretch_time(1.02 * stats_.time_ratio)) return breach();
     ++stats_.stretches;
   }
@@ -216,6 +216,14 @@ bool LocalPlanner::check(const LocalPlannerMap& map) {
   const MincoSnap& traj = cost_.trajectory();
   const TrajectoryLimits& hard = config_.limits;
   stats_.min_clearance = 1e9;
+  // A drone already closer to something than the clearance (pushed by a gust, or an obstacle
+  // seen late) must still be allowed to fly away: it may not get any closer than it is now,
+  // rather than keep the whole clearance from its first metre. Else every plan is refused,
+  // it hovers where it is, and the planner-failure failsafe lands it there.
+  constexpr double kEscapeTolerance = 0.02;  // m, the map's interpolation between two samples
+  Eigen::Vector3d unused_gradient;
+  const double at_start = map.distance(traj.evaluate(0, 0.0, 0).head(3).transpose(), unused_gradient);
+  stats_.required_clearance = at_start < hard.clearance ? std::max(0.0, at_start - kEscapeTolerance) : hard.clearance;
   stats_.top_speed = stats_.top_gimbal_rate = stats_.time_ratio = 0;
   // The worst sample of each kind, so a breach is reported where it is worst.
   worst_ = {};
@@ -249,15 +257,15 @@ bool LocalPlanner::check(const LocalPlannerMap& map) {
           worst_.dynamic_at = p;
         }
     }
-  return stats_.min_clearance >= hard.clearance && stats_.time_ratio <= 1;
+  return stats_.min_clearance >= stats_.required_clearance && stats_.time_ratio <= 1;
 }
 
 platform::Status LocalPlanner::breach() const {
   // Strings only on the failure path: the check runs every cycle, and a breach it retries is
   // not reported.
-  if (stats_.min_clearance < config_.limits.clearance)
-    return platform::Status::error("local planner: clearance " + std::to_string(stats_.min_clearance) +
-                                   " m below the drone radius at " + where(worst_.clearance_at));
+  if (stats_.min_clearance < stats_.required_clearance)
+    return platform::Status::error("local planner: clearance " + std::to_string(stats_.min_clearance) + " m, below the " +
+                                   std::to_string(stats_.required_clearance) + " m required, at " + where(worst_.clearance_at));
   return platform::Status::error("local planner: " + std::string(worst_.dynamic_kind) + " limit broken by " +
                                  std::to_string(100 * (stats_.time_ratio - 1)) + "% (in time) at " + where(worst_.dynamic_at));
 }

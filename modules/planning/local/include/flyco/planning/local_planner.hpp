@@ -33,6 +33,9 @@ struct LocalPlannerConfig {
   LbfgsOptions lbfgs;
   AstarOptions astar;
   int check_samples_per_piece = 32;
+  // false: the paper's ablation "viewpoints as free waypoints" (the optimiser may move them
+  // like any other path point, so the camera no longer passes through them exactly).
+  bool viewpoints_fixed = true;
 };
 
 // The aircraft and gimbal now (world ENU; angles in rad). Replanning from the trajectory in use
@@ -52,6 +55,7 @@ struct LocalPlanStats {
   std::size_t points = 0, viewpoints = 0, astar_legs = 0;
   LbfgsResult optimiser;
   double top_speed = 0, top_gimbal_rate = 0, min_clearance = 0;
+  double required_clearance = 0;  // the limit's clearance, or less where the drone starts closer than that
   double time_ratio = 0;     // how much slower it must fly to keep every dynamic limit (<= 1: none broken)
   std::uint32_t reoptimised = 0;  // optimised again with tighter soft limits after a breach
   std::uint32_t stretches = 0;    // times the durations were stretched to keep them

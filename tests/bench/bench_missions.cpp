@@ -1,0 +1,283 @@
+// SPDX-License-Identifier: Apache-2.0
+// The mission benchmark (issue "The closed loop", item 6): flies the real flyco-sim over every
+// scene x method x seed, reads each run's report.json, and writes the paper-style table
+// (average, std, max, min of flight time and completeness; success rate) per scene and method,
+// the ratios against the better other method and the upper bound, every run as CSV, and a plot.
+//
+//   bench_missions [--setting quick|full] [--seeds N] [--scenes a,b] [--methods a,b] [--jobs N]
+//                  [--max-scan S] [--out DIR] [--manifest FILE]
+//
+// Methods: ours, upper-bound (the true closed mesh as the prediction), and the paper's planning
+// ablations: no-consistency, synchronous (global and local planning serial), free-viewpoints. quick = 5 seeds, full = 20 (seeds 1..N).
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SceneEntry {
+  std::string name;
+  fs::path file, true_mesh;
+};
+
+struct Run {
+  std::string scene, method;
+  int seed = 0;
+  fs::path out;
+  bool ran = false, success = false;
+  double flight_s = NAN, completeness = NAN, wall_s = NAN;
+  std::string result;
+};
+
+struct Options {
+  int seeds = 5;
+  std::vector<std::string> scenes, methods{"ours", "upper-bound", "no-consistency", "synchronous", "free-viewpoints"};
+  int jobs = 1;
+  double max_scan = 900;
+  fs::path out = "mission-benchmark";
+  fs::path manifest = fs::path(FLYCO_SOURCE_DIR) / "tests/bench/missions/scenes.toml";
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+bool parse(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "bench_missions: %s needs a value\n", a.c_str());
+      return false;
+    }
+    const std::string v = argv[++i];
+    if (a == "--setting") {
+      if (v != "quick" && v != "full") return std::fprintf(stderr, "bench_missions: --setting quick|full, got '%s'\n", v.c_str()), false;
+      o.seeds = v == "quick" ? 5 : 20;
+    } else if (a == "--seeds") {
+      o.seeds = std::atoi(v.c_str());
+    } else if (a == "--scenes") {
+      o.scenes = split(v);
+    } else if (a == "--methods") {
+      o.methods = split(v);
+    } else if (a == "--jobs") {
+      o.jobs = std::max(1, std::atoi(v.c_str()));
+    } else if (a == "--max-scan") {
+      o.max_scan = std::atof(v.c_str());
+    } else if (a == "--out") {
+      o.out = v;
+    } else if (a == "--manifest") {
+      o.manifest = v;
+    } else {
+      std::fprintf(stderr, "bench_missions: unknown option '%s'\n", a.c_str());
+      return false;
+    }
+  }
+  for (const std::string& m : o.methods)
+    if (m != "ours" && m != "upper-bound" && m != "no-consistency" && m != "synchronous" && m != "free-viewpoints")
+      return std::fprintf(stderr, "bench_missions: unknown method '%s'\n", m.c_str()), false;
+  if (o.seeds < 1) return std::fprintf(stderr, "bench_missions: --seeds must be >= 1\n"), false;
+  return true;
+}
+
+bool load_manifest(const fs::path& path, std::vector<SceneEntry>& out) {
+  toml::parse_result parsed = toml::parse_file(path.string());
+  if (!parsed) {
+    std::fprintf(stderr, "bench_missions: %s: %s\n", path.c_str(), std::string(parsed.error().description()).c_str());
+    return false;
+  }
+  {
+    const toml::table& t = parsed.table();
+    const toml::array* scenes = t["scene"].as_array();
+    if (scenes == nullptr) return std::fprintf(stderr, "bench_missions: %s: no [[scene]] entries\n", path.c_str()), false;
+    for (const auto& node : *scenes) {
+      const toml::table* s = node.as_table();
+      SceneEntry e;
+      e.name = s ? (*s)["name"].value_or(std::string()) : std::string();
+      e.file = path.parent_path() / (s ? (*s)["file"].value_or(std::string()) : std::string());
+      e.true_mesh = path.parent_path() / (s ? (*s)["true_mesh"].value_or(std::string()) : std::string());
+      if (e.name.empty() || !fs::exists(e.file) || !fs::exists(e.true_mesh))
+        return std::fprintf(stderr, "bench_missions: %s: scene '%s' needs a name, an existing file and true_mesh\n", path.c_str(),
+                            e.name.c_str()),
+               false;
+      out.push_back(e);
+    }
+  }
+  return true;
+}
+
+std::string flags(const std::string& method, const SceneEntry& scene) {
+  if (method == "upper-bound") return " --true-mesh '" + scene.true_mesh.string() + "'";
+  if (method == "no-consistency") return " --no-consistency";
+  if (method == "free-viewpoints") return " --free-viewpoints";
+  if (method == "synchronous") return " --synchronous";
+  return "";
+}
+
+void read_report(Run& r) {
+  std::ifstream in(r.out / "report.json");
+  if (!in) return;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    r.ran = true;
+    r.result = j.value("result", "");
+    r.success = j.value("success", false);
+    r.flight_s = j.value("flight_time_s", NAN);
+    r.completeness = j.value("completeness", NAN);
+    r.wall_s = j.value("wall_s", NAN);
+  } catch (const nlohmann::json::exception& e) {
+    r.result = std::string("unreadable report: ") + e.what();
+  }
+}
+
+struct Summary {
+  double mean = NAN, std = NAN, min = NAN, max = NAN;
+};
+Summary summarise(const std::vector<double>& v) {
+  Summary s;
+  if (v.empty()) return s;
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean = sum / double(v.size());
+  double sq = 0;
+  for (double x : v) sq += (x - s.mean) * (x - s.mean);
+  s.std = v.size() > 1 ? std::sqrt(sq / double(v.size() - 1)) : 0.0;
+  s.min = *std::min_element(v.begin(), v.end());
+  s.max = *std::max_element(v.begin(), v.end());
+  return s;
+}
+
+std::string cell(const Summary& s, double scale, int digits) {
+  if (std::isnan(s.mean)) return "-";
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%.*f ± %.*f [%.*f, %.*f]", digits, s.mean * scale, digits, s.std * scale, digits, s.min * scale, digits,
+                s.max * scale);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  if (!parse(argc, argv, opt)) return 2;
+  std::vector<SceneEntry> scenes;
+  if (!load_manifest(opt.manifest, scenes)) return 2;
+  if (!opt.scenes.empty()) {
+    std::vector<SceneEntry> chosen;
+    for (const std::string& n : opt.scenes) {
+      const auto it = std::find_if(scenes.begin(), scenes.end(), [&](const SceneEntry& e) { return e.name == n; });
+      if (it == scenes.end()) return std::fprintf(stderr, "bench_missions: no scene '%s' in %s\n", n.c_str(), opt.manifest.c_str()), 2;
+      chosen.push_back(*it);
+    }
+    scenes = chosen;
+  }
+  std::vector<Run> runs;
+  for (const SceneEntry& s : scenes)
+    for (const std::string& m : opt.methods)
+      for (int seed = 1; seed <= opt.seeds; ++seed) {
+        Run r;
+        r.scene = s.name;
+        r.method = m;
+        r.seed = seed;
+        r.out = opt.out / s.name / m / ("seed-" + std::to_string(seed));
+        runs.push_back(r);
+      }
+  std::printf("bench_missions: %zu runs (%zu scenes x %zu methods x %d seeds), %d at a time\n", runs.size(), scenes.size(),
+              opt.methods.size(), opt.seeds, opt.jobs);
+
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex print;
+  const auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < runs.size();) {
+      Run& r = runs[i];
+      const SceneEntry& scene = *std::find_if(scenes.begin(), scenes.end(), [&](const SceneEntry& e) { return e.name == r.scene; });
+      fs::create_directories(r.out);
+      const std::string command = std::string(FLYCO_SIM_BINARY) + " --scene '" + scene.file.string() + "' --seed " + std::to_string(r.seed) +
+                                  " --max-scan " + std::to_string(opt.max_scan) + flags(r.method, scene) + " --out '" + r.out.string() +
+                                  "' > '" + (r.out / "flyco-sim.log").string() + "' 2>&1";
+      (void)std::system(command.c_str());
+      read_report(r);
+      std::lock_guard<std::mutex> lock(print);
+      std::printf("  [%zu/%zu] %-14s %-16s seed %2d: %s, %.1f s, completeness %.1f %%\n", done.fetch_add(1) + 1, runs.size(), r.scene.c_str(),
+                  r.method.c_str(), r.seed, r.ran ? r.result.c_str() : "no report", r.flight_s, 100 * r.completeness);
+      std::fflush(stdout);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < opt.jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+
+  fs::create_directories(opt.out);
+  {
+    std::ofstream csv(opt.out / "runs.csv");
+    csv << "scene,method,seed,result,success,flight_time_s,completeness,wall_s\n";
+    for (const Run& r : runs)
+      csv << r.scene << "," << r.method << "," << r.seed << "," << (r.ran ? r.result : "no report") << "," << (r.success ? 1 : 0) << ","
+          << r.flight_s << "," << r.completeness << "," << r.wall_s << "\n";
+  }
+  std::ofstream md(opt.out / "table.md");
+  md << "# Mission benchmark (" << opt.seeds << " seeds)\n\nFlight time (s) and information completeness (%): mean ± std [min, max] "
+     << "over the successful runs; success = landed, no contact within 0.55 m, within 1500 s.\n\n"
+     << "| scene | method | flight time (s) | completeness (%) | success | vs ours (time) |\n|---|---|---|---|---|---|\n";
+  for (const SceneEntry& s : scenes) {
+    std::map<std::string, Summary> time_of;
+    for (const std::string& m : opt.methods) {
+      std::vector<double> t, c;
+      int ok = 0, n = 0;
+      for (const Run& r : runs) {
+        if (r.scene != s.name || r.method != m) continue;
+        ++n;
+        if (!r.success) continue;
+        ++ok;
+        t.push_back(r.flight_s);
+        c.push_back(r.completeness);
+      }
+      time_of[m] = summarise(t);
+      md << "| " << s.name << " | " << m << " | " << cell(time_of[m], 1, 1) << " | " << cell(summarise(c), 100, 1) << " | " << ok << "/" << n
+         << " | ";
+      const auto ours = time_of.find("ours");
+      if (m != "ours" && ours != time_of.end() && !std::isnan(ours->second.mean) && !std::isnan(time_of[m].mean)) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.2fx", time_of[m].mean / ours->second.mean);
+        md << buf;
+      }
+      md << " |\n";
+    }
+  }
+  md << "\n'vs ours' is the method's mean flight time over ours (above 1: ours is faster; for the upper bound, ours is within "
+        "1/x - 1 of it).\n";
+  md.close();
+  // One plot: completeness against flight time, a point per run, per method.
+  {
+    std::ofstream gp(opt.out / "plot.gp");
+    gp << "set datafile separator ','\nset terminal pngcairo size 900,600 font 'sans,10'\nset output 'runs.png'\nset grid\n"
+          "set xlabel 'flight time (s)'\nset ylabel 'completeness (%)'\nset title 'Mission benchmark: every run'\nset key outside bottom center horizontal\nplot ";
+    for (std::size_t i = 0; i < opt.methods.size(); ++i)
+      gp << (i ? ", " : "") << "'runs.csv' using ($6):(strcol(2) eq '" << opt.methods[i] << "' ? 100*$7 : 1/0) with points pt " << (5 + 2 * i)
+         << " ps 1.2 title '" << opt.methods[i] << "'";
+    gp << "\n";
+  }
+  const std::string plot = "cd '" + opt.out.string() + "' && gnuplot plot.gp > gnuplot.log 2>&1";
+  if (std::system(plot.c_str()) != 0) std::fprintf(stderr, "bench_missions: gnuplot failed (see %s/gnuplot.log)\n", opt.out.c_str());
+  std::ifstream table(opt.out / "table.md");
+  std::printf("\n%s", std::string(std::istreambuf_iterator<char>(table), {}).c_str());
+  return 0;
+}
