@@ -11,11 +11,34 @@ namespace {
 constexpr std::size_t kMaxTruth = 20000;
 }  // namespace
 
-void drop_ground_faces(hal::sim::CoverageEvaluator& evaluator) {
-  evaluator.restrict_to([](const hal::sim::SurfaceSample& s) { return !(s.position[2] < 0.3F && s.normal[2] < -0.5F); });
+platform::Status load_placed_mesh(const std::string& path, const hal::sim::Placement& placement, hal::sim::TriangleMesh& out) {
+  hal::sim::World scratch;  // only its loader and the placement are used
+  std::uint32_t id = 0;
+  if (auto s = scratch.load_mesh(path, "placed", hal::sim::ObjectRole::kTarget, placement, id); !s) return s;
+  out = scratch.object(id)->mesh;
+  return platform::Status::ok();
 }
 
-DeliveryEvaluation evaluate_delivery(const hal::sim::World& world, std::uint32_t target, const std::filesystem::path& dir,
+hal::sim::CoverageEvaluator TruthSurface::evaluator(const hal::sim::CoverageConfig& config) const {
+  hal::sim::CoverageEvaluator e = outer ? hal::sim::CoverageEvaluator(*world, *outer, config) : hal::sim::CoverageEvaluator(*world, target, config);
+  e.restrict_to([](const hal::sim::SurfaceSample& s) { return !(s.position[2] < 0.3F && s.normal[2] < -0.5F); });
+  return e;
+}
+
+platform::Status load_truth_surface(const hal::sim::Scene& scene, const hal::sim::World& world, std::uint32_t target, TruthSurface& out) {
+  out.world = &world;
+  out.target = target;
+  out.outer.reset();
+  for (const auto& o : scene.objects) {
+    if (o.role != hal::sim::ObjectRole::kTarget || o.outer_mesh_path.empty()) continue;
+    hal::sim::TriangleMesh mesh;
+    if (auto s = load_placed_mesh(o.outer_mesh_path, o.placement, mesh); !s) return s;
+    out.outer = std::move(mesh);
+  }
+  return platform::Status::ok();
+}
+
+DeliveryEvaluation evaluate_delivery(const TruthSurface& truth, const std::filesystem::path& dir,
                                      const std::vector<delivery::RecordedImage>& recorded, double camera_range_m) {
   DeliveryEvaluation e;
   hal::sim::CoverageConfig config;
@@ -23,8 +46,7 @@ DeliveryEvaluation evaluate_delivery(const hal::sim::World& world, std::uint32_t
   config.max_range = camera_range_m;
   config.max_incidence_deg = 70.0;
   config.min_views = 2;
-  hal::sim::CoverageEvaluator evaluator(world, target, config);
-  drop_ground_faces(evaluator);
+  hal::sim::CoverageEvaluator evaluator = truth.evaluator(config);
   e.surface_cells = evaluator.cell_count();
   delivery::ColmapModel model;
   e.model = read_colmap_model(dir, model);
@@ -49,12 +71,10 @@ DeliveryEvaluation evaluate_delivery(const hal::sim::World& world, std::uint32_t
   return e;
 }
 
-PredictionScorer::PredictionScorer(const hal::sim::World& world, std::uint32_t target, double tolerance_m)
-    : tolerance_(float(tolerance_m)) {
+PredictionScorer::PredictionScorer(const TruthSurface& truth, double tolerance_m) : tolerance_(float(tolerance_m)) {
   hal::sim::CoverageConfig config;
   config.grid = 0.2;
-  hal::sim::CoverageEvaluator surface(world, target, config);
-  drop_ground_faces(surface);
+  const hal::sim::CoverageEvaluator surface = truth.evaluator(config);
   // At most kMaxTruth points, evenly strided: the score runs on the lockstep driver's thread,
   // and a large structure at 0.2 m has hundreds of thousands.
   const std::size_t stride = std::max<std::size_t>(1, (surface.samples().size() + kMaxTruth - 1) / kMaxTruth);

@@ -8,12 +8,15 @@
 // prediction (the share of the true surface the predicted surface reaches).
 #include <cstdint>
 #include <filesystem>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "flyco/delivery/image_recorder.hpp"
 #include "flyco/hal/sim/coverage_evaluator.hpp"
+#include "flyco/hal/sim/scene.hpp"
 #include "flyco/planning/point_kd_tree.hpp"
 
 namespace flyco::sim_app {
@@ -31,20 +34,31 @@ struct DeliveryEvaluation {
   std::vector<TimedValue> curve;         // completeness after each delivered image
 };
 
-// The true target's surface as the evaluations count it: a camera outside can never see the
-// faces that lie on the ground facing down, so they are left out.
-void drop_ground_faces(hal::sim::CoverageEvaluator& evaluator);
+// Loads a mesh file with a scene placement (world frame); an error names the file.
+platform::Status load_placed_mesh(const std::string& path, const hal::sim::Placement& placement, hal::sim::TriangleMesh& out);
+
+// The true target's surface as the evaluations count it: the scene's outer mesh of the target
+// when it has one (a building's mesh has floors and the inner side of its walls, which no
+// camera outside reaches), else the target's own mesh; always without the faces that lie on
+// the ground facing down. Occlusion is by the world as it is.
+struct TruthSurface {
+  const hal::sim::World* world = nullptr;
+  std::uint32_t target = 0;
+  std::optional<hal::sim::TriangleMesh> outer;
+  hal::sim::CoverageEvaluator evaluator(const hal::sim::CoverageConfig& config) const;
+};
+platform::Status load_truth_surface(const hal::sim::Scene& scene, const hal::sim::World& world, std::uint32_t target, TruthSurface& out);
 
 // Reads the COLMAP model in `dir` and replays its images, in order, against the true surface.
 // `recorded` gives each image's time (the model itself has none).
-DeliveryEvaluation evaluate_delivery(const hal::sim::World& world, std::uint32_t target, const std::filesystem::path& dir,
+DeliveryEvaluation evaluate_delivery(const TruthSurface& truth, const std::filesystem::path& dir,
                                      const std::vector<delivery::RecordedImage>& recorded, double camera_range_m);
 
 // Shape completeness of predictions: the share of the true surface (up to 20,000 points
 // spread evenly over it) that has a predicted point within `tolerance_m`.
 class PredictionScorer {
  public:
-  PredictionScorer(const hal::sim::World& world, std::uint32_t target, double tolerance_m = 0.3);
+  explicit PredictionScorer(const TruthSurface& truth, double tolerance_m = 0.3);
   double score(const std::vector<Eigen::Vector3f>& predicted) const;
   const std::vector<Eigen::Vector3f>& truth() const { return truth_; }
 

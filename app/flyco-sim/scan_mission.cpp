@@ -182,9 +182,13 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   // line), and how much of the true surface each prediction reaches.
   // The live measure samples at 0.1 m (a quarter of the samples of the delivery's 0.05 m grid):
   // it runs at 2 Hz on the thread that drives the lockstep clock.
-  hal::sim::CoverageEvaluator coverage(world, target, {.grid = 0.1, .max_range = scan_config.coverage.max_range});
-  drop_ground_faces(coverage);
-  const PredictionScorer scorer(world, target);
+  TruthSurface truth_surface;
+  if (auto s = load_truth_surface(scene, world, target, truth_surface); !s) {
+    std::fprintf(stderr, "flyco-sim: the target's outer mesh: %s\n", s.message().c_str());
+    return 2;
+  }
+  hal::sim::CoverageEvaluator coverage = truth_surface.evaluator({.grid = 0.1, .max_range = scan_config.coverage.max_range});
+  const PredictionScorer scorer(truth_surface);
   std::vector<TimedValue> predicted_curve;
   std::uint64_t scored_prediction = 0;
   platform::Nanos next_score{0};  // predictions are scored at most every 5 s
@@ -248,7 +252,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   };
   note(write_mission_map(stack, octree, out / "map"));
   note(write_target_cloud(mapped.targets(), out / "target.ply"));
-  const DeliveryEvaluation delivered = evaluate_delivery(world, target, out, recorder.images(), scan_config.coverage.max_range);
+  const DeliveryEvaluation delivered = evaluate_delivery(truth_surface, out, recorder.images(), scan_config.coverage.max_range);
   note(delivered.model);
   PlotInputs plots;
   plots.timeline_csv = out / "timeline.csv";

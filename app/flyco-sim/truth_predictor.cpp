@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "truth_predictor.hpp"
 
+#include "delivery_evaluation.hpp"
+
 #include "flyco/planning/surface_mesh.hpp"
 #include "flyco/planning/viewpoint_generation.hpp"
 #include "flyco/prediction/predicted_surface.hpp"
@@ -13,10 +15,8 @@ constexpr float kPointSpacing = 0.2F;  // m, the dense points' spacing (the geom
 }  // namespace
 
 platform::Status TruthPredictor::load(const std::string& path, const hal::sim::Placement& placement, std::unique_ptr<TruthPredictor>& out) {
-  hal::sim::World scratch;  // only the loader and the placement are used
-  std::uint32_t id = 0;
-  if (auto s = scratch.load_mesh(path, "truth", hal::sim::ObjectRole::kTarget, placement, id); !s) return s;
-  const hal::sim::TriangleMesh& mesh = scratch.object(id)->mesh;
+  hal::sim::TriangleMesh mesh;
+  if (auto s = load_placed_mesh(path, placement, mesh); !s) return s;
   auto p = std::unique_ptr<TruthPredictor>(new TruthPredictor());
   planning::SurfaceMesh surface;
   for (const auto& v : mesh.vertices) {

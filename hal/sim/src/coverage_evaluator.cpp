@@ -20,9 +20,17 @@ V3 to_v3(const std::array<float, 3>& f) { return {f[0], f[1], f[2]}; }
 
 CoverageEvaluator::CoverageEvaluator(const World& world, std::uint32_t target_id, CoverageConfig config)
     : world_(world), target_id_(target_id), config_(config) {
-  const WorldObject* target = world.object(target_id);
-  if (target == nullptr) return;
-  const auto& m = target->mesh;
+  if (const WorldObject* target = world.object(target_id); target != nullptr) sample(target->mesh);
+}
+
+// target_id_ 0: no world triangle is the samples' own, so a sample counts as in sight when the
+// first surface on the way is no nearer than the sample itself.
+CoverageEvaluator::CoverageEvaluator(const World& world, const TriangleMesh& surface, CoverageConfig config)
+    : world_(world), target_id_(0), config_(config) {
+  sample(surface);
+}
+
+void CoverageEvaluator::sample(const TriangleMesh& m) {
   for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
     const V3 a = to_v3(m.vertices[m.triangles[t][0]]);
     const V3 ab = sub(to_v3(m.vertices[m.triangles[t][1]]), a);

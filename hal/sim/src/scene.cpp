@@ -145,12 +145,17 @@ platform::Status load_scene(const std::string& path, Scene& out) {
         continue;
       }
       const std::string name = "object[" + std::to_string(i) + "]";
-      r.only(*t, name, {"name", "mesh", "role", "position", "yaw_deg", "scale", "colour"});
+      r.only(*t, name, {"name", "mesh", "role", "position", "yaw_deg", "scale", "colour", "outer_mesh"});
       SceneObject o;
       o.name = r.text(*t, name, "name", true);
       const std::string mesh = r.text(*t, name, "mesh", true);
       o.mesh_path = (dir / mesh).string();
       if (!mesh.empty() && !fs::exists(o.mesh_path)) r.error(*t->get("mesh"), name + ".mesh", "no such file " + o.mesh_path);
+      if (t->contains("outer_mesh")) {
+        const std::string outer = r.text(*t, name, "outer_mesh", false);
+        o.outer_mesh_path = (dir / outer).string();
+        if (!fs::exists(o.outer_mesh_path)) r.error(*t->get("outer_mesh"), name + ".outer_mesh", "no such file " + o.outer_mesh_path);
+      }
       const std::string role = r.text(*t, name, "role", true);
       if (role == "target") {
         o.role = ObjectRole::kTarget;

@@ -39,6 +39,10 @@ struct SurfaceSample {
 class CoverageEvaluator {
  public:
   CoverageEvaluator(const World& world, std::uint32_t target_id, CoverageConfig config = {});
+  // The same measure over `surface` (world frame) instead of a world object's mesh, occluded by
+  // everything in `world`: for a target whose mesh has faces no camera outside can reach, its
+  // outside as a closed surface (see SceneObject::outer_mesh_path).
+  CoverageEvaluator(const World& world, const TriangleMesh& surface, CoverageConfig config = {});
 
   // Marks what a camera at `pose` (optical frame -> world) with `intrinsics` sees now; returns
   // how many samples became observed.
@@ -71,6 +75,7 @@ class CoverageEvaluator {
   const World& world_;
   std::uint32_t target_id_;
   CoverageConfig config_;
+  void sample(const TriangleMesh& mesh);
   void build_cells();
 
   std::vector<SurfaceSample> samples_;

@@ -19,6 +19,11 @@ namespace flyco::hal::sim {
 struct SceneObject {
   std::string name;
   std::string mesh_path;  // resolved against the scene file's folder
+  // Optional: the object's outside as a closed surface (e.g. an alpha wrap from
+  // tests/data/closed), same frame as `mesh`. For a target whose mesh has interior faces
+  // (floors, the inner side of walls), the completeness measure counts this surface instead;
+  // it is also the upper bound's "true mesh". Not part of the world.
+  std::string outer_mesh_path;
   ObjectRole role = ObjectRole::kClutter;
   Placement placement;
   std::optional<Rgb> colour;
