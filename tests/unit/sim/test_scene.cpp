@@ -73,6 +73,9 @@ TEST(Scene, BadScenesAreRefusedWithFileLineAndKey) {
       {"[scene]\nname = \"x\"\n[[object]]\nname = \"a\"\nmesh = \"nope.obj\"\nrole = \"target\"\n[prompt]\ntext = \"t\"\n"
        "box = [1, 1, 5, 5]\n",
        "object[0].mesh: no such file"},
+      {"[scene]\nname = \"x\"\n[[object]]\nname = \"a\"\nmesh = \"fire_station.obj\"\nrole = \"target\"\nouter_mesh = \"nope.obj\"\n"
+       "[prompt]\ntext = \"t\"\nbox = [1, 1, 5, 5]\n",
+       "object[0].outer_mesh: no such file"},
       {"[scene]\nname = \"x\"\n[[object]]\nname = \"a\"\nmesh = \"fire_station.obj\"\nrole = \"clutter\"\n[prompt]\n"
        "text = \"t\"\nbox = [1, 1, 5, 5]\n",
        "exactly one object must have role = \"target\""},
