@@ -48,6 +48,7 @@ DeliveryEvaluation evaluate_delivery(const TruthSurface& truth, const std::files
   config.min_views = 2;
   hal::sim::CoverageEvaluator evaluator = truth.evaluator(config);
   e.surface_cells = evaluator.cell_count();
+  if (recorded.empty()) return e;  // nothing kept (the target never in view): an empty delivery, not a broken one
   delivery::ColmapModel model;
   e.model = read_colmap_model(dir, model);
   if (!e.model.is_ok()) return e;

@@ -3,6 +3,7 @@
 // mission (scan_mission.hpp): prompt, take-off, the closed perception -> prediction ->
 // planning loop, return, landing, delivery and report. With --hover, a systems-check flight
 // (check_flight.hpp) instead. Both write the first camera frame with the prompt drawn.
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,7 +34,7 @@ struct Options {
 };
 
 const char* kUsage =
-    "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N]\n"
+    "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--box X0,Y0,X1,Y1]\n"
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous] [--hover S]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
@@ -42,6 +43,7 @@ const char* kUsage =
     "  --onboard-only        no ground station: the onboard predictor from the start\n"
     "  --link-outage FROM:TO the ground link is down from FROM to TO s of simulated time\n"
     "  --seed N              benchmark seed: moves the take-off point, the user's box, sensor noise and model failures (0: as written)\n"
+    "  --box X0,Y0,X1,Y1     the user's box on the first camera frame (px) instead of the scene's\n"
     "  --true-mesh FILE      upper bound: the target's true closed mesh is the prediction (e.g. tests/data/closed/)\n"
     "  --no-consistency      ablation: the global planner's consistency steps off\n"
     "  --free-viewpoints     ablation: the local planner may move the viewpoints like free waypoints\n"
@@ -69,11 +71,20 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.viewpoints_fixed = false;
     } else if (a == "--synchronous") {
       o.mission.synchronous = true;
-    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh") && i + 1 < argc) {
+    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;
       if (a == "--out") o.out = v;
       if (a == "--true-mesh") o.mission.true_mesh = v;
+      if (a == "--box") {
+        std::array<int, 4> b{};
+        char tail = 0;
+        if (std::sscanf(v.c_str(), "%d,%d,%d,%d%c", &b[0], &b[1], &b[2], &b[3], &tail) != 4) {
+          std::fprintf(stderr, "flyco-sim: --box: expected X0,Y0,X1,Y1 in pixels, got '%s'\n", v.c_str());
+          return false;
+        }
+        o.mission.box = b;
+      }
       if (a == "--hover" && !number(a, v, 0, 3600, o.hover_seconds)) return false;
       if (a == "--max-time" && !number(a, v, 0, 100000, o.mission.max_time_s)) return false;
       if (a == "--max-scan" && !number(a, v, 10, 36000, o.mission.mission.max_scan_s)) return false;

@@ -75,8 +75,8 @@ void MissionRunner::enter(FlightAction action, const hal::FcTelemetry& t, Nanos 
 void MissionRunner::step(Nanos now) {
   const hal::FcTelemetry t = fc_.telemetry();
   const ScanFigures f = scan_.figures();
-  if (const std::uint64_t n = frames_.published(); n != frames_published_) {
-    frames_published_ = n;
+  if (const std::uint64_t n = camera_frames_ ? camera_frames_() : 0; n != frames_seen_) {
+    frames_seen_ = n;
     last_frame_ = now;
   }
   if (const std::uint64_t n = lidar_packets_ ? lidar_packets_() : 0; n != packets_seen_) {

@@ -19,16 +19,18 @@ namespace flyco::sim_app {
 
 class MissionRunner {
  public:
-  MissionRunner(mission::MissionConfig config, hal::FlightController& fc, ScanLoop& scan, perception::SegmentedFrameBuffer& frames,
-                double return_height_m = 6.0)
-      : machine_(config), fc_(fc), scan_(scan), frames_(frames), return_height_(return_height_m) {}
+  MissionRunner(mission::MissionConfig config, hal::FlightController& fc, ScanLoop& scan, double return_height_m = 6.0)
+      : machine_(config), fc_(fc), scan_(scan), return_height_(return_height_m) {}
 
-  // Before the threads start; the local flight reads routes() from then on. `lidar_packets`
-  // counts the packets the LiDAR driver delivered: the sensor is alive while it grows, even
-  // when a scan holds no return (above the Mid-360's -7 degree edge nothing is in range).
-  void attach(LocalFlight& flight, std::function<std::uint64_t()> lidar_packets) {
+  // Before the threads start; the local flight reads routes() from then on. The sensors are
+  // alive while their counters grow: `lidar_packets`, the packets the LiDAR driver delivered
+  // (even a scan with no return counts: above the Mid-360's -7 degree edge nothing is in
+  // range); `camera_frames`, the frames perception received (whether or not it found the
+  // target in them: a prompt on empty sky is "target never found", not a dead camera).
+  void attach(LocalFlight& flight, std::function<std::uint64_t()> lidar_packets, std::function<std::uint64_t()> camera_frames) {
     flight_ = &flight;
     lidar_packets_ = std::move(lidar_packets);
+    camera_frames_ = std::move(camera_frames);
   }
   const platform::LatestValue<planning::GlobalPath>& routes() const { return routes_; }
 
@@ -53,13 +55,12 @@ class MissionRunner {
   mission::MissionStateMachine machine_;
   hal::FlightController& fc_;
   ScanLoop& scan_;
-  perception::SegmentedFrameBuffer& frames_;
   LocalFlight* flight_ = nullptr;
   double return_height_;
   platform::LatestValue<planning::GlobalPath> routes_;
   planning::GlobalPath route_, planned_;
-  std::function<std::uint64_t()> lidar_packets_;
-  std::uint64_t route_cycle_ = 0, planned_cycle_ = 0, frames_published_ = 0, packets_seen_ = 0;
+  std::function<std::uint64_t()> lidar_packets_, camera_frames_;
+  std::uint64_t route_cycle_ = 0, planned_cycle_ = 0, frames_seen_ = 0, packets_seen_ = 0;
   platform::Nanos last_frame_{-1}, last_packets_{-1};
   mission::FlightAction action_ = mission::FlightAction::kStayOnGround;
   std::atomic<mission::MissionState> state_{mission::MissionState::kIdle};

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "flyco/mapping/clearance_export.hpp"
 #include "flyco/platform/log.hpp"
@@ -15,6 +16,7 @@ using namespace std::chrono_literals;
 namespace {
 constexpr std::size_t kMaxObservers = 256;
 constexpr std::size_t kChangeSamples = 2000;  // points per prediction compared with the last
+constexpr float kBottomBand = 0.5F;          // m above the prediction's lowest point: faces down there lie on the ground
 
 std::vector<Eigen::Vector3f> every_nth(const std::vector<Eigen::Vector3f>& points, std::size_t n) {
   std::vector<Eigen::Vector3f> out;
@@ -86,6 +88,18 @@ void ScanLoop::take_prediction(const prediction::PublishedPrediction& p) {
   bvh_.build(mesh_);
   const float spacing = config_.target_spacing > 0 ? config_.target_spacing : config_.planner.effective_target_spacing();
   targets_ = planning::sample_surface(mesh_, spacing);
+  // What completion counts: the predicted surface less its bottom, the faces that close it
+  // along the ground and face down. No camera above the ground sees them (with the true shed
+  // they were a quarter of the surface, and the measure stopped at 77%).
+  float ground = std::numeric_limits<float>::infinity();
+  for (const auto& v : mesh_.vertices) ground = std::min(ground, v.z());
+  completion_targets_ = {};
+  for (std::size_t i = 0; i < targets_.points.size(); ++i) {
+    if (targets_.normals[i].z() < -0.5F && targets_.points[i].z() < ground + kBottomBand) continue;
+    completion_targets_.points.push_back(targets_.points[i]);
+    completion_targets_.normals.push_back(targets_.normals[i]);
+    completion_targets_.areas.push_back(targets_.areas[i]);
+  }
   std::vector<Eigen::Vector3f> points = every_nth(p.surface.points, kChangeSamples);
   const double change = previous_points_.empty() ? std::nan("") : double(planning::chamfer_distance(previous_points_, points));
   previous_points_ = std::move(points);
@@ -114,7 +128,7 @@ void ScanLoop::global_cycle(const planning::Viewpoint& drone, Nanos now) {
   if (const auto p = client_.latest(); p != nullptr && p->request_id != prediction_id_) take_prediction(*p);
   record_frames();
   if (mesh_.triangles.empty()) return;
-  const double share = coverage_.covered_share(targets_);
+  const double share = coverage_.covered_share(completion_targets_);
   coverage_share_.store(share, std::memory_order_relaxed);
   coverage_history_.push_back(share);
   if (const topics::ClearanceGrid* g = obstacle_grids_.acquire(); g != nullptr) obstacles_.grid = g;

@@ -115,6 +115,7 @@ class ScanLoop {
   planning::SurfaceMesh mesh_;
   planning::TriangleBvh bvh_;
   planning::CoverageTargets targets_;
+  planning::CoverageTargets completion_targets_;  // targets_ less the bottom along the ground
   std::vector<Eigen::Vector3f> previous_points_;
   std::vector<perception::SegmentedFrame> coverage_frames_;
   std::uint64_t prediction_id_ = 0, last_frame_ = 0;

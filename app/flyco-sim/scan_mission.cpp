@@ -89,6 +89,10 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
       scene.prompt.clicks.clear();
     }
   }
+  if (opt.box) {
+    scene.prompt.box = *opt.box;
+    scene.prompt.clicks.clear();
+  }
   const mission::MissionPrompt prompt = mission_prompt(scene.prompt);
   if (platform::Status s = mission::check_prompt(prompt, scene.camera.width, scene.camera.height); !s.is_ok()) {
     std::fprintf(stderr, "flyco-sim: %s; not taking off\n", s.message().c_str());
@@ -129,7 +133,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   scan_config.text = prompt.text;
   scan_config.planner.consistency = opt.consistency;
   ScanLoop scan(scan_config, link, frames);
-  MissionRunner runner(opt.mission, stack.fc(), scan, frames);
+  MissionRunner runner(opt.mission, stack.fc(), scan);
   // Among the scene's trees and walls the trajectory keeps the drone radius plus what tracking
   // and gusts take (control error up to 0.3 m in the HIL flights): 0.55 m alone let a wall
   // flight touch.
@@ -138,7 +142,8 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   local.planner.astar.safe_radius = std::max(local.planner.astar.safe_radius, 1.0F);
   local.planner.viewpoints_fixed = opt.viewpoints_fixed;
   stack.enable_local_flight(local, {}, runner.routes());
-  runner.attach(*stack.local_flight(), [&stack] { return stack.packets(); });
+  runner.attach(
+      *stack.local_flight(), [&stack] { return stack.packets(); }, [&stack] { return stack.perception()->camera_frames(); });
 
   mapping::MissionOctree octree(stack.mapping()->map().resolution());
   stack.set_before_recenter([&](mapping::OccupancyMap& map) { octree.absorb(map); });

@@ -5,6 +5,8 @@
 // simulated link, the onboard one as fallback), 1 Hz global planning, 20 Hz local planning,
 // 50 Hz control, and the 10 Hz mission from the prompt to the landing; then the delivery
 // folder and the report.
+#include <array>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,6 +23,7 @@ struct ScanMissionOptions {
   bool onboard_only = false;  // no ground station: the onboard predictor from the start
   std::vector<std::pair<double, double>> link_outages;  // s, simulated: the ground link down
   std::uint64_t seed = 0;
+  std::optional<std::array<int, 4>> box;  // the user's box on the first frame instead of the scene's (x0, y0, x1, y1 px)
   // The benchmark's variants: the upper bound (the true closed surface as the prediction) and
   // the paper's ablations.
   std::string true_mesh;        // path of the target's closed mesh; empty: our predictors

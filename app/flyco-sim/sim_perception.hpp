@@ -7,6 +7,8 @@
 // gimbal driver's feedback, both at the frame's time (CameraPoseSource). Runs inside the
 // mapping stage's label hook, on the mapping thread; lockstep guarantees the simulator is not
 // stepping meanwhile.
+#include <atomic>
+
 #include <opencv2/core.hpp>
 
 #include "flyco/hal/gimbal.hpp"
@@ -52,6 +54,7 @@ class SimPerception {
       return;
     }
     sim_.render({.colour = true, .object_ids = true, .depth = false}, image_);
+    camera_frames_.fetch_add(1, std::memory_order_relaxed);
     const cv::Mat3b bgr(image_.intrinsics.height, image_.intrinsics.width, reinterpret_cast<cv::Vec3b*>(image_.bgr.data()));
     model_.set_object_ids(cv::Mat_<std::uint16_t>(image_.intrinsics.height, image_.intrinsics.width, image_.object_id.data()));
     points_.clear();
@@ -73,6 +76,7 @@ class SimPerception {
   const perception::CrossModalRefiner& refiner() const { return refiner_; }
   perception::SegmentedFrameBuffer& frames() { return frames_; }
   const SimPerceptionCounters& counters() const { return counters_; }
+  std::uint64_t camera_frames() const { return camera_frames_.load(std::memory_order_relaxed); }  // any thread
   mapping::PoseLookup last_no_view() const { return last_no_view_; }
 
  private:
@@ -88,6 +92,7 @@ class SimPerception {
   perception::PerceptionResult result_;
   platform::Nanos last_gimbal_{-1};
   SimPerceptionCounters counters_;
+  std::atomic<std::uint64_t> camera_frames_{0};  // frames rendered (received), target or not
   mapping::PoseLookup last_no_view_ = mapping::PoseLookup::kOk;
 };
 

@@ -63,4 +63,26 @@ TEST(FlycoSimMission, FliesTheSmallSceneLandsAndDelivers) {
   fs::remove(log);
 }
 
+TEST(FlycoSimMission, ATargetThatIsNeverFoundEndsInAReturnAndALanding) {
+  // The user's box on empty sky: the prompt is valid, the drone takes off, perception never
+  // finds a target in it, and after the mission's 60 s the failsafe brings it back and lands it
+  // with a clear reason (the camera, which delivers frames throughout, is not blamed).
+  const fs::path out = fs::temp_directory_path() / ("flyco-sim-never-found-" + std::to_string(::getpid()));
+  const fs::path log = out.string() + ".log";
+  const std::string scene = std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/small/scene.toml";
+  const int status = std::system((std::string(FLYCO_SIM_BINARY) + " --scene " + scene + " --box 470,10,630,120 --max-time 300 --out " +
+                                  out.string() + " > " + log.string() + " 2>&1")
+                                     .c_str());
+  const std::string output = read(log);
+  ASSERT_TRUE(WIFEXITED(status)) << output;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << output;
+  EXPECT_NE(output.find("landed (target never found)"), std::string::npos) << output;
+  const std::string report = read(out / "report.json");
+  EXPECT_NE(report.find("\"outcome\": \"target never found\""), std::string::npos) << report;
+  EXPECT_EQ(number_after(report, "images"), 0) << report;
+  EXPECT_LT(number_after(report, "flight_time_s"), 120) << report;
+  fs::remove_all(out);
+  fs::remove(log);
+}
+
 }  // namespace
