@@ -65,8 +65,8 @@ std::string object_name(const hal::sim::World& world, std::uint32_t id) {
 
 void write_refusal(const fs::path& out, const hal::sim::Scene& scene, const std::string& why) {
   std::ofstream report(out / "report.json");
-  report << "{\n  \"scene\": \"" << scene.name << "\",\n  \"flight\": \"scan mission\",\n  \"result\": \"prompt refused\",\n"
-         << "  \"failure\": \"" << why << "\"\n}\n";
+  report << "{\n  \"scene\": " << json_string(scene.name) << ",\n  \"flight\": \"scan mission\",\n  \"result\": \"prompt refused\",\n"
+         << "  \"failure\": " << json_string(why) << "\n}\n";
 }
 
 }  // namespace
@@ -107,7 +107,6 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   stack.enable_perception(segmenter_config(scene, world), {}, perception_prompt(prompt));
   perception::SegmentedFrameBuffer& frames = stack.perception()->frames();
 
-  // The ground station: its own predictor, behind the simulated link.
   // The ground station: its own predictor, behind the simulated link; for the benchmark's
   // upper bound, the true surface instead.
   prediction::GeometricPredictor geometric;

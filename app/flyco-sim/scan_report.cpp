@@ -11,6 +11,8 @@ namespace {
 
 double to_s(platform::Nanos t) { return 1e-9 * double(t.count()); }
 
+}  // namespace
+
 std::string json_string(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
@@ -25,6 +27,8 @@ std::string json_string(const std::string& s) {
   }
   return out + "\"";
 }
+
+namespace {
 
 std::string fixed(double v, int digits) {
   char buf[64];

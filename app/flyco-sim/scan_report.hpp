@@ -31,6 +31,9 @@ struct ScanReport {
   std::vector<std::string> delivery_problems;
 };
 
+// `s` as a JSON string literal (quotes, backslashes and control characters escaped).
+std::string json_string(const std::string& s);
+
 void write_scan_report(const std::filesystem::path& out, const ScanReport& r, const ScanLoop& scan, LockstepStack& stack,
                        const SimGroundLink& link, const mission::MissionStateMachine& machine);
 
