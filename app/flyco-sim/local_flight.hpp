@@ -6,6 +6,7 @@
 // tracks the result through the FlightController and Gimbal. LockstepStack wires one in with
 // enable_local_flight(); the mission hands control over with control().set_active(true).
 #include <atomic>
+#include <functional>
 #include <memory>
 
 #include "flyco/control/control_stage.hpp"
@@ -35,12 +36,17 @@ class LocalFlight {
     const platform::Nanos cpu0 = platform::cpu_stopwatch_now();
     topics::ClearanceGrid& grid = grids_.back();
     mapping::export_clearance(mapping.map(), mapping.field(), Eigen::Vector3f(float(t.position.x), float(t.position.y), float(t.position.z)), grid);
+    if (after_export_) after_export_(grid);
     grid.scan = exported_scans_;
     grid.t_sample_ns = t.t_sample.count();
     grids_.publish();
     const std::int64_t cpu = (platform::cpu_stopwatch_now() - cpu0).count();
     if (cpu > export_cpu_max_ns_.load()) export_cpu_max_ns_.store(cpu);
   }
+
+  // Before the threads start: called on the mapping thread on each exported grid before it
+  // goes out (the scan mission adds the predicted surface where the map has not looked).
+  void set_after_export(std::function<void(topics::ClearanceGrid&)> hook) { after_export_ = std::move(hook); }
 
   // Local planning thread, at 20 Hz.
   void plan_cycle(platform::Nanos now) {
@@ -74,6 +80,7 @@ class LocalFlight {
   hal::Gimbal& gimbal_;
   const platform::LatestValue<planning::GlobalPath>& routes_;
   platform::TripleBuffer<topics::ClearanceGrid> grids_{topics::ClearanceGridConfig{}};
+  std::function<void(topics::ClearanceGrid&)> after_export_;
   planning::ClearanceGridMap map_;
   planning::GlobalPath route_;
   planning::LocalPlanningStage planner_;

@@ -10,6 +10,7 @@
 #include "flyco/delivery/image_recorder.hpp"
 #include "flyco/hal/sim/coverage_evaluator.hpp"
 #include "flyco/mapping/mission_octree.hpp"
+#include "flyco/mapping/predicted_obstacles.hpp"
 #include "flyco/mission/mission_prompt.hpp"
 #include "flyco/platform/log.hpp"
 #include "delivery_evaluation.hpp"
@@ -141,6 +142,12 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   local.planner.astar.safe_radius = std::max(local.planner.astar.safe_radius, 1.0F);
   local.planner.viewpoints_fixed = opt.viewpoints_fixed;
   stack.enable_local_flight(local, {}, runner.routes());
+  // Where the LiDAR has not looked (a roof under the drone: the Mid-360 sees nothing below -7
+  // degrees), the newest prediction stands in as an obstacle for the local planner.
+  mapping::PredictedObstacles predicted_obstacles;
+  stack.local_flight()->set_after_export([&](topics::ClearanceGrid& grid) {
+    if (const auto p = scan.prediction(); p != nullptr) predicted_obstacles.apply(p->surface.points, grid);
+  });
   runner.attach(
       *stack.local_flight(), [&stack] { return stack.packets(); }, [&stack] { return stack.perception()->camera_frames(); });
 

@@ -12,10 +12,11 @@
 // interpolation between cell centres is off by at most the cell half-diagonal (0.17 m) next to
 // an obstacle and far less in practice (measured in the unit test). Outside the box nothing is
 // known and nothing is free.
-#include <Eigen/Core>
 #include <algorithm>
 #include <cstdint>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace flyco::topics {
 
@@ -37,6 +38,21 @@ class ClearanceGrid {
     const auto mm = std::uint16_t(std::min(clearance, 30.0F) * 1000.0F + 0.5F);
     cells_[index(x, y, z)] = std::uint16_t(mm | (known ? kKnownBit : 0));
   }
+  // The writer, after set(): lowers a cell's clearance to `clearance` if that is less, keeping
+  // its known bit (an obstacle the map has not seen, e.g. a predicted surface).
+  void lower(int x, int y, int z, float clearance) {
+    std::uint16_t& c = cells_[index(x, y, z)];
+    const auto mm = std::uint16_t(std::max(0.0F, std::min(clearance, 30.0F)) * 1000.0F + 0.5F);
+    if (mm < (c & ~kKnownBit)) c = std::uint16_t(mm | (c & kKnownBit));
+  }
+  // The cell holding p; false outside the box.
+  bool cell_of(const Eigen::Vector3f& p, Eigen::Vector3i& cell) const {
+    const Eigen::Vector3f f = (p - origin_) / resolution_;
+    if (!(f.minCoeff() >= 0.0F)) return false;
+    cell = f.cast<int>();
+    return cell.x() < size_.x() && cell.y() < size_.y() && cell.z() < size_.z();
+  }
+  bool cell_known(int x, int y, int z) const { return (cells_[index(x, y, z)] & kKnownBit) != 0; }
   std::int64_t t_sample_ns = 0;  // stack clock time of the newest scan in it
   std::uint64_t scan = 0;        // the mapping stage's scan counter
 
