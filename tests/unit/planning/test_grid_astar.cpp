@@ -98,5 +98,20 @@ TEST(GridAstar, RefusesWhatCannotBeFlownWithTheReason) {
   EXPECT_NE(s.message().find("exceeds"), std::string::npos) << s.message();
 }
 
+TEST(GridAstar, AStartNearerThanTheDroneRadiusFindsItsWayOutButNotCloser) {
+  // The map shows the drone 0.4 m from a wall (nearer than its 0.55 m radius: a gust, or a
+  // predicted surface standing in for what the LiDAR has not seen). The search leaves; every
+  // cell it passes is at least as far from the wall as the start, less the grid's tolerance.
+  const BoxMap wall({{{4, -10, -1}, {4.4F, 10, 10}}});
+  GridAstar astar;
+  std::vector<Eigen::Vector3f> path;
+  const Eigen::Vector3f start(3.6F, 0, 2);
+  const auto s = astar.search(wall, start, {0, 3, 2}, path);
+  ASSERT_TRUE(s.is_ok()) << s.message();
+  for (const Eigen::Vector3f& p : path) EXPECT_GE(wall.clearance(p), 0.4F - 0.03F);
+  // From inside the wall there is still no way out.
+  EXPECT_FALSE(astar.search(wall, {4.2F, 0, 2}, {0, 3, 2}, path).is_ok());
+}
+
 }  // namespace
 }  // namespace flyco::planning

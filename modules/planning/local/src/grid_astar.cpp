@@ -10,6 +10,8 @@
 namespace flyco::planning {
 namespace {
 
+constexpr float kMinEscapeClearance = 0.05F;  // m: inside an obstacle nothing is passable
+
 enum : std::uint8_t { kUnseen = 0, kOpen = 1, kClosed = 2, kBlocked = 3 };
 
 std::string show(const Eigen::Vector3f& p) {
@@ -35,7 +37,13 @@ bool GridAstar::passable(const LocalMap& map, const Eigen::Vector3f& p, const Ei
   const float clearance = map.clearance(p);
   if (clearance >= options_.safe_radius) return true;
   const float escape = options_.escape_distance * options_.escape_distance;
-  return clearance >= options_.min_radius && ((p - a).squaredNorm() <= escape || (p - b).squaredNorm() <= escape);
+  if (clearance >= options_.min_radius) return (p - a).squaredNorm() <= escape || (p - b).squaredNorm() <= escape;
+  // Closer than the drone radius: only next to `a` (where the search starts), and no closer than
+  // `a` itself is. A drone the map (or the predicted surface standing in for what the map has
+  // not seen) shows nearer than its radius must still find its way out, not hover there until
+  // the planner-failure failsafe lands it.
+  constexpr float kTolerance = 0.02F;  // m, the grid's interpolation
+  return (p - a).squaredNorm() <= escape && clearance >= std::max(kMinEscapeClearance, map.clearance(a) - kTolerance);
 }
 
 bool GridAstar::segment_free(const LocalMap& map, const Eigen::Vector3f& a, const Eigen::Vector3f& b) const {
