@@ -53,7 +53,7 @@ DeliveryEvaluation evaluate_delivery(const TruthSurface& truth, const std::files
   e.model = read_colmap_model(dir, model);
   if (!e.model.is_ok()) return e;
   std::unordered_map<std::uint32_t, double> time_of;
-  for (const auto& r : recorded) time_of[r.colmap.id] = 1e-9 * double(r.t.count());
+  for (const auto& r : recorded) time_of[r.colmap.id] = platform::to_seconds(r.t);
   std::sort(model.images.begin(), model.images.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
   hal::CameraIntrinsics K = model.camera;
   for (const delivery::ColmapImage& image : model.images) {

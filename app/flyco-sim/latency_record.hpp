@@ -25,7 +25,7 @@ class LatencyRecord {
     const platform::Nanos cpu0 = platform::cpu_stopwatch_now();
     body();
     if (samples_.size() < samples_.capacity())
-      samples_.push_back({float(1e-9 * double(now.count())), float(1e-6 * double((platform::cpu_stopwatch_now() - cpu0).count()))});
+      samples_.push_back({float(platform::to_seconds(now)), float(1e3 * platform::to_seconds(platform::cpu_stopwatch_now() - cpu0))});
   }
   const std::vector<Sample>& samples() const { return samples_; }
 

@@ -31,7 +31,6 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 platform::Nanos seconds(double s) { return std::chrono::duration_cast<platform::Nanos>(std::chrono::duration<double>(s)); }
-double to_s(platform::Nanos t) { return 1e-9 * double(t.count()); }
 
 // Installs a logger on the stack's clock for its lifetime and drains it into a file.
 class MissionLog {
@@ -228,9 +227,9 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
           if (const auto p = scan.prediction(); p != nullptr && p->request_id != scored_prediction && now >= next_score) {
             scored_prediction = p->request_id;
             next_score = now + 5s;
-            predicted_curve.push_back({to_s(now), scorer.score(p->surface.points)});
+            predicted_curve.push_back({platform::to_seconds(now), scorer.score(p->surface.points)});
           }
-          timeline << to_s(now) << "," << mission::to_string(runner.state()) << "," << v.position.x << "," << v.position.y << ","
+          timeline << platform::to_seconds(now) << "," << mission::to_string(runner.state()) << "," << v.position.x << "," << v.position.y << ","
                    << v.position.z << "," << std::hypot(v.velocity.x, v.velocity.y, v.velocity.z) << "," << coverage.completeness()
                    << "," << f.predicted_coverage << "," << f.predictions << "," << f.viewpoints_left << "," << recorder.kept() << "\n";
           next_view = now + 500ms;
@@ -238,7 +237,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
         if (now >= next_line) {
           const ScanFigures f = scan.figures();
           std::printf("\r  t=%6.1f s  %-15s  camera has seen %5.1f %% (onboard estimate %5.1f %%)  images %4llu  predictions %3llu%s  viewpoints left %3d   ",
-                      to_s(now), mission::to_string(runner.state()), 100 * coverage.completeness(), 100 * f.predicted_coverage,
+                      platform::to_seconds(now), mission::to_string(runner.state()), 100 * coverage.completeness(), 100 * f.predicted_coverage,
                       static_cast<unsigned long long>(recorder.kept()), static_cast<unsigned long long>(f.predictions),
                       f.on_fallback ? " (onboard)" : "", f.viewpoints_left);
           std::fflush(stdout);
@@ -269,7 +268,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   plots.timeline_csv = out / "timeline.csv";
   plots.target_points = scorer.truth();
   plots.observed = delivered.curve;
-  if (!plots.observed.empty()) plots.observed.push_back({to_s(end), delivered.completeness});  // flat to the end of the flight
+  if (!plots.observed.empty()) plots.observed.push_back({platform::to_seconds(end), delivered.completeness});  // flat to the end of the flight
   plots.predicted = predicted_curve;
   plots.global_ms = &global_latency.samples();
   plots.local_ms = &local_latency.samples();
@@ -281,7 +280,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   const auto& v = stack.sim().vehicle();
   const bool landed = machine.state() == mission::MissionState::kDone && machine.outcome() != mission::Reason::kNone && !v.collided &&
                       v.flight == hal::FlightState::kOnGround;
-  const double flight_s = runner.landed_time().count() > 0 ? to_s(runner.landed_time() - runner.take_off_time()) : to_s(end);
+  const double flight_s = runner.landed_time().count() > 0 ? platform::to_seconds(runner.landed_time() - runner.take_off_time()) : platform::to_seconds(end);
   const bool success = landed && flight_s <= 1500.0 && min_clearance >= 0.55;  // the paper's success, the contact radius
   ScanReport r;
   r.scene = scene.name;
@@ -291,7 +290,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   r.outcome = mission::to_string(machine.outcome());
   r.success = success;
   r.flight_s = flight_s;
-  r.simulated_s = to_s(end);
+  r.simulated_s = platform::to_seconds(end);
   r.wall_s = wall_s;
   r.completeness = delivered.completeness;
   r.surface_cells = delivered.surface_cells;
@@ -306,7 +305,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   r.delivery_problems = problems;
   write_scan_report(out, r, scan, stack, link, machine);
   std::printf("flyco-sim: %s (%s) after %.1f s of flight, %.1f s simulated in %.1f s; completeness %.1f %% (%zu images), closest approach %.2f m\n",
-              r.result.c_str(), r.outcome.c_str(), flight_s, to_s(end), wall_s, 100 * delivered.completeness, delivered.images, min_clearance);
+              r.result.c_str(), r.outcome.c_str(), flight_s, platform::to_seconds(end), wall_s, 100 * delivered.completeness, delivered.images, min_clearance);
   std::printf("flyco-sim: delivery in %s/: images/ + COLMAP model, target.ply, map.bt, mission.log, report.json, report.md, plots/%s\n",
               opt.out.c_str(), problems.empty() ? "" : " (INCOMPLETE, see above)");
   return landed && problems.empty() ? 0 : 1;

@@ -7,11 +7,6 @@
 #include "mission_report.hpp"
 
 namespace flyco::sim_app {
-namespace {
-
-double to_s(platform::Nanos t) { return 1e-9 * double(t.count()); }
-
-}  // namespace
 
 std::string json_string(const std::string& s) {
   std::string out = "\"";
@@ -77,7 +72,7 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
          << "  \"events\": [\n";
   for (std::uint64_t i = machine.first_event(); i < machine.event_count(); ++i) {
     const mission::MissionEvent& e = machine.event(i);
-    report << "    {\"t_s\": " << to_s(e.t) << ", \"from\": \"" << mission::to_string(e.from) << "\", \"to\": \""
+    report << "    {\"t_s\": " << platform::to_seconds(e.t) << ", \"from\": \"" << mission::to_string(e.from) << "\", \"to\": \""
            << mission::to_string(e.to) << "\", \"reason\": \"" << mission::to_string(e.reason) << "\"}"
            << (i + 1 < machine.event_count() ? "," : "") << "\n";
   }

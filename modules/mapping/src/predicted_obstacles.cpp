@@ -32,19 +32,21 @@ std::size_t PredictedObstacles::apply(std::span<const Eigen::Vector3f> points, t
     touched_.push_back(i);
   }
   const float r2 = config_.radius * config_.radius;
+  const auto coords = [&](std::uint32_t cell) {
+    return Eigen::Vector3i(int(cell % std::uint32_t(n.x())), int((cell / std::uint32_t(n.x())) % std::uint32_t(n.y())),
+                           int(cell / (std::uint32_t(n.x()) * std::uint32_t(n.y()))));
+  };
   const auto distance2 = [&](std::uint32_t cell, std::int32_t seed) {
-    const int x = int(cell % std::uint32_t(n.x())), y = int((cell / std::uint32_t(n.x())) % std::uint32_t(n.y()));
-    const int z = int(cell / (std::uint32_t(n.x()) * std::uint32_t(n.y())));
-    return (grid.cell_centre(x, y, z) - seeds_[std::size_t(seed)]).squaredNorm();
+    const Eigen::Vector3i c = coords(cell);
+    return (grid.cell_centre(c.x(), c.y(), c.z()) - seeds_[std::size_t(seed)]).squaredNorm();
   };
   for (std::size_t head = 0; head < queue_.size(); ++head) {
     const std::uint32_t c = queue_[head];
     const std::int32_t seed = nearest_[c];
-    const int x = int(c % std::uint32_t(n.x())), y = int((c / std::uint32_t(n.x())) % std::uint32_t(n.y()));
-    const int z = int(c / (std::uint32_t(n.x()) * std::uint32_t(n.y())));
+    const Eigen::Vector3i at = coords(c);
     const int step[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     for (const auto& s : step) {
-      const int a = x + s[0], b = y + s[1], d = z + s[2];
+      const int a = at.x() + s[0], b = at.y() + s[1], d = at.z() + s[2];
       if (a < 0 || b < 0 || d < 0 || a >= n.x() || b >= n.y() || d >= n.z()) continue;
       const std::uint32_t m = index(a, b, d);
       const float to_seed = distance2(m, seed);
@@ -56,9 +58,8 @@ std::size_t PredictedObstacles::apply(std::span<const Eigen::Vector3f> points, t
     }
   }
   for (const std::uint32_t c : touched_) {
-    const int x = int(c % std::uint32_t(n.x())), y = int((c / std::uint32_t(n.x())) % std::uint32_t(n.y()));
-    const int z = int(c / (std::uint32_t(n.x()) * std::uint32_t(n.y())));
-    grid.lower(x, y, z, std::sqrt(distance2(c, nearest_[c])));
+    const Eigen::Vector3i at = coords(c);
+    grid.lower(at.x(), at.y(), at.z(), std::sqrt(distance2(c, nearest_[c])));
     nearest_[c] = -1;
   }
   return seeds_.size();
