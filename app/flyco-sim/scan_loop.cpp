@@ -124,8 +124,12 @@ void ScanLoop::record_frames() {
   }
 }
 
-void ScanLoop::global_cycle(const planning::Viewpoint& drone, Nanos now) {
+void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, Nanos now) {
   if (const auto p = client_.latest(); p != nullptr && p->request_id != prediction_id_) take_prediction(*p);
+  // The newly given up (those the local planner's ring no longer holds are lost: 32 in a second
+  // does not happen).
+  for (std::uint64_t k = std::max<std::uint64_t>(given_up_.size(), given_up.total - given_up.held()); k < given_up.total; ++k)
+    given_up_.push_back(given_up.at(k));
   record_frames();
   if (mesh_.triangles.empty()) return;
   const double share = coverage_.covered_share(completion_targets_);
@@ -135,6 +139,8 @@ void ScanLoop::global_cycle(const planning::Viewpoint& drone, Nanos now) {
   planning::PlannerInput in;
   in.mesh = &mesh_;
   in.observed = &coverage_;
+  obstacles_.given_up = &given_up_;
+  obstacles_.given_up_clearance = config_.given_up_clearance;
   in.obstacles = &obstacles_;
   in.drone = drone;
   if (platform::Status s = stage_.run_cycle(in, now); !s.is_ok()) {

@@ -10,7 +10,8 @@
 //     through `link`, the onboard predictor as its fallback) on the newest snapshot and the
 //     segmented frames;
 //   global thread (1 Hz), global_cycle(): the newest prediction as the planner's mesh, the
-//     camera frames since the last cycle into the coverage record, one planning cycle.
+//     camera frames since the last cycle into the coverage record, the places the local
+//     planner gave up on as obstacles, one planning cycle.
 // What the mission needs from it is published in atomics (figures()).
 #include <atomic>
 #include <memory>
@@ -23,6 +24,7 @@
 #include "flyco/planning/camera_coverage_record.hpp"
 #include "flyco/planning/clearance_grid_map.hpp"
 #include "flyco/planning/global_planning_stage.hpp"
+#include "flyco/planning/local_planner.hpp"
 #include "flyco/platform/triple_buffer.hpp"
 #include "flyco/prediction/geometric_predictor.hpp"
 #include "flyco/prediction/prediction_client.hpp"
@@ -52,6 +54,9 @@ struct ScanLoopConfig {
   planning::CameraCoverageConfig coverage;
   topics::ClearanceGridConfig obstacle_grid{0.3F, {134, 134, 50}};  // 40 x 40 x 15 m around the drone
   float target_spacing = 0;  // m, coverage targets on the predicted mesh; 0: the planner's
+  // m: no viewpoint this close to a place the local planner gave up on. Beyond the local
+  // planner's own radius (1 m), so a new viewpoint is not left out there as well.
+  float given_up_clearance = 1.5F;
   std::string text;          // the user's prompt, sent with each request
 };
 
@@ -63,8 +68,9 @@ class ScanLoop {
   void after_mapping(const mapping::MappingStage& mapping, const hal::FcTelemetry& t, platform::Nanos now);
   // Prediction thread, ~10 Hz.
   void prediction_cycle(platform::Nanos now);
-  // Global thread, 1 Hz. `drone`: where the aircraft and gimbal are now.
-  void global_cycle(const planning::Viewpoint& drone, platform::Nanos now);
+  // Global thread, 1 Hz. `drone`: where the aircraft and gimbal are now; `given_up`: the local
+  // planner's unreachable viewpoints (its published statistics).
+  void global_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, platform::Nanos now);
 
   const platform::LatestValue<planning::GlobalPath>& routes() const { return stage_.output(); }
   ScanFigures figures() const;
@@ -85,8 +91,14 @@ class ScanLoop {
   class GridObstacles final : public planning::ObstacleField {
    public:
     const topics::ClearanceGrid* grid = nullptr;
+    const std::vector<Eigen::Vector3f>* given_up = nullptr;
+    float given_up_clearance = 0;
     // Outside what the map knows the planner is optimistic; the local planner sees to safety.
+    // Near a place the local planner could not reach, nothing is safe.
     float clearance(const Eigen::Vector3f& p) const override {
+      if (given_up != nullptr)
+        for (const auto& q : *given_up)
+          if ((p - q).squaredNorm() < given_up_clearance * given_up_clearance) return 0.0F;
       return grid != nullptr && grid->known(p) ? grid->clearance(p) : 5.0F;
     }
   };
@@ -121,6 +133,7 @@ class ScanLoop {
   std::uint64_t prediction_id_ = 0, last_frame_ = 0;
   bool frames_seen_ = false;
   GridObstacles obstacles_;
+  std::vector<Eigen::Vector3f> given_up_;
   std::vector<double> coverage_history_;
   // Published.
   std::atomic<std::uint64_t> target_voxels_{0}, predictions_{0};

@@ -171,7 +171,8 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
     drone.position = Eigen::Vector3f(float(t.position.x), float(t.position.y), float(t.position.z));
     drone.pitch = g.valid ? float(g.pitch) : 0.0F;
     drone.yaw = float(hal::yaw_of(t.attitude) + (g.valid ? g.yaw : 0.0));
-    global_latency.time(now, [&] { scan.global_cycle(drone, now); });
+    const planning::LocalStageStats local_stats = stack.local_flight()->planner().published_stats().latest();
+    global_latency.time(now, [&] { scan.global_cycle(drone, local_stats.unreachable, now); });
   };
   if (opt.synchronous) {
     // The paper's ablation of the asynchronous framework: the local planner waits for each

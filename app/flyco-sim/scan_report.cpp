@@ -64,7 +64,8 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
          << ", \"to_ground\": " << ps.switches_to_ground << ", \"link_lost_messages\": " << link.lost() << "},\n"
          << "  \"global_planner\": {\"cycles\": " << gs.cycles << ", \"failures\": " << gs.failures << ", \"max_ms\": " << gs.max_ms << "},\n"
          << "  \"local_planner\": {\"cycles\": " << ls.cycles << ", \"failures\": " << ls.failures << ", \"brakes\": " << ls.brakes
-         << ", \"viewpoints_passed\": " << ls.viewpoints_passed << ", \"max_ms\": " << ls.max_ms << "},\n"
+         << ", \"viewpoints_passed\": " << ls.viewpoints_passed << ", \"viewpoints_given_up\": " << ls.unreachable.total
+         << ", \"max_ms\": " << ls.max_ms << "},\n"
          << "  \"mapping\": {\"scans\": " << mapped.counters().scans << ", \"target_voxels\": " << mapped.targets().voxel_count()
          << ", \"ring_drops\": " << stack.mapping_drops() << "},\n"
          << "  \"lidar\": {\"packets\": " << lidar.packets << ", \"lost\": " << lidar.lost << ", \"crc_errors\": " << lidar.crc_errors

@@ -88,18 +88,22 @@ TEST(PredictionLink, GroundAnswersOverTheEmulatedLinkFallsBackWhenCutAndRecovers
   std::printf("first ground answer: request %llu, %.0f ms after it was built\n", static_cast<unsigned long long>(p->request_id),
               double(p->latency.count()) * 1e-6);
 
+  // Discovery can outlast the first request's deadline (a loaded machine): that falls back
+  // and back once before the first ground answer. The switches counted are those from here.
+  const prediction::PredictionClientStats before_cut = client.stats();
+
   // Cut the link: the client falls back and keeps publishing from the onboard predictor.
   emulator.set_outage(true);
   ASSERT_TRUE(run_until(client, from(prediction::PredictionSource::kOnboard, 0), 30s));
   EXPECT_TRUE(client.stats().on_fallback);
-  EXPECT_EQ(client.stats().switches_to_fallback, 1U);
+  EXPECT_EQ(client.stats().switches_to_fallback - before_cut.switches_to_fallback, 1U);
   const std::uint64_t last_onboard = client.latest()->request_id;
 
   // Restore it: the ground answers again and the client switches back.
   emulator.set_outage(false);
   ASSERT_TRUE(run_until(client, from(prediction::PredictionSource::kGround, last_onboard), 30s)) << ground.err();
   EXPECT_FALSE(client.stats().on_fallback);
-  EXPECT_EQ(client.stats().switches_to_ground, 1U);
+  EXPECT_EQ(client.stats().switches_to_ground - before_cut.switches_to_ground, 1U);
   EXPECT_GT(emulator.uplink_stats().dropped_outage + emulator.downlink_stats().dropped_outage, 0U);
 
   // Bad requests straight onto the request topic: garbage, a truncated request, an oversized

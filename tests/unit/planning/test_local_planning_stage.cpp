@@ -4,7 +4,8 @@
 // route longer than the horizon is passed, and the failure rules hold: a failed replan keeps the
 // trajectory in use while the map shows it clear beyond the stopping distance, and brakes when
 // it does not; a route through a wall, an empty route, a start in an obstacle or a NaN state
-// brake with the reason given.
+// brake with the reason given; a viewpoint no trajectory reaches is given up, listed, and
+// passed in later routes too.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -220,6 +221,52 @@ TEST(LocalPlanningStage, ANewRouteStartsItsProgressAgain) {
   ASSERT_TRUE(stage.run_cycle(hovering(4, 0, 2), path, open, 40s).is_ok());
   EXPECT_EQ(stage.stats().next_point, 0U);
   EXPECT_FALSE(stage.stats().route_complete);
+}
+
+// A viewpoint inside a block (the prediction put it inside the real structure): the stage
+// brakes in front of it, gives it up after give_up_after, flies on to the next one, and a
+// later route with the same place in it is flown without stopping there again.
+TEST(LocalPlanningStage, AViewpointNoTrajectoryReachesIsGivenUpAndTheRouteFlownOn) {
+  const BoxWorld world({{{5, -1, 0}, {7, 1, 4}}});
+  LocalPlanningStage stage;
+  const GlobalPath path = make_route({{3, 0, 2, 0, 0, 0}, {6, 0, 2, 0, 0, 1}, {6, 4, 2, 0, 0, 2}});
+  platform::Nanos braking_for{0};
+  const platform::Nanos end = fly_ideal(stage, path, world, hovering(0, 0, 2), 60s, [&](platform::Nanos, const LocalTrajectory& out, const LocalTrajectory*) {
+    if (out.mode == TrajectoryMode::kBrake) braking_for += kPeriod;
+    return !stage.stats().route_complete;
+  });
+  EXPECT_LT(end, 60s);
+  EXPECT_TRUE(stage.stats().route_complete);
+  EXPECT_EQ(stage.stats().viewpoints_passed, 2U);  // the first and the last
+  ASSERT_EQ(stage.stats().unreachable.total, 1U);
+  EXPECT_LT((stage.stats().unreachable.at(0) - Eigen::Vector3f(6, 0, 2)).norm(), 1e-4F);
+  // It hovered about give_up_after, not until the mission's planner failsafe (5 s).
+  EXPECT_LE(to_seconds(braking_for), 2 * 1.5);
+
+  // The next route still has a viewpoint 0.5 m from the given-up place: passed at once.
+  GlobalPath again = make_route({{6, 2, 2, 0, 0, 0}, {6.5F, 0, 2, 0, 0, 1}, {3, 0, 2, 0, 0, 2}});
+  again.cycle = 2;
+  braking_for = platform::Nanos{0};
+  LocalTrajectory last;
+  ASSERT_TRUE(stage.output().read(last));
+  const LocalState at_end = state_on(sample_trajectory(last, 1e3));
+  fly_ideal(stage, again, world, at_end, 60s, [&](platform::Nanos, const LocalTrajectory& out, const LocalTrajectory*) {
+    if (out.mode == TrajectoryMode::kBrake) braking_for += kPeriod;
+    return !stage.stats().route_complete;
+  });
+  EXPECT_TRUE(stage.stats().route_complete);
+  EXPECT_EQ(braking_for.count(), 0);
+  EXPECT_EQ(stage.stats().unreachable.total, 1U);
+}
+
+// The way home is never given up: a route of waypoints only brakes for as long as it fails.
+TEST(LocalPlanningStage, WaypointsThatCannotBeReachedAreNotGivenUp) {
+  const BoxWorld world({{{5, -1, 0}, {7, 1, 4}}});
+  LocalPlanningStage stage;
+  const GlobalPath path = make_route({{6, 0, 2, 0, 0, -1}});
+  fly_ideal(stage, path, world, hovering(3, 0, 2), 5s, [](platform::Nanos, const LocalTrajectory&, const LocalTrajectory*) { return true; });
+  EXPECT_TRUE(stage.stats().braking);
+  EXPECT_EQ(stage.stats().unreachable.total, 0U);
 }
 
 }  // namespace

@@ -59,10 +59,10 @@ TEST(Coverage, AnOuterSurfaceIsMeasuredWithTheWorldOccluding) {
   // measure runs over its outside, a cube 5 cm larger, occluded by the world's real faces.
   World w;
   w.add_mesh("cube", ObjectRole::kTarget, test::box(10, -1, 0, 12, 1, 2));
-  w.add_mesh("inner wall", ObjectRole::kTarget, test::box(10.9, -0.9, 0.1, 11.1, 0.9, 1.9));
+  w.add_mesh("inner wall", ObjectRole::kTarget, test::box(10.9F, -0.9F, 0.1F, 11.1F, 0.9F, 1.9F));
   w.add_mesh("occluder", ObjectRole::kClutter, test::box(5, 2, 0, 5.5, 6, 5));
   ASSERT_TRUE(w.commit());
-  CoverageEvaluator eval(w, test::box(9.95, -1.05, -0.05, 12.05, 1.05, 2.05), {.max_incidence_deg = 60});
+  CoverageEvaluator eval(w, test::box(9.95F, -1.05F, -0.05F, 12.05F, 1.05F, 2.05F), {.max_incidence_deg = 60});
   EXPECT_NEAR(eval.surface_area(), 6 * 2.1 * 2.1, 1e-3);
   eval.observe(looking_east({0, 0, 1}), wide());
   EXPECT_NEAR(eval.completeness(), 1.0 / 6.0, 0.01) << "the west face, seen in front of the real one";

@@ -41,7 +41,15 @@ LocalPlanner::LocalPlanner(LocalPlannerConfig config)
   gradient_.setZero(x_.size());
 }
 
-platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path, std::size_t from, const LocalPlannerMap& map) {
+bool LocalPlanner::given_up_near(const UnreachablePoints& given_up, const Eigen::Vector3d& p) const {
+  const std::uint64_t first = given_up.total - given_up.held();
+  for (std::uint64_t k = first; k < given_up.total; ++k)
+    if ((given_up.at(k).cast<double>() - p).norm() <= config_.given_up_radius) return true;
+  return false;
+}
+
+platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path, std::size_t from, const LocalPlannerMap& map,
+                                    const UnreachablePoints* given_up) {
   stats_ = {};
   points_.clear();
   durations_.clear();
@@ -65,6 +73,7 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
     double pitch = g.pitch, yaw = unwrap(g.yaw);
     if (!q.allFinite() || !std::isfinite(pitch) || !std::isfinite(yaw))
       return platform::Status::error("local planner: path point " + std::to_string(k) + " is not finite");
+    if (given_up != nullptr && g.viewpoint >= 0 && given_up_near(*given_up, q)) continue;
     bool fixed = config_.viewpoints_fixed && g.viewpoint >= 0;
     auto source = std::int32_t(k);
     const double leg = (q - at).norm();
@@ -91,7 +100,10 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
       const double step = 0.25 / leg;
       double f = 1.0 - step;
       while (f > 0 && !astar_.passable(map, (at + f * (q - at)).cast<float>(), at.cast<float>(), at.cast<float>())) f -= step;
-      if (f <= 2 * step) break;  // not even a step free towards it: end at the last point
+      if (f <= 2 * step) {  // not even a step free towards it: end at the last point
+        stats_.blocked_point = std::int32_t(k);
+        break;
+      }
       q = at + f * (q - at);
       pitch = at_pitch + f * (pitch - at_pitch);
       yaw = at_yaw + f * (yaw - at_yaw);
@@ -100,8 +112,10 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
       cut_short = true;
     }
     if (!astar_.segment_free(map, at.cast<float>(), q.cast<float>())) {
-      if (auto status = astar_.search(map, at.cast<float>(), q.cast<float>(), detour_); !status.is_ok())
+      if (auto status = astar_.search(map, at.cast<float>(), q.cast<float>(), detour_); !status.is_ok()) {
+        stats_.blocked_point = std::int32_t(k);
         return platform::Status::error("local planner: " + status.message());
+      }
       ++stats_.astar_legs;
       for (std::size_t c = 1; c + 1 < detour_.size(); ++c) {
         const double f = double(c) / double(detour_.size() - 1);

@@ -97,6 +97,48 @@ bool LocalPlanningStage::collision_ahead(const LocalPlannerMap& map, const Local
   }
 }
 
+bool LocalPlanningStage::near_unreachable(const Eigen::Vector3d& p) const {
+  return planner_.given_up_near(stats_.unreachable, p);
+}
+
+void LocalPlanningStage::pass_unreachable(const GlobalPath& path) {
+  while (stats_.next_point < path.count) {
+    const GlobalPathPoint& g = path.points[stats_.next_point];
+    if (g.viewpoint < 0 || !near_unreachable(Eigen::Vector3d(g.x, g.y, g.z))) return;
+    ++stats_.next_point;
+  }
+}
+
+void LocalPlanningStage::note_failure(const GlobalPath& path, platform::Nanos now) {
+  // The point the plan could not fly towards; when the planner cannot tell (the optimiser or a
+  // hard limit failed), the next one.
+  // Only while it hovers for want of a trajectory: a failure while the trajectory in use is
+  // flown on may pass as the drone gets closer and the map fills in.
+  if (!stats_.braking) {
+    stuck_since_ = platform::Nanos{-1};
+    return;
+  }
+  const std::int32_t blocked = planner_.stats().blocked_point;
+  const std::uint32_t k = blocked >= 0 ? std::uint32_t(blocked) : stats_.next_point;
+  // Only viewpoints are given up: a route's other points (the way home) must be flown.
+  if (k >= path.count || path.points[k].viewpoint < 0) {
+    stuck_since_ = platform::Nanos{-1};
+    return;
+  }
+  const Eigen::Vector3d p(path.points[k].x, path.points[k].y, path.points[k].z);
+  if (stuck_since_.count() < 0 || (p - stuck_at_).norm() > config_.planner.given_up_radius) {
+    stuck_since_ = now;
+    stuck_at_ = p;
+    return;
+  }
+  if (to_seconds(now - stuck_since_) < config_.give_up_after) return;
+  stats_.unreachable.add(p);
+  stuck_since_ = platform::Nanos{-1};
+  FLYCO_LOG_WARN("local", "viewpoint %u at (%.1f, %.1f, %.1f) given up: no safe trajectory towards it for %.1f s", k, p.x(), p.y(), p.z(),
+                 config_.give_up_after);
+  pass_unreachable(path);
+}
+
 void LocalPlanningStage::publish(platform::Nanos now) {
   message_.t_pub = now;
   ++message_.sequence;
@@ -125,6 +167,7 @@ platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const
     stats_.route_complete = false;
   }
   advance_progress(path, now);
+  pass_unreachable(path);
 
   platform::Status status = platform::Status::ok();
   if (!finite(measured)) {
@@ -145,8 +188,9 @@ platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const
     if (on_reference)
       for (std::size_t i = 0; i < in_use_sources_.size(); ++i)  // warm start from the trajectory in use
         if (in_use_sources_[i] >= 0) planner_.hint_arrival(in_use_sources_[i], in_use_times_[i] - to_seconds(now - message_.t_start));
-    status = planner_.plan(start, path, stats_.next_point, map);
+    status = planner_.plan(start, path, stats_.next_point, map, &stats_.unreachable);
     if (status.is_ok()) {
+      stuck_since_ = platform::Nanos{-1};
       if (!store_trajectory(planner_.trajectory(), now, message_)) {
         status = platform::Status::error("local planner: the trajectory has more pieces than the message holds");
       } else {
@@ -181,6 +225,7 @@ platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const
     } else if (!stats_.braking) {
       brake(last_error_.c_str());
     }
+    if (finite(measured) && stats_.next_point < path.count) note_failure(path, now);
   } else if (stats_.route_complete && message_.mode == TrajectoryMode::kNone) {
     brake("route complete with no trajectory in use");
   }

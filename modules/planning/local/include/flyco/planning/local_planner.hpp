@@ -36,6 +36,28 @@ struct LocalPlannerConfig {
   // false: the paper's ablation "viewpoints as free waypoints" (the optimiser may move them
   // like any other path point, so the camera no longer passes through them exactly).
   bool viewpoints_fixed = true;
+  double given_up_radius = 1.0;  // m: viewpoints this close to a place given up are left out
+};
+
+// Places the local planner gave up on, newest last; a ring once full (the global planner keeps
+// its own copy of every one it has seen: `total` tells it which are new).
+struct UnreachablePoints {
+  static constexpr std::size_t kCapacity = 32;
+  struct Point {
+    float x = 0, y = 0, z = 0;
+  };
+  std::array<Point, kCapacity> points{};
+  std::uint64_t total = 0;  // ever given up; points[(total - 1) % kCapacity] is the newest
+  void add(const Eigen::Vector3d& p) {
+    points[total % kCapacity] = {float(p.x()), float(p.y()), float(p.z())};
+    ++total;
+  }
+  std::size_t held() const { return total < kCapacity ? std::size_t(total) : kCapacity; }
+  // The k-th given up (0-based), while it is still held.
+  Eigen::Vector3f at(std::uint64_t k) const {
+    const Point& p = points[k % kCapacity];
+    return {p.x, p.y, p.z};
+  }
 };
 
 // The aircraft and gimbal now (world ENU; angles in rad). Replanning from the trajectory in use
@@ -56,6 +78,7 @@ struct LocalPlanStats {
   LbfgsResult optimiser;
   double top_speed = 0, top_gimbal_rate = 0, min_clearance = 0;
   double required_clearance = 0;  // the limit's clearance, or less where the drone starts closer than that
+  std::int32_t blocked_point = -1;  // path point a failed plan could not fly towards (-1: none known)
   double time_ratio = 0;     // how much slower it must fly to keep every dynamic limit (<= 1: none broken)
   std::uint32_t reoptimised = 0;  // optimised again with tighter soft limits after a breach
   std::uint32_t stretches = 0;    // times the durations were stretched to keep them
@@ -68,7 +91,12 @@ class LocalPlanner {
   // `from` is the first point of `path` not yet passed. Errors, each with the reason: a
   // non-finite state, nothing left in the path, a leg A* cannot free, the optimiser failing, or
   // the result breaking a hard limit.
-  platform::Status plan(const LocalState& state, const GlobalPath& path, std::size_t from, const LocalPlannerMap& map);
+  // Viewpoints within given_up_radius of a place in `given_up` are left out (their points are
+  // not flown through; see LocalPlanningStage).
+  platform::Status plan(const LocalState& state, const GlobalPath& path, std::size_t from, const LocalPlannerMap& map,
+                        const UnreachablePoints* given_up = nullptr);
+  // Whether `p` lies within given_up_radius of a place in `given_up`.
+  bool given_up_near(const UnreachablePoints& given_up, const Eigen::Vector3d& p) const;
 
   // Before plan(): when the trajectory in use reaches global path point `source`, in seconds
   // from the new plan's start. plan() starts its durations from these (warm start), so a replan

@@ -19,6 +19,13 @@
 // point. Within commit_time of the next path point the trajectory in use is flown into it
 // without replanning (while the map shows that stretch clear), so every point is flown through
 // exactly, not approached forever by ever-fresh optimisations.
+// Unreachable points: when the drone has hovered for give_up_after seconds, every replan
+// failing while the point it could not fly towards stays the same place (a viewpoint the
+// prediction put inside the real structure, or beyond something only the LiDAR has seen), the
+// stage gives that viewpoint up: it passes it, flies on to the next, and lists its position in
+// the statistics so the global planner keeps its viewpoints away from there. Viewpoints of later
+// routes within the planner's given_up_radius of a listed place are passed too (the global
+// cycle that learns of it may already be on its way). Waypoints (the way home) are never given up.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -40,6 +47,9 @@ struct LocalStageConfig {
   // shows the way there clear, it is flown into that point without replanning.
   double commit_time = 1.0;
   platform::Nanos budget = std::chrono::milliseconds(50);  // the 20 Hz period
+  // s of failed replans towards the same place before it is given up. Below the mission's
+  // planner hover (5 s) with room for the recovery it then needs (1 s).
+  double give_up_after = 1.5;
 };
 
 struct LocalStageStats {
@@ -52,6 +62,7 @@ struct LocalStageStats {
   std::uint32_t viewpoints_passed = 0;
   bool braking = false;
   bool route_complete = false;
+  UnreachablePoints unreachable;
 };
 
 // The state a replan starts from when the aircraft is on the reference `r`.
@@ -87,6 +98,11 @@ class LocalPlanningStage {
   bool collision_ahead(const LocalPlannerMap& map, const LocalState& measured, platform::Nanos now) const;
   void publish(platform::Nanos now);
   void brake(const char* why);  // to the message; published at the cycle's end
+  // Passes the route's next points that lie near a place already given up.
+  void pass_unreachable(const GlobalPath& path);
+  // After a failed replan: gives the next path point up once it has failed long enough.
+  void note_failure(const GlobalPath& path, platform::Nanos now);
+  bool near_unreachable(const Eigen::Vector3d& p) const;
 
   LocalStageConfig config_;
   LocalPlanner planner_;
@@ -100,6 +116,9 @@ class LocalPlanningStage {
   platform::LatestValue<LocalStageStats> stats_out_;
   std::string last_error_;
   platform::LogThrottle failure_log_{std::chrono::seconds(1)};
+  // The failing streak: since when replans towards `stuck_at` have failed (negative: none).
+  platform::Nanos stuck_since_{-1};
+  Eigen::Vector3d stuck_at_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace flyco::planning
