@@ -216,12 +216,14 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   platform::Nanos next_view{0}, next_line{0};
   std::ofstream timeline(out / "timeline.csv");
   timeline << kTimelineHeader << "\n";
-  double min_clearance = 1e9;
+  // Closest approach to any object while airborne, searched out to kClearanceSearch (further
+  // reads as that); NaN while it never flew.
+  double min_clearance = std::nan("");
   const platform::Nanos end = stack.run_until(
       [&] {
         const platform::Nanos now = stack.clock().now();
         const hal::sim::VehicleState& v = stack.sim().vehicle();
-        if (v.flight == hal::FlightState::kInAir) min_clearance = std::min(min_clearance, world.clearance(v.position, 5.0));
+        if (v.flight == hal::FlightState::kInAir) min_clearance = std::fmin(min_clearance, world.clearance(v.position, kClearanceSearch));
         if (now >= next_view) {  // the timeline at 2 Hz
           const ScanFigures f = scan.figures();
           if (v.flight == hal::FlightState::kInAir) coverage.observe(stack.sim().camera_pose(), stack.sim().camera_intrinsics());
@@ -282,7 +284,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   const bool landed = machine.state() == mission::MissionState::kDone && machine.outcome() != mission::Reason::kNone && !v.collided &&
                       v.flight == hal::FlightState::kOnGround;
   const double flight_s = runner.landed_time().count() > 0 ? platform::to_seconds(runner.landed_time() - runner.take_off_time()) : platform::to_seconds(end);
-  const bool success = landed && flight_s <= 1500.0 && min_clearance >= 0.55;  // the paper's success, the contact radius
+  const bool success = landed && flight_s <= 1500.0 && !(min_clearance < 0.55);  // the paper's success, the contact radius
   ScanReport r;
   r.scene = scene.name;
   r.seed = opt.seed;

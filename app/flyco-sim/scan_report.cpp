@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "scan_report.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -31,6 +32,13 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
+// The closest approach in words: never airborne, at least the search range, or the figure.
+std::string closest_text(double m) {
+  if (std::isnan(m)) return "none (never airborne)";
+  if (m >= kClearanceSearch) return "at least " + fixed(kClearanceSearch, 2) + " m";
+  return fixed(m, 2) + " m";
+}
+
 }  // namespace
 
 void write_scan_report(const std::filesystem::path& out, const ScanReport& r, const ScanLoop& scan, LockstepStack& stack,
@@ -53,7 +61,8 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
          << "  \"camera_seen\": " << r.camera_seen << ",\n"
          << "  \"coverage_onboard_estimate\": " << r.onboard_estimate << ",\n"
          << "  \"final_prediction_completeness\": " << r.final_prediction << ",\n"
-         << "  \"closest_approach_m\": " << r.min_clearance << ",\n"
+         << "  \"closest_approach_m\": " << (std::isnan(r.min_clearance) ? std::string("null") : fixed(r.min_clearance, 3))
+         << ", \"closest_approach_searched_to_m\": " << kClearanceSearch << ",\n"
          << "  \"collided_with\": " << json_string(r.collided_with) << ",\n"
          << "  \"battery_left\": " << r.battery << ",\n"
          << "  \"delivery_problems\": [";
@@ -86,7 +95,7 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
       {"Delivered images", std::to_string(r.images) + " (" + fixed(double(r.image_bytes) / 1e6, 1) + " MB)"},
       {"Last prediction's shape completeness", fixed(100 * r.final_prediction, 1) + " %"},
       {"Onboard coverage estimate", fixed(100 * r.onboard_estimate, 1) + " % of the predicted surface"},
-      {"Closest approach to any object", fixed(r.min_clearance, 2) + " m"},
+      {"Closest approach to any object", closest_text(r.min_clearance)},
       {"Predictions", std::to_string(ps.responses_accepted) + " from the ground station, " + std::to_string(ps.fallback_runs) + " onboard"},
       {"Battery left", fixed(100 * r.battery, 0) + " %"},
       {"Simulated / wall time", fixed(r.simulated_s, 1) + " s / " + fixed(r.wall_s, 1) + " s"},

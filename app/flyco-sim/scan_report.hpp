@@ -27,9 +27,13 @@ struct ScanReport {
   double camera_seen = 0;        // share of the surface the camera saw once (live evaluator)
   double onboard_estimate = 0;   // the mission's own coverage of its predicted surface
   double final_prediction = 0;   // shape completeness of the last prediction
+  // m, to any object while airborne; NaN: never airborne. The search stops at
+  // kClearanceSearch: a value of it means "at least that".
   double min_clearance = 0, battery = 0;
   std::vector<std::string> delivery_problems;
 };
+
+constexpr double kClearanceSearch = 5.0;  // m
 
 // `s` as a JSON string literal (quotes, backslashes and control characters escaped).
 std::string json_string(const std::string& s);
