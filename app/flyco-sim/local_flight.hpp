@@ -35,8 +35,9 @@ class LocalFlight {
     if (!t.valid || !t.position.finite()) return;
     const platform::Nanos cpu0 = platform::cpu_stopwatch_now();
     topics::ClearanceGrid& grid = grids_.back();
-    mapping::export_clearance(mapping.map(), mapping.field(), Eigen::Vector3f(float(t.position.x), float(t.position.y), float(t.position.z)), grid);
-    if (after_export_) after_export_(grid);
+    const Eigen::Vector3f drone(float(t.position.x), float(t.position.y), float(t.position.z));
+    mapping::export_clearance(mapping.map(), mapping.field(), drone, grid);
+    if (after_export_) after_export_(grid, drone);
     grid.scan = exported_scans_;
     grid.t_sample_ns = t.t_sample.count();
     grids_.publish();
@@ -45,8 +46,9 @@ class LocalFlight {
   }
 
   // Before the threads start: called on the mapping thread on each exported grid before it
-  // goes out (the scan mission adds the predicted surface where the map has not looked).
-  void set_after_export(std::function<void(topics::ClearanceGrid&)> hook) { after_export_ = std::move(hook); }
+  // goes out, with where the drone is (the scan mission adds obstacles where the map has not
+  // looked: mapping::UnseenObstacles).
+  void set_after_export(std::function<void(topics::ClearanceGrid&, const Eigen::Vector3f& drone)> hook) { after_export_ = std::move(hook); }
 
   // Local planning thread, at 20 Hz.
   void plan_cycle(platform::Nanos now) {
@@ -80,7 +82,7 @@ class LocalFlight {
   hal::Gimbal& gimbal_;
   const platform::LatestValue<planning::GlobalPath>& routes_;
   platform::TripleBuffer<topics::ClearanceGrid> grids_{topics::ClearanceGridConfig{}};
-  std::function<void(topics::ClearanceGrid&)> after_export_;
+  std::function<void(topics::ClearanceGrid&, const Eigen::Vector3f&)> after_export_;
   planning::ClearanceGridMap map_;
   planning::GlobalPath route_;
   planning::LocalPlanningStage planner_;

@@ -35,7 +35,7 @@ struct Options {
 
 const char* kUsage =
     "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--box X0,Y0,X1,Y1]\n"
-    "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous] [--hover S]\n"
+    "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor] [--hover S]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
@@ -48,6 +48,7 @@ const char* kUsage =
     "  --no-consistency      ablation: the global planner's consistency steps off\n"
     "  --free-viewpoints     ablation: the local planner may move the viewpoints like free waypoints\n"
     "  --synchronous         ablation: global planning runs serially on the local planner's thread\n"
+    "  --blind-floor         safety variant: over the predicted structure, unseen space below the LiDAR's lower edge is an obstacle\n"
     "  --hover S             fly the systems check (take-off, S s hover with a gimbal sweep, landing)\n";
 
 bool number(const std::string& option, const std::string& v, double lo, double hi, double& out) {
@@ -71,6 +72,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.viewpoints_fixed = false;
     } else if (a == "--synchronous") {
       o.mission.synchronous = true;
+    } else if (a == "--blind-floor") {
+      o.mission.blind_floor = true;
     } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;

@@ -10,7 +10,7 @@
 #include "flyco/delivery/image_recorder.hpp"
 #include "flyco/hal/sim/coverage_evaluator.hpp"
 #include "flyco/mapping/mission_octree.hpp"
-#include "flyco/mapping/predicted_obstacles.hpp"
+#include "flyco/mapping/unseen_obstacles.hpp"
 #include "flyco/mission/mission_prompt.hpp"
 #include "flyco/platform/log.hpp"
 #include "delivery_evaluation.hpp"
@@ -142,10 +142,21 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   local.planner.viewpoints_fixed = opt.viewpoints_fixed;
   stack.enable_local_flight(local, {}, runner.routes());
   // Where the LiDAR has not looked (a roof under the drone: the Mid-360 sees nothing below -7
-  // degrees), the newest prediction stands in as an obstacle for the local planner.
-  mapping::PredictedObstacles predicted_obstacles;
-  stack.local_flight()->set_after_export([&](topics::ClearanceGrid& grid) {
-    if (const auto p = scan.prediction(); p != nullptr) predicted_obstacles.apply(p->surface.points, grid);
+  // degrees), the newest prediction stands in as an obstacle for the local planner; with
+  // --blind-floor, so does a floor under what some scan saw free over the predicted structure.
+  mapping::UnseenObstacles unseen;
+  stack.local_flight()->set_after_export([&](topics::ClearanceGrid& grid, const Eigen::Vector3f& drone) {
+    unseen.begin(grid);
+    if (const auto p = scan.prediction(); p != nullptr) {
+      unseen.add_predicted(p->surface.points, grid);
+      if (opt.blind_floor) {  // over the predicted structure, 1 m beyond it (the prediction may fall short)
+        Eigen::AlignedBox2f footprint;
+        for (const Eigen::Vector3f& q : p->surface.points) footprint.extend(q.head<2>());
+        if (!footprint.isEmpty())
+          unseen.add_blind_floor(drone, Eigen::AlignedBox2f(footprint.min().array() - 1.0F, footprint.max().array() + 1.0F), grid);
+      }
+    }
+    unseen.lower(grid);
   });
   runner.attach(
       *stack.local_flight(), [&stack] { return stack.packets(); }, [&stack] { return stack.perception()->camera_frames(); });

@@ -22,7 +22,7 @@ struct ScanMissionOptions {
   double max_time_s = 1500;  // simulated; the paper's success limit
   bool onboard_only = false;  // no ground station: the onboard predictor from the start
   std::vector<std::pair<double, double>> link_outages;  // s, simulated: the ground link down
-  std::uint64_t seed = 0;
+  std::uint64_t seed = 0;  // 0: the scene as written; else take-off, box, noise and model failures drawn from it
   std::optional<std::array<int, 4>> box;  // the user's box on the first frame instead of the scene's (x0, y0, x1, y1 px)
   // The benchmark's variants: the upper bound (the true closed surface as the prediction) and
   // the paper's ablations.
@@ -30,13 +30,18 @@ struct ScanMissionOptions {
   bool consistency = true;      // false: consistency off (Algorithm 2's reuse, seeding, matching)
   bool viewpoints_fixed = true; // false: viewpoints as free waypoints in the local planner
   bool synchronous = false;     // true: global planning on the local planner's thread, serially
+  // true: over the predicted structure, space below the LiDAR's lower edge that no scan saw
+  // free is an obstacle (mapping::UnseenObstacles). Off by default: on the small scene it kept
+  // the drone from every roof viewpoint below its height (see issue 8's notes).
+  bool blind_floor = false;
   std::string method_name() const {
     if (!true_mesh.empty()) return "upper-bound";
     if (!consistency) return "no-consistency";
     if (!viewpoints_fixed) return "free-viewpoints";
     if (synchronous) return "synchronous";
+    if (blind_floor) return "blind-floor";
     return "ours";
-  }  // 0: the scene as written; else take-off, box, noise and model failures drawn from it
+  }
   mission::MissionConfig mission;
 };
 

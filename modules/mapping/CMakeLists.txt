@@ -11,7 +11,7 @@ flyco_library(mapping
     src/scan_assembler.cpp
     src/mapping_stage.cpp
     src/clearance_export.cpp
-    src/predicted_obstacles.cpp
+    src/unseen_obstacles.cpp
   DEPS Eigen3::Eigen flyco::platform flyco::hal flyco::common_topics)
 # Voxel loops over Eigen types are ~100x slower unoptimised; build them with -O1 even in Debug
 # (as ASan recommends anyway) so the tests, sanitizer runs and qemu runs stay quick.

@@ -166,14 +166,17 @@ void MissionStateMachine::holding(const MissionInputs& in) {
   // not a recovery: it must last, and the hold's own length decides the landing.
   if (trajectory_good_since_.count() >= 0 && now - trajectory_good_since_ >= seconds(c_.planner_recover_s))
     return go(MissionState::kScanning, Reason::kPlannerBack, now);
-  if (now - since_ > seconds(c_.planner_hover_s)) return end_scan(MissionState::kLanding, Reason::kPlannerFailed, now);
+  // Landing where it hovers could put it on the structure it scans (a roof under it): it
+  // goes home instead, and lands where it is only if no way home can be planned either.
+  if (now - since_ > seconds(c_.planner_hover_s)) return end_scan(MissionState::kReturning, Reason::kPlannerFailed, now);
 }
 
 void MissionStateMachine::returning(const MissionInputs& in) {
   const Nanos now = in.now;
   // A second abort: land where it is.
   if (in.command == GroundCommand::kAbort) return go(MissionState::kLanding, Reason::kAbortedFromGround, now);
-  if (trajectory_bad_since_.count() >= 0 && now - trajectory_bad_since_ > seconds(c_.planner_hover_s))
+  // The hover that sent it home does not count against the way home: that gets its own.
+  if (trajectory_bad_since_.count() >= 0 && now - std::max(trajectory_bad_since_, since_) > seconds(c_.planner_hover_s))
     return end_scan(MissionState::kLanding, Reason::kPlannerFailed, now);
   if (in.position.head<2>().norm() <= c_.home_radius_m) return go(MissionState::kLanding, Reason::kArrivedHome, now);
   if (in.command == GroundCommand::kPause) {

@@ -144,17 +144,23 @@ TEST(MissionFailsafe, ATrajectoryThatFlickersDoesNotPutTheLandingOff) {
   ASSERT_EQ(h.sm.state(), MissionState::kHolding);
   int step = 0;
   h.run_for(5200ms, [&step](MissionInputs& in) { in.trajectory_ok = (++step % 3) == 0; });
-  EXPECT_EQ(h.sm.state(), MissionState::kLanding);
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning);
   EXPECT_EQ(h.sm.outcome(), Reason::kPlannerFailed);
 }
 
-TEST(MissionFailsafe, NoSafeTrajectoryForTooLongLands) {
+TEST(MissionFailsafe, NoSafeTrajectoryForTooLongReturnsAndLandsWhenTheWayHomeHasNoneEither) {
   MissionHarness h;
   h.fly_to_scanning();
   h.in.trajectory_ok = false;
   h.run_for(5s);
   EXPECT_EQ(h.sm.state(), MissionState::kHolding);
   h.run_for(200ms);
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning) << "not down onto what it hovers over";
+  EXPECT_EQ(h.sm.outcome(), Reason::kPlannerFailed);
+  EXPECT_EQ(h.sm.action(), FlightAction::kReturnHome);
+  h.run_for(4500ms);
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning) << "the way home gets its own planner_hover_s";
+  h.run_for(700ms);
   EXPECT_EQ(h.sm.state(), MissionState::kLanding);
   EXPECT_EQ(h.sm.outcome(), Reason::kPlannerFailed);
   // On the way home as well.

@@ -28,7 +28,8 @@ struct MissionConfig {
   double telemetry_timeout_s = 0.5;      // no valid flight-controller state: land
   double link_carry_on_s = 60;           // link down: scan on with the onboard predictor this long,
   double link_hold_s = 30;               // then hover this long waiting for it, then return
-  double planner_hover_s = 5;            // no safe trajectory: hover this long, then land
+  double planner_hover_s = 5;            // no safe trajectory: hover this long, then return (and land
+                                         // if the way home has none for this long either)
   double planner_recover_s = 1;          // a safe trajectory this long ends the hover
   double geofence_radius_m = 0;          // horizontal distance from take-off; 0: no fence
   double geofence_max_height_m = 0;      // above take-off; 0: no ceiling

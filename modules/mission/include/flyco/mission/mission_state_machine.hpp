@@ -16,9 +16,10 @@
 //   ground link down past carry-on + hold -> return (from any hover, too: no one can resume it)
 // and while scanning: no camera frame -> return; link down past carry-on -> hold (the onboard
 // predictor carried on until then), back when the link is; no safe trajectory -> hold (the
-// planner keeps trying the route), back once it has had one for planner_recover_s, land after
-// planner_hover_s in the hold however it flickers; target never in the map -> return; scanning
-// longer than max_scan_s -> return.
+// planner keeps trying the route), back once it has had one for planner_recover_s, return after
+// planner_hover_s in the hold however it flickers (landing there could put it on the structure
+// it scans), and land where it is when the way home has no safe trajectory for planner_hover_s
+// either; target never in the map -> return; scanning longer than max_scan_s -> return.
 #include <array>
 #include <cstdint>
 

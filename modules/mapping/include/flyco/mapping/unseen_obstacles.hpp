@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// Obstacles where the LiDAR has not looked, for the local planner's clearance grid. The map
+// takes unknown space as free (within the Mid-360's view an obstacle returns points, and a
+// ray with no return carves nothing, so unknown is mostly empty sky), but the Mid-360 sees
+// nothing below -7 degrees: under the drone, unknown means never looked at. A planner that took
+// that as free flew down onto the fire station's roof twice in the default scene's mission.
+// Two sources of seeds, each an obstacle in a cell the map never observed:
+//   - the prediction (add_predicted): each predicted point in an unobserved cell. Where the
+//     map has observed a point's cell it knows better (free: the prediction is wrong there;
+//     occupied: the map has the obstacle already), and the point is left out;
+//   - the blind floor (add_blind_floor): in each column within `floor_radius` of the drone and
+//     over the structure's footprint, walking down from the LiDAR's lower edge there (the
+//     height a ray at -lower_fov_deg reaches at that distance), the first run of `floor_run`
+//     unobserved cells. Down to it the column was seen free; below it nobody knows. Over the
+//     structure the drone may fly level or climb, and descend only into space some scan has
+//     seen free. A run of one cell (the gaps left between rays) does not count. Only over the
+//     footprint: a ray with no return carves nothing, so over open ground little of the air
+//     below the drone was ever seen free, and a floor there kept the drone from every low
+//     viewpoint (the small scene's mission gave them all up and landed).
+// Cells within `radius` of a seed get their clearance lowered to the distance to it, by a
+// bounded brushfire from the seeds (each cell keeps its nearest seed and passes it to its six
+// neighbours while that is nearer than what they have), so the work is the volume within
+// `radius` of the seeds, not seeds x sphere. Buffers are sized for the grid once; nothing
+// allocates after the first call.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "flyco/topics/clearance_grid.hpp"
+
+namespace flyco::mapping {
+
+struct UnseenObstaclesConfig {
+  float radius = 1.5F;          // m: the required clearance plus the optimiser's margin, with room for its gradient
+  float lower_fov_deg = 7.0F;   // the LiDAR's lower edge below the horizon (Livox Mid-360: -7 to +52 degrees)
+  float floor_radius = 10.0F;   // m around the drone (the local planner's horizon)
+  int floor_run = 2;            // unobserved cells in a row that make a floor
+};
+
+struct UnseenObstaclesStats {
+  std::size_t predicted_seeds = 0, floor_seeds = 0, lowered_cells = 0;
+};
+
+class UnseenObstacles {
+ public:
+  explicit UnseenObstacles(UnseenObstaclesConfig config = {}) : config_(config) {}
+
+  // Mapping thread, on a grid just exported: begin(), any of the add_ calls, then lower().
+  void begin(const topics::ClearanceGrid& grid);
+  std::size_t add_predicted(std::span<const Eigen::Vector3f> points, const topics::ClearanceGrid& grid);
+  // `footprint`: the columns it applies to (world x, y), e.g. the predicted surface's extent.
+  std::size_t add_blind_floor(const Eigen::Vector3f& drone, const Eigen::AlignedBox2f& footprint, const topics::ClearanceGrid& grid);
+  void lower(topics::ClearanceGrid& grid);
+  // The three for predicted points alone; returns how many cells became seeds.
+  std::size_t apply(std::span<const Eigen::Vector3f> points, topics::ClearanceGrid& grid);
+
+  const UnseenObstaclesStats& last() const { return stats_; }
+
+ private:
+  bool seed(const Eigen::Vector3i& cell, const Eigen::Vector3f& at);
+
+  UnseenObstaclesConfig config_;
+  Eigen::Vector3i size_ = Eigen::Vector3i::Zero();
+  std::vector<std::int32_t> nearest_;     // per grid cell: index into seeds_, -1 when none
+  std::vector<std::uint32_t> queue_, touched_;
+  std::vector<Eigen::Vector3f> seeds_;
+  UnseenObstaclesStats stats_;
+};
+
+}  // namespace flyco::mapping

@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "flyco/mapping/unseen_obstacles.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flyco::mapping {
+namespace {
+constexpr std::size_t kMaxSeeds = std::size_t(1) << 17;  // a prediction's dense points and a floor under the drone
+constexpr float kBodyBelow = 0.6F;  // m: in the drone's own column the floor starts no higher than this below it (it is there)
+}  // namespace
+
+void UnseenObstacles::begin(const topics::ClearanceGrid& grid) {
+  const Eigen::Vector3i& n = grid.size();
+  const std::size_t cells = std::size_t(n.x()) * std::size_t(n.y()) * std::size_t(n.z());
+  if (nearest_.size() != cells) {
+    nearest_.assign(cells, -1);
+    queue_.reserve(cells);
+    touched_.reserve(cells);
+    seeds_.reserve(kMaxSeeds);
+  }
+  size_ = n;
+  seeds_.clear();
+  queue_.clear();
+  touched_.clear();
+  stats_ = {};
+}
+
+bool UnseenObstacles::seed(const Eigen::Vector3i& c, const Eigen::Vector3f& at) {
+  const auto i = std::uint32_t(c.x() + size_.x() * (c.y() + size_.y() * c.z()));
+  if (nearest_[i] >= 0 || seeds_.size() == kMaxSeeds) return false;  // one seed per cell is enough at the grid's resolution
+  nearest_[i] = std::int32_t(seeds_.size());
+  seeds_.push_back(at);
+  queue_.push_back(i);
+  touched_.push_back(i);
+  return true;
+}
+
+std::size_t UnseenObstacles::add_predicted(std::span<const Eigen::Vector3f> points, const topics::ClearanceGrid& grid) {
+  std::size_t added = 0;
+  for (const Eigen::Vector3f& p : points) {
+    Eigen::Vector3i c;
+    if (!p.allFinite() || !grid.cell_of(p, c) || grid.cell_known(c.x(), c.y(), c.z())) continue;
+    added += seed(c, p) ? 1 : 0;
+  }
+  stats_.predicted_seeds += added;
+  return added;
+}
+
+std::size_t UnseenObstacles::add_blind_floor(const Eigen::Vector3f& drone, const Eigen::AlignedBox2f& footprint,
+                                             const topics::ClearanceGrid& grid) {
+  if (!drone.allFinite() || footprint.isEmpty()) return 0;
+  const float res = grid.resolution();
+  const Eigen::Vector3f& origin = grid.origin();
+  const float slope = std::tan(config_.lower_fov_deg * float(M_PI) / 180.0F);
+  const int reach = int(std::ceil(config_.floor_radius / res));
+  const int cx = int(std::floor((drone.x() - origin.x()) / res)), cy = int(std::floor((drone.y() - origin.y()) / res));
+  std::size_t added = 0;
+  for (int y = std::max(0, cy - reach); y <= std::min(size_.y() - 1, cy + reach); ++y)
+    for (int x = std::max(0, cx - reach); x <= std::min(size_.x() - 1, cx + reach); ++x) {
+      const Eigen::Vector3f centre = grid.cell_centre(x, y, 0);
+      const float horizontal = (centre.head<2>() - drone.head<2>()).norm();
+      if (horizontal > config_.floor_radius || !footprint.contains(centre.head<2>())) continue;
+      // The lower edge of what the LiDAR sees from here, at this column's distance.
+      const float edge = std::min(drone.z() - slope * horizontal, drone.z() - kBodyBelow);
+      int z = std::min(size_.z() - 1, int(std::floor((edge - origin.z()) / res)));
+      int run = 0;
+      for (; z >= 0; --z) {
+        if (grid.cell_known(x, y, z)) {
+          // An obstacle the map has: it knows what is below. Seen free: the column goes on.
+          if (grid.clearance(grid.cell_centre(x, y, z)) < 0.5F * res) break;
+          run = 0;
+          continue;
+        }
+        if (++run < config_.floor_run) continue;
+        const int top = z + config_.floor_run - 1;
+        added += seed({x, y, top}, grid.cell_centre(x, y, top)) ? 1 : 0;
+        break;
+      }
+    }
+  stats_.floor_seeds += added;
+  return added;
+}
+
+void UnseenObstacles::lower(topics::ClearanceGrid& grid) {
+  const Eigen::Vector3i n = size_;
+  const auto index = [&](int x, int y, int z) { return std::uint32_t(x + n.x() * (y + n.y() * z)); };
+  const float r2 = config_.radius * config_.radius;
+  const auto coords = [&](std::uint32_t cell) {
+    return Eigen::Vector3i(int(cell % std::uint32_t(n.x())), int((cell / std::uint32_t(n.x())) % std::uint32_t(n.y())),
+                           int(cell / (std::uint32_t(n.x()) * std::uint32_t(n.y()))));
+  };
+  const auto distance2 = [&](std::uint32_t cell, std::int32_t seed) {
+    const Eigen::Vector3i c = coords(cell);
+    return (grid.cell_centre(c.x(), c.y(), c.z()) - seeds_[std::size_t(seed)]).squaredNorm();
+  };
+  for (std::size_t head = 0; head < queue_.size(); ++head) {
+    const std::uint32_t c = queue_[head];
+    const std::int32_t seed = nearest_[c];
+    const Eigen::Vector3i at = coords(c);
+    const int step[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    for (const auto& s : step) {
+      const int a = at.x() + s[0], b = at.y() + s[1], d = at.z() + s[2];
+      if (a < 0 || b < 0 || d < 0 || a >= n.x() || b >= n.y() || d >= n.z()) continue;
+      const std::uint32_t m = index(a, b, d);
+      const float to_seed = distance2(m, seed);
+      if (to_seed > r2) continue;
+      if (nearest_[m] >= 0 && distance2(m, nearest_[m]) <= to_seed) continue;
+      if (nearest_[m] < 0) touched_.push_back(m);
+      nearest_[m] = seed;
+      if (queue_.size() < queue_.capacity()) queue_.push_back(m);
+    }
+  }
+  for (const std::uint32_t c : touched_) {
+    const Eigen::Vector3i at = coords(c);
+    grid.lower(at.x(), at.y(), at.z(), std::sqrt(distance2(c, nearest_[c])));
+    nearest_[c] = -1;
+  }
+  stats_.lowered_cells = touched_.size();
+  seeds_.clear();
+  queue_.clear();
+  touched_.clear();
+}
+
+std::size_t UnseenObstacles::apply(std::span<const Eigen::Vector3f> points, topics::ClearanceGrid& grid) {
+  begin(grid);
+  const std::size_t added = add_predicted(points, grid);
+  lower(grid);
+  return added;
+}
+
+}  // namespace flyco::mapping
