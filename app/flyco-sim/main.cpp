@@ -35,7 +35,7 @@ struct Options {
 
 const char* kUsage =
     "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--box X0,Y0,X1,Y1]\n"
-    "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor] [--hover S]\n"
+    "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage] [--hover S]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
@@ -49,6 +49,7 @@ const char* kUsage =
     "  --free-viewpoints     ablation: the local planner may move the viewpoints like free waypoints\n"
     "  --synchronous         ablation: global planning runs serially on the local planner's thread\n"
     "  --blind-floor         safety variant: over the predicted structure, unseen space below the LiDAR's lower edge is an obstacle\n"
+    "  --two-stage           baseline (Plan3D paradigm): lawnmower over the target's area, then one offline coverage plan\n"
     "  --hover S             fly the systems check (take-off, S s hover with a gimbal sweep, landing)\n";
 
 bool number(const std::string& option, const std::string& v, double lo, double hi, double& out) {
@@ -72,6 +73,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.viewpoints_fixed = false;
     } else if (a == "--synchronous") {
       o.mission.synchronous = true;
+    } else if (a == "--two-stage") {
+      o.mission.two_stage = true;
     } else if (a == "--blind-floor") {
       o.mission.blind_floor = true;
     } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box") && i + 1 < argc) {

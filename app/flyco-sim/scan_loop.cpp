@@ -7,6 +7,7 @@
 
 #include "flyco/mapping/clearance_export.hpp"
 #include "flyco/platform/log.hpp"
+#include "height_field_model.hpp"
 
 namespace flyco::sim_app {
 
@@ -71,26 +72,21 @@ void ScanLoop::after_mapping(const mapping::MappingStage& mapping, const hal::Fc
 }
 
 void ScanLoop::prediction_cycle(Nanos now) {
+  if (config_.two_stage) return;  // no prediction: the global thread takes the snapshots
   prediction_now_ = now;
   if (const TargetSnapshot* s = snapshots_.acquire(); s != nullptr) snapshot_ = s;
   client_.step(now, snapshot_ != nullptr ? snapshot_->version : 0);
   on_fallback_.store(client_.stats().on_fallback, std::memory_order_relaxed);
 }
 
-void ScanLoop::take_prediction(const prediction::PublishedPrediction& p) {
-  prediction_id_ = p.request_id;
-  planning::SurfaceMesh mesh{p.surface.vertices, p.surface.triangles};
-  if (platform::Status s = planning::check_mesh(mesh); !s.is_ok()) {
-    FLYCO_LOG_WARN("scan", "prediction %llu not planned on: %s", static_cast<unsigned long long>(p.request_id), s.message().c_str());
-    return;
-  }
+void ScanLoop::take_mesh(planning::SurfaceMesh mesh) {
   mesh_ = std::move(mesh);
   bvh_.build(mesh_);
   const float spacing = config_.target_spacing > 0 ? config_.target_spacing : config_.planner.effective_target_spacing();
   targets_ = planning::sample_surface(mesh_, spacing);
-  // What completion counts: the predicted surface less its bottom, the faces that close it
-  // along the ground and face down. No camera above the ground sees them (with the true shed
-  // they were a quarter of the surface, and the measure stopped at 77%).
+  // What completion counts: the surface less its bottom, the faces that close it along the
+  // ground and face down. No camera above the ground sees them (with the true shed they were a
+  // quarter of the surface, and the measure stopped at 77%).
   float ground = std::numeric_limits<float>::infinity();
   for (const auto& v : mesh_.vertices) ground = std::min(ground, v.z());
   completion_targets_ = {};
@@ -100,6 +96,16 @@ void ScanLoop::take_prediction(const prediction::PublishedPrediction& p) {
     completion_targets_.normals.push_back(targets_.normals[i]);
     completion_targets_.areas.push_back(targets_.areas[i]);
   }
+}
+
+void ScanLoop::take_prediction(const prediction::PublishedPrediction& p) {
+  prediction_id_ = p.request_id;
+  planning::SurfaceMesh mesh{p.surface.vertices, p.surface.triangles};
+  if (platform::Status s = planning::check_mesh(mesh); !s.is_ok()) {
+    FLYCO_LOG_WARN("scan", "prediction %llu not planned on: %s", static_cast<unsigned long long>(p.request_id), s.message().c_str());
+    return;
+  }
+  take_mesh(std::move(mesh));
   std::vector<Eigen::Vector3f> points = every_nth(p.surface.points, kChangeSamples);
   const double change = previous_points_.empty() ? std::nan("") : double(planning::chamfer_distance(previous_points_, points));
   previous_points_ = std::move(points);
@@ -125,29 +131,92 @@ void ScanLoop::record_frames() {
 }
 
 void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, Nanos now) {
-  if (const auto p = client_.latest(); p != nullptr && p->request_id != prediction_id_) take_prediction(*p);
   // The newly given up (those the local planner's ring no longer holds are lost: 32 in a second
   // does not happen).
   for (std::uint64_t k = std::max<std::uint64_t>(given_up_.size(), given_up.total - given_up.held()); k < given_up.total; ++k)
     given_up_.push_back(given_up.at(k));
+  if (const topics::ClearanceGrid* g = obstacle_grids_.acquire(); g != nullptr) obstacles_.grid = g;
+  obstacles_.given_up = &given_up_;
+  obstacles_.given_up_clearance = config_.given_up_clearance;
+  if (config_.two_stage) return two_stage_cycle(drone, given_up, now);
+
+  if (const auto p = client_.latest(); p != nullptr && p->request_id != prediction_id_) take_prediction(*p);
   record_frames();
   if (mesh_.triangles.empty()) return;
   const double share = coverage_.covered_share(completion_targets_);
   coverage_share_.store(share, std::memory_order_relaxed);
   coverage_history_.push_back(share);
-  if (const topics::ClearanceGrid* g = obstacle_grids_.acquire(); g != nullptr) obstacles_.grid = g;
   planning::PlannerInput in;
   in.mesh = &mesh_;
   in.observed = &coverage_;
-  obstacles_.given_up = &given_up_;
-  obstacles_.given_up_clearance = config_.given_up_clearance;
   in.obstacles = &obstacles_;
   in.drone = drone;
   if (platform::Status s = stage_.run_cycle(in, now); !s.is_ok()) {
     FLYCO_LOG_WARN("scan", "global planning cycle failed: %s", s.message().c_str());
     return;
   }
+  stage_.output().read(route_);
+  routes_.publish(route_);
   viewpoints_left_.store(int(stage_.last_plan().route.order.size()), std::memory_order_relaxed);
+}
+
+void ScanLoop::two_stage_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, Nanos now) {
+  const TwoStageConfig& two = *config_.two_stage;
+  record_frames();
+  if (!mesh_.triangles.empty()) {
+    const double share = coverage_.covered_share(completion_targets_);
+    coverage_share_.store(share, std::memory_order_relaxed);
+    coverage_history_.push_back(share);
+  }
+  if (const TargetSnapshot* s = snapshots_.acquire(); s != nullptr) snapshot_ = s;
+  const float radius = float(planning::LocalPlannerConfig{}.given_up_radius);
+  if (stage_two_ == Stage::kSurvey && !survey_planned_) {
+    progress_.reset(lawnmower(two.area, drone.position.head<2>(), two.lawnmower));
+    survey_planned_ = true;
+    FLYCO_LOG_INFO("scan", "two-stage: lawnmower of %zu points over the area", progress_.left());
+  }
+  progress_.update(drone.position, given_up, radius);
+  if (stage_two_ == Stage::kSurvey && progress_.finished()) {
+    // The first pass is flown: an offline plan on the model of what it mapped, flown once.
+    stage_two_ = Stage::kDone;
+    planning::SurfaceMesh model;
+    const platform::Status built = snapshot_ == nullptr ? platform::Status::error("no target voxel in the map")
+                                                        : height_field_mesh(snapshot_->points, two.model_cell, model);
+    if (!built.is_ok()) {
+      FLYCO_LOG_WARN("scan", "two-stage: no model to plan on: %s", built.message().c_str());
+    } else {
+      take_mesh(std::move(model));
+      auto published = std::make_shared<prediction::PublishedPrediction>();
+      published->surface.vertices = mesh_.vertices;
+      published->surface.triangles = mesh_.triangles;
+      published->surface.points = targets_.points;
+      offline_model_.store(std::move(published));
+      planning::PlannerInput in;
+      in.mesh = &mesh_;
+      in.obstacles = &obstacles_;
+      in.drone = drone;
+      if (platform::Status s = stage_.run_cycle(in, now); !s.is_ok()) {
+        FLYCO_LOG_WARN("scan", "two-stage: the offline plan failed: %s", s.message().c_str());
+      } else {
+        stage_.output().read(route_);
+        progress_.reset(std::vector<planning::GlobalPathPoint>(route_.points.begin(), route_.points.begin() + route_.count));
+        stage_two_ = Stage::kCover;
+        FLYCO_LOG_INFO("scan", "two-stage: offline plan of %zu points on a model of %zu triangles from %zu target voxels", progress_.left(),
+                       mesh_.triangles.size(), snapshot_->points.size());
+      }
+    }
+  } else if (stage_two_ == Stage::kCover && progress_.finished()) {
+    stage_two_ = Stage::kDone;
+  }
+  if (stage_two_ == Stage::kDone) {
+    viewpoints_left_.store(0, std::memory_order_relaxed);
+    return;
+  }
+  progress_.remaining(route_);
+  route_.cycle = ++route_cycle_;
+  route_.t_pub = now;
+  routes_.publish(route_);
+  viewpoints_left_.store(int(progress_.left()), std::memory_order_relaxed);
 }
 
 ScanFigures ScanLoop::figures() const {

@@ -13,8 +13,15 @@
 //     camera frames since the last cycle into the coverage record, the places the local
 //     planner gave up on as obstacles, one planning cycle.
 // What the mission needs from it is published in atomics (figures()).
+//
+// The two-stage baseline (ScanLoopConfig::two_stage; the Plan3D paradigm, issue 8 item 5b)
+// runs on the same threads without prediction: the global thread hands out a lawnmower over
+// the area, and once it is flown, one offline coverage plan on a height-field model of the
+// target voxels that pass mapped (the segmenter's target, ground truth in this variant,
+// standing in for the manual segmentation), flown to its end.
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +36,7 @@
 #include "flyco/prediction/geometric_predictor.hpp"
 #include "flyco/prediction/prediction_client.hpp"
 #include "flyco/prediction/request_builder.hpp"
+#include "survey_route.hpp"
 
 namespace flyco::sim_app {
 
@@ -39,6 +47,12 @@ struct ScanFigures {
   double predicted_coverage = 0;     // share of the newest predicted surface the camera saw
   int viewpoints_left = -1;          // in the newest route; -1 before the first
   bool on_fallback = false;          // the prediction client runs the onboard predictor
+};
+
+struct TwoStageConfig {
+  Eigen::AlignedBox2f area;  // world x, y: where the lawnmower flies
+  LawnmowerConfig lawnmower;
+  float model_cell = 0.5F;   // m, the height field's columns
 };
 
 struct ScanLoopConfig {
@@ -58,6 +72,7 @@ struct ScanLoopConfig {
   // planner's own radius (1 m), so a new viewpoint is not left out there as well.
   float given_up_clearance = 1.5F;
   std::string text;          // the user's prompt, sent with each request
+  std::optional<TwoStageConfig> two_stage;  // set: the two-stage baseline instead of the closed loop
 };
 
 class ScanLoop {
@@ -72,13 +87,17 @@ class ScanLoop {
   // planner's unreachable viewpoints (its published statistics).
   void global_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, platform::Nanos now);
 
-  const platform::LatestValue<planning::GlobalPath>& routes() const { return stage_.output(); }
+  const platform::LatestValue<planning::GlobalPath>& routes() const { return routes_; }
   ScanFigures figures() const;
 
   // After the threads stopped.
   const prediction::PredictionClient& client() const { return client_; }
   const planning::GlobalPlanningStage& stage() const { return stage_; }
-  std::shared_ptr<const prediction::PublishedPrediction> prediction() const { return client_.latest(); }
+  // The surface the local planner treats as an obstacle where the map has not looked: the
+  // newest prediction (two-stage: its offline model, once planned).
+  std::shared_ptr<const prediction::PublishedPrediction> prediction() const {
+    return config_.two_stage ? offline_model_.load() : client_.latest();
+  }
   const planning::CameraCoverageRecord& coverage() const { return coverage_; }
   const std::vector<double>& coverage_history() const { return coverage_history_; }  // per global cycle
 
@@ -103,7 +122,9 @@ class ScanLoop {
     }
   };
   void take_prediction(const prediction::PublishedPrediction& p);
+  void take_mesh(planning::SurfaceMesh mesh);
   void record_frames();
+  void two_stage_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, platform::Nanos now);
 
   ScanLoopConfig config_;
   perception::SegmentedFrameBuffer& frames_;
@@ -134,6 +155,14 @@ class ScanLoop {
   bool frames_seen_ = false;
   GridObstacles obstacles_;
   std::vector<Eigen::Vector3f> given_up_;
+  planning::GlobalPath route_;
+  platform::LatestValue<planning::GlobalPath> routes_;
+  std::uint64_t route_cycle_ = 0;
+  // Two-stage.
+  enum class Stage { kSurvey, kCover, kDone } stage_two_ = Stage::kSurvey;
+  bool survey_planned_ = false;
+  RouteProgress progress_;
+  std::atomic<std::shared_ptr<const prediction::PublishedPrediction>> offline_model_;
   std::vector<double> coverage_history_;
   // Published.
   std::atomic<std::uint64_t> target_voxels_{0}, predictions_{0};

@@ -104,7 +104,13 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   // time, written by a thread of its own so no stage waits for the file.
   MissionLog log(stack.clock(), out / "mission.log");
   stack.enable_mapping({});
-  stack.enable_perception(segmenter_config(scene, world), {}, perception_prompt(prompt));
+  perception::SimSegmenterConfig segmenter = segmenter_config(scene, world);
+  if (opt.two_stage) {
+    // The baseline's target is picked by ground truth (standing in for the manual
+    // segmentation of its first pass's map): the simulated model without its failures.
+    segmenter.boundary_noise = segmenter.leakage = segmenter.drift = segmenter.collapse = false;
+  }
+  stack.enable_perception(segmenter, {}, perception_prompt(prompt));
   perception::SegmentedFrameBuffer& frames = stack.perception()->frames();
 
   // The ground station: its own predictor, behind the simulated link; for the benchmark's
@@ -131,6 +137,15 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   ScanLoopConfig scan_config;
   scan_config.text = prompt.text;
   scan_config.planner.consistency = opt.consistency;
+  if (opt.two_stage) {
+    Eigen::AlignedBox2f extent;
+    for (const auto& o : world.objects())
+      if (o.id == target)
+        for (const auto& v : o.mesh.vertices) extent.extend(Eigen::Vector2f(v[0], v[1]));
+    const float margin = float(opt.two_stage_margin_m);
+    scan_config.two_stage = TwoStageConfig{Eigen::AlignedBox2f(extent.min().array() - margin, extent.max().array() + margin), {}, 0.5F};
+    scan_config.planner.consistency = false;  // one plan, nothing to be consistent with
+  }
   ScanLoop scan(scan_config, link, frames);
   MissionRunner runner(opt.mission, stack.fc(), scan);
   // Among the scene's trees and walls the trajectory keeps the drone radius plus what tracking
@@ -149,11 +164,12 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
     unseen.begin(grid);
     if (const auto p = scan.prediction(); p != nullptr) {
       unseen.add_predicted(p->surface.points, grid);
-      if (opt.blind_floor) {  // over the predicted structure, 1 m beyond it (the prediction may fall short)
-        Eigen::AlignedBox2f footprint;
-        for (const Eigen::Vector3f& q : p->surface.points) footprint.extend(q.head<2>());
-        if (!footprint.isEmpty())
-          unseen.add_blind_floor(drone, Eigen::AlignedBox2f(footprint.min().array() - 1.0F, footprint.max().array() + 1.0F), grid);
+      if (opt.blind_floor) {  // over the predicted structure and below its top, 1 m beyond both (it may fall short)
+        Eigen::AlignedBox3f extent;
+        for (const Eigen::Vector3f& q : p->surface.points) extent.extend(q);
+        if (!extent.isEmpty())
+          unseen.add_blind_floor(drone, Eigen::AlignedBox2f(extent.min().head<2>().array() - 1.0F, extent.max().head<2>().array() + 1.0F),
+                                 extent.max().z() + 1.0F, grid);
       }
     }
     unseen.lower(grid);

@@ -34,7 +34,12 @@ struct ScanMissionOptions {
   // free is an obstacle (mapping::UnseenObstacles). Off by default: on the small scene it kept
   // the drone from every roof viewpoint below its height (see issue 8's notes).
   bool blind_floor = false;
+  // The two-stage baseline (Plan3D paradigm): a lawnmower over the target's true extent plus
+  // two_stage_margin_m, the target picked by a perfect segmenter, one offline coverage plan.
+  bool two_stage = false;
+  double two_stage_margin_m = 10;
   std::string method_name() const {
+    if (two_stage) return "two-stage";
     if (!true_mesh.empty()) return "upper-bound";
     if (!consistency) return "no-consistency";
     if (!viewpoints_fixed) return "free-viewpoints";

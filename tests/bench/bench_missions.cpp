@@ -7,7 +7,8 @@
 //   bench_missions [--setting quick|full] [--seeds N] [--scenes a,b] [--methods a,b] [--jobs N]
 //                  [--max-scan S] [--out DIR] [--manifest FILE]
 //
-// Methods: ours, upper-bound (the true closed mesh as the prediction), and the paper's planning
+// Methods: ours, upper-bound (the true closed mesh as the prediction), two-stage (the Plan3D
+// paradigm: lawnmower, ground-truth pick, one offline coverage plan), and the paper's planning
 // ablations: no-consistency, synchronous (global and local planning serial), free-viewpoints. quick = 5 seeds, full = 20 (seeds 1..N).
 #include <algorithm>
 #include <atomic>
@@ -46,7 +47,7 @@ struct Run {
 
 struct Options {
   int seeds = 5;
-  std::vector<std::string> scenes, methods{"ours", "upper-bound", "no-consistency", "synchronous", "free-viewpoints"};
+  std::vector<std::string> scenes, methods{"ours", "upper-bound", "two-stage", "no-consistency", "synchronous", "free-viewpoints"};
   int jobs = 1;
   double max_scan = 900;
   fs::path out = "mission-benchmark";
@@ -92,7 +93,7 @@ bool parse(int argc, char** argv, Options& o) {
     }
   }
   for (const std::string& m : o.methods)
-    if (m != "ours" && m != "upper-bound" && m != "no-consistency" && m != "synchronous" && m != "free-viewpoints")
+    if (m != "ours" && m != "upper-bound" && m != "two-stage" && m != "no-consistency" && m != "synchronous" && m != "free-viewpoints")
       return std::fprintf(stderr, "bench_missions: unknown method '%s'\n", m.c_str()), false;
   if (o.seeds < 1) return std::fprintf(stderr, "bench_missions: --seeds must be >= 1\n"), false;
   return true;
@@ -126,6 +127,7 @@ bool load_manifest(const fs::path& path, std::vector<SceneEntry>& out) {
 
 std::string flags(const std::string& method, const SceneEntry& scene) {
   if (method == "upper-bound") return " --true-mesh '" + scene.true_mesh.string() + "'";
+  if (method == "two-stage") return " --two-stage";
   if (method == "no-consistency") return " --no-consistency";
   if (method == "free-viewpoints") return " --free-viewpoints";
   if (method == "synchronous") return " --synchronous";

@@ -47,9 +47,9 @@ std::size_t UnseenObstacles::add_predicted(std::span<const Eigen::Vector3f> poin
   return added;
 }
 
-std::size_t UnseenObstacles::add_blind_floor(const Eigen::Vector3f& drone, const Eigen::AlignedBox2f& footprint,
+std::size_t UnseenObstacles::add_blind_floor(const Eigen::Vector3f& drone, const Eigen::AlignedBox2f& footprint, float ceiling,
                                              const topics::ClearanceGrid& grid) {
-  if (!drone.allFinite() || footprint.isEmpty()) return 0;
+  if (!drone.allFinite() || footprint.isEmpty() || !std::isfinite(ceiling)) return 0;
   const float res = grid.resolution();
   const Eigen::Vector3f& origin = grid.origin();
   const float slope = std::tan(config_.lower_fov_deg * float(M_PI) / 180.0F);
@@ -62,7 +62,7 @@ std::size_t UnseenObstacles::add_blind_floor(const Eigen::Vector3f& drone, const
       const float horizontal = (centre.head<2>() - drone.head<2>()).norm();
       if (horizontal > config_.floor_radius || !footprint.contains(centre.head<2>())) continue;
       // The lower edge of what the LiDAR sees from here, at this column's distance.
-      const float edge = std::min(drone.z() - slope * horizontal, drone.z() - kBodyBelow);
+      const float edge = std::min({drone.z() - slope * horizontal, drone.z() - kBodyBelow, ceiling});
       int z = std::min(size_.z() - 1, int(std::floor((edge - origin.z()) / res)));
       int run = 0;
       for (; z >= 0; --z) {

@@ -73,7 +73,7 @@ TEST(UnseenObstacles, UnderTheLidarsLowerEdgeOnlyWhatWasSeenFreeIsFree) {
   UnseenObstacles obstacles;
   obstacles.begin(g);
   const Eigen::Vector3f drone(0, 0, 2);
-  EXPECT_GT(obstacles.add_blind_floor(drone, everywhere_box(), g), 1000U);
+  EXPECT_GT(obstacles.add_blind_floor(drone, everywhere_box(), 100.0F, g), 1000U);
   obstacles.lower(g);
   EXPECT_GT(obstacles.last().lowered_cells, obstacles.last().floor_seeds);
   // Over the patch the floor is at z = 1: half a metre above it the drone is too close.
@@ -83,6 +83,14 @@ TEST(UnseenObstacles, UnderTheLidarsLowerEdgeOnlyWhatWasSeenFreeIsFree) {
   EXPECT_NEAR(g.clearance({-4.0F, 2.0F, -0.4F}), 5.0F, 1e-3F);
   EXPECT_NEAR(g.clearance({-4.0F, 2.0F, -1.5F}), 0.5F, 0.15F);
   EXPECT_TRUE(g.known({4.0F, 4.0F, 1.5F})) << "lowering keeps what the map knew";
+
+  // A structure whose top is at z = -1.5: no floor above it, so the patch's floor (at 1) goes.
+  topics::ClearanceGrid low = seen_down_to(-2.0F, 1.0F);
+  obstacles.begin(low);
+  obstacles.add_blind_floor(drone, everywhere_box(), -1.5F, low);
+  obstacles.lower(low);
+  EXPECT_NEAR(low.clearance({4.0F, 4.0F, 1.5F}), 5.0F, 1e-3F);
+  EXPECT_NEAR(low.clearance({4.0F, 4.0F, -1.0F}), 0.5F, 0.15F) << "below the ceiling, unseen space is a floor again";
 }
 
 TEST(UnseenObstacles, NoFloorAboveTheLowerEdgeOutsideTheFootprintNorUnderAnObstacleTheMapHas) {
@@ -95,14 +103,14 @@ TEST(UnseenObstacles, NoFloorAboveTheLowerEdgeOutsideTheFootprintNorUnderAnObsta
   UnseenObstacles obstacles;
   obstacles.begin(g);
   const Eigen::AlignedBox2f east(Eigen::Vector2f(2, -50), Eigen::Vector2f(50, 50));
-  obstacles.add_blind_floor({0, 0, 2}, east, g);
+  obstacles.add_blind_floor({0, 0, 2}, east, 100.0F, g);
   obstacles.lower(g);
   // 8 m out the edge is at 2 - 8 tan(7 deg) = 1.02 m: 1.5 m up is above it, 1.5 m below is not.
   EXPECT_NEAR(g.clearance({8.0F, 0.0F, 2.52F}), 1.5F, 0.3F);
   EXPECT_NEAR(g.clearance({8.0F, 0.0F, 3.6F}), 5.0F, 1e-3F) << "within the LiDAR's view unknown stays free";
   EXPECT_NEAR(g.clearance({-6.0F, 0.0F, 0.0F}), 5.0F, 1e-3F) << "outside the footprint unknown stays free";
   obstacles.begin(g);
-  obstacles.add_blind_floor({0, 0, 2}, everywhere_box(), g);
+  obstacles.add_blind_floor({0, 0, 2}, everywhere_box(), 100.0F, g);
   obstacles.lower(g);
   EXPECT_NEAR(g.clearance({0.0F, 0.0F, 2.0F}), 0.6F, 0.2F) << "under the drone the floor keeps its body's distance";
 
@@ -114,9 +122,9 @@ TEST(UnseenObstacles, NoFloorAboveTheLowerEdgeOutsideTheFootprintNorUnderAnObsta
         g.set(x, y, z, std::max(0.0F, cz + 1.0F), cz >= -1.2F);
       }
   obstacles.begin(g);
-  EXPECT_EQ(obstacles.add_blind_floor({0, 0, 2}, everywhere_box(), g), 0U);
-  EXPECT_EQ(obstacles.add_blind_floor({std::nanf(""), 0, 2}, everywhere_box(), g), 0U);
-  EXPECT_EQ(obstacles.add_blind_floor({0, 0, 2}, Eigen::AlignedBox2f(), g), 0U) << "no footprint, no floor";
+  EXPECT_EQ(obstacles.add_blind_floor({0, 0, 2}, everywhere_box(), 100.0F, g), 0U);
+  EXPECT_EQ(obstacles.add_blind_floor({std::nanf(""), 0, 2}, everywhere_box(), 100.0F, g), 0U);
+  EXPECT_EQ(obstacles.add_blind_floor({0, 0, 2}, Eigen::AlignedBox2f(), 100.0F, g), 0U) << "no footprint, no floor";
 }
 
 }  // namespace

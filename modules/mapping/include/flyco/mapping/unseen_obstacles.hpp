@@ -11,13 +11,14 @@
 //     occupied: the map has the obstacle already), and the point is left out;
 //   - the blind floor (add_blind_floor): in each column within `floor_radius` of the drone and
 //     over the structure's footprint, walking down from the LiDAR's lower edge there (the
-//     height a ray at -lower_fov_deg reaches at that distance), the first run of `floor_run`
+//     height a ray at -lower_fov_deg reaches at that distance) or from `ceiling` (the
+//     structure's top and a margin) where that is lower, the first run of `floor_run`
 //     unobserved cells. Down to it the column was seen free; below it nobody knows. Over the
-//     structure the drone may fly level or climb, and descend only into space some scan has
-//     seen free. A run of one cell (the gaps left between rays) does not count. Only over the
-//     footprint: a ray with no return carves nothing, so over open ground little of the air
-//     below the drone was ever seen free, and a floor there kept the drone from every low
-//     viewpoint (the small scene's mission gave them all up and landed).
+//     structure the drone may fly level or climb, and descend below its top only into space
+//     some scan has seen free. A run of one cell (the gaps left between rays) does not count.
+//     Only over the footprint and below its top: a ray with no return carves nothing, so
+//     little of the air below the drone was ever seen free, and a floor everywhere kept the
+//     drone from every viewpoint below it (the small scene's mission gave them all up).
 // Cells within `radius` of a seed get their clearance lowered to the distance to it, by a
 // bounded brushfire from the seeds (each cell keeps its nearest seed and passes it to its six
 // neighbours while that is nearer than what they have), so the work is the volume within
@@ -52,8 +53,10 @@ class UnseenObstacles {
   // Mapping thread, on a grid just exported: begin(), any of the add_ calls, then lower().
   void begin(const topics::ClearanceGrid& grid);
   std::size_t add_predicted(std::span<const Eigen::Vector3f> points, const topics::ClearanceGrid& grid);
-  // `footprint`: the columns it applies to (world x, y), e.g. the predicted surface's extent.
-  std::size_t add_blind_floor(const Eigen::Vector3f& drone, const Eigen::AlignedBox2f& footprint, const topics::ClearanceGrid& grid);
+  // `footprint`: the columns it applies to (world x, y), e.g. the predicted surface's extent;
+  // `ceiling`: m, world z, no floor above it (the structure's top plus a margin).
+  std::size_t add_blind_floor(const Eigen::Vector3f& drone, const Eigen::AlignedBox2f& footprint, float ceiling,
+                              const topics::ClearanceGrid& grid);
   void lower(topics::ClearanceGrid& grid);
   // The three for predicted points alone; returns how many cells became seeds.
   std::size_t apply(std::span<const Eigen::Vector3f> points, topics::ClearanceGrid& grid);
