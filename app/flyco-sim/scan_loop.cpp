@@ -43,7 +43,9 @@ ScanLoop::ScanLoop(ScanLoopConfig config, prediction::PredictionLink& link, perc
                 return builder_.build(in, out);
               }),
       stage_(config_.planner),
-      coverage_(config_.coverage) {}
+      coverage_(config_.coverage) {
+  if (config_.exploration) explorer_.emplace(*config_.exploration);
+}
 
 void ScanLoop::after_mapping(const mapping::MappingStage& mapping, const hal::FcTelemetry& t, Nanos now) {
   if (now < next_snapshot_ || !t.valid || !t.position.finite()) return;
@@ -72,7 +74,7 @@ void ScanLoop::after_mapping(const mapping::MappingStage& mapping, const hal::Fc
 }
 
 void ScanLoop::prediction_cycle(Nanos now) {
-  if (config_.two_stage) return;  // no prediction: the global thread takes the snapshots
+  if (config_.two_stage || config_.exploration) return;  // no prediction (two-stage: the global thread takes the snapshots)
   prediction_now_ = now;
   if (const TargetSnapshot* s = snapshots_.acquire(); s != nullptr) snapshot_ = s;
   client_.step(now, snapshot_ != nullptr ? snapshot_->version : 0);
@@ -125,6 +127,7 @@ void ScanLoop::record_frames() {
     view.width = f.view.intrinsics.width;
     view.height = f.view.intrinsics.height;
     if (!mesh_.triangles.empty()) coverage_.add_view(view, targets_, bvh_);
+    if (explorer_) explorer_->see(f.view);
     last_frame_ = std::max(last_frame_, f.frame);
     frames_seen_ = true;
   }
@@ -139,6 +142,7 @@ void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::Un
   obstacles_.given_up = &given_up_;
   obstacles_.given_up_clearance = config_.given_up_clearance;
   if (config_.two_stage) return two_stage_cycle(drone, given_up, now);
+  if (config_.exploration) return exploration_cycle(drone, given_up, now);
 
   if (const auto p = client_.latest(); p != nullptr && p->request_id != prediction_id_) take_prediction(*p);
   record_frames();
@@ -217,6 +221,18 @@ void ScanLoop::two_stage_cycle(const planning::Viewpoint& drone, const planning:
   route_.t_pub = now;
   routes_.publish(route_);
   viewpoints_left_.store(int(progress_.left()), std::memory_order_relaxed);
+}
+
+void ScanLoop::exploration_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, Nanos now) {
+  record_frames();
+  if (obstacles_.grid == nullptr) return;  // nothing mapped yet
+  explorer_->map(*obstacles_.grid, drone.position);
+  const std::size_t left = explorer_->route(drone.position, given_up, float(planning::LocalPlannerConfig{}.given_up_radius), route_);
+  viewpoints_left_.store(int(left), std::memory_order_relaxed);
+  if (left == 0) return;
+  route_.cycle = ++route_cycle_;
+  route_.t_pub = now;
+  routes_.publish(route_);
 }
 
 ScanFigures ScanLoop::figures() const {

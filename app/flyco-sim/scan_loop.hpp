@@ -18,7 +18,9 @@
 // runs on the same threads without prediction: the global thread hands out a lawnmower over
 // the area, and once it is flown, one offline coverage plan on a height-field model of the
 // target voxels that pass mapped (the segmenter's target, ground truth in this variant,
-// standing in for the manual segmentation), flown to its end.
+// standing in for the manual segmentation), flown to its end. The exploration baseline
+// (ScanLoopConfig::exploration; the Star-Searcher paradigm, item 5a) routes the drone through
+// the frontiers and unseen surfaces of a box (frontier_explorer.hpp), also without prediction.
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -36,6 +38,7 @@
 #include "flyco/prediction/geometric_predictor.hpp"
 #include "flyco/prediction/prediction_client.hpp"
 #include "flyco/prediction/request_builder.hpp"
+#include "frontier_explorer.hpp"
 #include "survey_route.hpp"
 
 namespace flyco::sim_app {
@@ -73,6 +76,7 @@ struct ScanLoopConfig {
   float given_up_clearance = 1.5F;
   std::string text;          // the user's prompt, sent with each request
   std::optional<TwoStageConfig> two_stage;  // set: the two-stage baseline instead of the closed loop
+  std::optional<ExplorationConfig> exploration;  // set: the exploration baseline instead
 };
 
 class ScanLoop {
@@ -96,6 +100,7 @@ class ScanLoop {
   // The surface the local planner treats as an obstacle where the map has not looked: the
   // newest prediction (two-stage: its offline model, once planned).
   std::shared_ptr<const prediction::PublishedPrediction> prediction() const {
+    if (config_.exploration) return nullptr;
     return config_.two_stage ? offline_model_.load() : client_.latest();
   }
   const planning::CameraCoverageRecord& coverage() const { return coverage_; }
@@ -125,6 +130,7 @@ class ScanLoop {
   void take_mesh(planning::SurfaceMesh mesh);
   void record_frames();
   void two_stage_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, platform::Nanos now);
+  void exploration_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, platform::Nanos now);
 
   ScanLoopConfig config_;
   perception::SegmentedFrameBuffer& frames_;
@@ -163,6 +169,8 @@ class ScanLoop {
   bool survey_planned_ = false;
   RouteProgress progress_;
   std::atomic<std::shared_ptr<const prediction::PublishedPrediction>> offline_model_;
+  // Exploration.
+  std::optional<FrontierExplorer> explorer_;
   std::vector<double> coverage_history_;
   // Published.
   std::atomic<std::uint64_t> target_voxels_{0}, predictions_{0};

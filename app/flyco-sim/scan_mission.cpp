@@ -137,14 +137,23 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   ScanLoopConfig scan_config;
   scan_config.text = prompt.text;
   scan_config.planner.consistency = opt.consistency;
+  // The baselines' areas come from the target's true extent (standing in for the user's).
+  Eigen::AlignedBox3f target_extent;
+  for (const auto& o : world.objects())
+    if (o.id == target)
+      for (const auto& v : o.mesh.vertices) target_extent.extend(Eigen::Vector3f(v[0], v[1], v[2]));
   if (opt.two_stage) {
-    Eigen::AlignedBox2f extent;
-    for (const auto& o : world.objects())
-      if (o.id == target)
-        for (const auto& v : o.mesh.vertices) extent.extend(Eigen::Vector2f(v[0], v[1]));
     const float margin = float(opt.two_stage_margin_m);
-    scan_config.two_stage = TwoStageConfig{Eigen::AlignedBox2f(extent.min().array() - margin, extent.max().array() + margin), {}, 0.5F};
+    scan_config.two_stage = TwoStageConfig{
+        Eigen::AlignedBox2f(target_extent.min().head<2>().array() - margin, target_extent.max().head<2>().array() + margin), {}, 0.5F};
     scan_config.planner.consistency = false;  // one plan, nothing to be consistent with
+  }
+  if (opt.explore_box != 0) {
+    const float around = opt.explore_box == 1 ? 5.0F : 15.0F, up = opt.explore_box == 1 ? 5.0F : 10.0F;
+    ExplorationConfig e;
+    e.box = Eigen::AlignedBox3f(Eigen::Vector3f(target_extent.min().x() - around, target_extent.min().y() - around, 0.0F),
+                                Eigen::Vector3f(target_extent.max().x() + around, target_extent.max().y() + around, target_extent.max().z() + up));
+    scan_config.exploration = e;
   }
   ScanLoop scan(scan_config, link, frames);
   MissionRunner runner(opt.mission, stack.fc(), scan);
@@ -165,11 +174,11 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
     if (const auto p = scan.prediction(); p != nullptr) {
       unseen.add_predicted(p->surface.points, grid);
       if (opt.blind_floor) {  // over the predicted structure and below its top, 1 m beyond both (it may fall short)
-        Eigen::AlignedBox3f extent;
-        for (const Eigen::Vector3f& q : p->surface.points) extent.extend(q);
-        if (!extent.isEmpty())
-          unseen.add_blind_floor(drone, Eigen::AlignedBox2f(extent.min().head<2>().array() - 1.0F, extent.max().head<2>().array() + 1.0F),
-                                 extent.max().z() + 1.0F, grid);
+        Eigen::AlignedBox3f predicted;
+        for (const Eigen::Vector3f& q : p->surface.points) predicted.extend(q);
+        if (!predicted.isEmpty())
+          unseen.add_blind_floor(drone, Eigen::AlignedBox2f(predicted.min().head<2>().array() - 1.0F, predicted.max().head<2>().array() + 1.0F),
+                                 predicted.max().z() + 1.0F, grid);
       }
     }
     unseen.lower(grid);

@@ -38,8 +38,14 @@ struct ScanMissionOptions {
   // two_stage_margin_m, the target picked by a perfect segmenter, one offline coverage plan.
   bool two_stage = false;
   double two_stage_margin_m = 10;
+  // The exploration baseline (Star-Searcher paradigm) in a box around the target's true
+  // extent: 1, the tight box (the paper's Z1: 5 m out, 5 m above); 2, the loose one (Z2: 15 m
+  // out, 10 m above); 0: not this baseline.
+  int explore_box = 0;
   std::string method_name() const {
     if (two_stage) return "two-stage";
+    if (explore_box == 1) return "explore-z1";
+    if (explore_box == 2) return "explore-z2";
     if (!true_mesh.empty()) return "upper-bound";
     if (!consistency) return "no-consistency";
     if (!viewpoints_fixed) return "free-viewpoints";

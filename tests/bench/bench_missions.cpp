@@ -8,7 +8,8 @@
 //                  [--max-scan S] [--out DIR] [--manifest FILE]
 //
 // Methods: ours, upper-bound (the true closed mesh as the prediction), two-stage (the Plan3D
-// paradigm: lawnmower, ground-truth pick, one offline coverage plan), and the paper's planning
+// paradigm: lawnmower, ground-truth pick, one offline coverage plan), explore-z1 / explore-z2 (the
+// Star-Searcher paradigm: frontier exploration of a tight or loose box), and the paper's planning
 // ablations: no-consistency, synchronous (global and local planning serial), free-viewpoints. quick = 5 seeds, full = 20 (seeds 1..N).
 #include <algorithm>
 #include <atomic>
@@ -47,7 +48,7 @@ struct Run {
 
 struct Options {
   int seeds = 5;
-  std::vector<std::string> scenes, methods{"ours", "upper-bound", "two-stage", "no-consistency", "synchronous", "free-viewpoints"};
+  std::vector<std::string> scenes, methods{"ours", "upper-bound", "two-stage", "explore-z1", "explore-z2", "no-consistency", "synchronous", "free-viewpoints"};
   int jobs = 1;
   double max_scan = 900;
   fs::path out = "mission-benchmark";
@@ -93,7 +94,8 @@ bool parse(int argc, char** argv, Options& o) {
     }
   }
   for (const std::string& m : o.methods)
-    if (m != "ours" && m != "upper-bound" && m != "two-stage" && m != "no-consistency" && m != "synchronous" && m != "free-viewpoints")
+    if (m != "ours" && m != "upper-bound" && m != "two-stage" && m != "explore-z1" && m != "explore-z2" && m != "no-consistency" &&
+        m != "synchronous" && m != "free-viewpoints")
       return std::fprintf(stderr, "bench_missions: unknown method '%s'\n", m.c_str()), false;
   if (o.seeds < 1) return std::fprintf(stderr, "bench_missions: --seeds must be >= 1\n"), false;
   return true;
@@ -128,6 +130,8 @@ bool load_manifest(const fs::path& path, std::vector<SceneEntry>& out) {
 std::string flags(const std::string& method, const SceneEntry& scene) {
   if (method == "upper-bound") return " --true-mesh '" + scene.true_mesh.string() + "'";
   if (method == "two-stage") return " --two-stage";
+  if (method == "explore-z1") return " --explore z1";
+  if (method == "explore-z2") return " --explore z2";
   if (method == "no-consistency") return " --no-consistency";
   if (method == "free-viewpoints") return " --free-viewpoints";
   if (method == "synchronous") return " --synchronous";
