@@ -76,7 +76,10 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
          << ", \"viewpoints_passed\": " << ls.viewpoints_passed << ", \"viewpoints_given_up\": " << ls.unreachable.total
          << ", \"max_ms\": " << ls.max_ms << "},\n"
          << "  \"mapping\": {\"scans\": " << mapped.counters().scans << ", \"target_voxels\": " << mapped.targets().voxel_count()
-         << ", \"ring_drops\": " << stack.mapping_drops() << "},\n"
+         << ", \"ring_drops\": " << stack.mapping_drops()
+         // The local planner's grid: export plus the unseen obstacles, on the mapping thread.
+         << ", \"clearance_export_max_ms\": " << (stack.local_flight() != nullptr ? 1e-6 * double(stack.local_flight()->export_cpu_max_ns()) : 0.0)
+         << "},\n"
          << "  \"lidar\": {\"packets\": " << lidar.packets << ", \"lost\": " << lidar.lost << ", \"crc_errors\": " << lidar.crc_errors
          << ", \"malformed\": " << lidar.malformed << "},\n"
          << "  \"events\": [\n";

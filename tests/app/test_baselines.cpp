@@ -120,8 +120,8 @@ TEST(FrontierExplorer, FrontiersAndUnseenSurfacesAreGoalsUntilVisitedSeenOrGiven
   }
   EXPECT_TRUE(frontier_goal);
   EXPECT_TRUE(surface_goal);
-  // Nearest first.
-  for (std::uint32_t i = 1; i < route.count; ++i) EXPECT_EQ(route.points[i].viewpoint, std::int32_t(i));
+  // Every goal is a viewpoint (the local planner may give it up), numbered in route order.
+  for (std::uint32_t i = 0; i < route.count; ++i) EXPECT_EQ(route.points[i].viewpoint, std::int32_t(i));
 
   // A camera at the wall's viewpoint, looking at it: its surface goals are seen.
   perception::CameraView view;
