@@ -17,6 +17,7 @@
 #include "flyco/hal/sim/lidar_sim.hpp"
 #include "flyco/hal/sim/scene.hpp"
 #include "flyco/mapping/clearance_export.hpp"
+#include "flyco/mapping/unseen_obstacles.hpp"
 #include "flyco/mapping/distance_field.hpp"
 #include "flyco/mapping/occupancy_map.hpp"
 #include "pcd_points.hpp"
@@ -293,5 +294,48 @@ void BM_ClearanceExport(benchmark::State& state) {
   state.SetLabel("602k cells round the drone, simulated Mid-360 map of the default scene");
 }
 BENCHMARK(BM_ClearanceExport)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The unseen obstacles the scan mission adds to that grid on the mapping thread: a predicted
+// roof of 8 x 6 m (4,800 points at 0.1 m) 2 m under the drone where the map has not looked,
+// and (Arg 1) the blind floor over a 20 x 20 m footprint as well. The grid is copied back to
+// the export before each call (a 1.2 MB copy, inside the timing).
+void BM_UnseenObstacles(benchmark::State& state) {
+  const auto& scans = simulated_scans();
+  if (scans.empty()) {
+    state.SkipWithError("no scan data");
+    return;
+  }
+  auto map = std::make_unique<mapping::OccupancyMap>(mapping::OccupancyMapConfig{});
+  map->recenter(scans.front().origin);
+  auto field = std::make_unique<mapping::DistanceField>(*map);
+  for (const Scan& scan : scans) {
+    map->integrate(scan.points, scan.origin);
+    field->update();
+  }
+  const Eigen::Vector3f drone = scans.front().origin + Eigen::Vector3f(0, 0, 6);
+  topics::ClearanceGrid exported, grid;
+  mapping::export_clearance(*map, *field, drone, exported);
+  std::vector<Eigen::Vector3f> roof;
+  for (float x = -4; x <= 4; x += 0.1F)
+    for (float y = -3; y <= 3; y += 0.1F) roof.push_back(drone + Eigen::Vector3f(x, y, -2));
+  const bool floor = state.range(0) == 1;
+  const Eigen::AlignedBox2f footprint(drone.head<2>().array() - 10.0F, drone.head<2>().array() + 10.0F);
+  mapping::UnseenObstacles unseen;
+  std::size_t seeds = 0, lowered = 0;
+  for (auto _ : state) {
+    grid = exported;
+    unseen.begin(grid);
+    unseen.add_predicted(roof, grid);
+    if (floor) unseen.add_blind_floor(drone, footprint, drone.z(), grid);
+    unseen.lower(grid);
+    seeds = unseen.last().predicted_seeds + unseen.last().floor_seeds;
+    lowered = unseen.last().lowered_cells;
+    benchmark::DoNotOptimize(grid);
+  }
+  state.counters["seeds"] = double(seeds);
+  state.counters["lowered_cells"] = double(lowered);
+  state.SetLabel(floor ? "predicted roof and blind floor" : "predicted roof");
+}
+BENCHMARK(BM_UnseenObstacles)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 BENCHMARK_MAIN();
