@@ -98,6 +98,7 @@ void MissionRunner::step(Nanos now) {
   if (flight_ != nullptr) {
     const planning::LocalStageStats ls = flight_->planner().published_stats().latest();
     in.trajectory_ok = !(ls.braking && route_cycle_ > 0);
+    in.viewpoints_given_up = ls.unreachable.total;
   }
   in.predicted_coverage = f.predicted_coverage;
   in.predictions = f.predictions;

@@ -82,6 +82,8 @@ void MissionStateMachine::track(const MissionInputs& in) {
     trajectory_good_since_ = Nanos{-1};
     if (trajectory_bad_since_.count() < 0) trajectory_bad_since_ = in.now;
   }
+  // Given-up viewpoints are counted where the hold reads them (holding()); here only the mark.
+  if (state_ != MissionState::kHolding) given_up_seen_ = in.viewpoints_given_up;
   if (in.viewpoints_left != 0) {
     unreachable_since_ = Nanos{-1};
   } else if (unreachable_since_.count() < 0) {
@@ -140,6 +142,8 @@ void MissionStateMachine::scanning(const MissionInputs& in) {
   }
   if (!in.trajectory_ok) {
     hold_reason_ = Reason::kPlannerFailed;
+    hover_clock_ = now;
+    hold_give_ups_ = 0;
     return go(MissionState::kHolding, Reason::kPlannerFailed, now);
   }
   if (!target_found_ && now - scan_started_ > seconds(c_.target_search_s))
@@ -168,7 +172,14 @@ void MissionStateMachine::holding(const MissionInputs& in) {
     return go(MissionState::kScanning, Reason::kPlannerBack, now);
   // Landing where it hovers could put it on the structure it scans (a roof under it): it
   // goes home instead, and lands where it is only if no way home can be planned either.
-  if (now - since_ > seconds(c_.planner_hover_s)) return end_scan(MissionState::kReturning, Reason::kPlannerFailed, now);
+  if (in.viewpoints_given_up > given_up_seen_) {
+    given_up_seen_ = in.viewpoints_given_up;
+    if (hold_give_ups_ < c_.planner_give_ups_per_hold) {
+      ++hold_give_ups_;
+      hover_clock_ = now;
+    }
+  }
+  if (now - hover_clock_ > seconds(c_.planner_hover_s)) return end_scan(MissionState::kReturning, Reason::kPlannerFailed, now);
 }
 
 void MissionStateMachine::returning(const MissionInputs& in) {

@@ -136,6 +136,29 @@ TEST(MissionFailsafe, NoSafeTrajectoryHoversAndResumesWhenOneComesBack) {
   EXPECT_TRUE(h.saw(Reason::kPlannerBack));
 }
 
+// The local planner giving viewpoints up during the hover is working through the route: each
+// restarts the hover's clock, a few times, and then the return comes all the same.
+TEST(MissionFailsafe, ViewpointsGivenUpInTheHoverPutTheReturnOffAFewTimes) {
+  MissionHarness h;
+  h.fly_to_scanning();
+  h.in.viewpoints_given_up = 2;  // given up before the hold: no credit for them
+  h.run_for(100ms);
+  h.in.trajectory_ok = false;
+  h.run_for(100ms);
+  ASSERT_EQ(h.sm.state(), MissionState::kHolding);
+  for (int i = 0; i < 4; ++i) {
+    h.run_for(4s);
+    ++h.in.viewpoints_given_up;
+    h.run_for(100ms);
+    ASSERT_EQ(h.sm.state(), MissionState::kHolding) << "give-up " << i;
+  }
+  h.run_for(4s);
+  ++h.in.viewpoints_given_up;  // the fifth: past planner_give_ups_per_hold
+  h.run_for(1200ms);
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning);
+  EXPECT_EQ(h.sm.outcome(), Reason::kPlannerFailed);
+}
+
 TEST(MissionFailsafe, ATrajectoryThatFlickersDoesNotPutTheLandingOff) {
   MissionHarness h;
   h.fly_to_scanning();
@@ -245,7 +268,7 @@ TEST(MissionConfig, TheParameterBlockDescribesEveryFieldWithItsDefault) {
   MissionParams p;
   const platform::ParamBlock& b = p.block();
   EXPECT_EQ(b.module(), "mission");
-  EXPECT_EQ(b.specs().size(), 19U);
+  EXPECT_EQ(b.specs().size(), 20U);
   for (const auto& spec : b.specs()) EXPECT_FALSE(spec.description.empty()) << spec.name;
   EXPECT_DOUBLE_EQ(p.config.battery_return_reserve, 0.25);
   EXPECT_EQ(p.config.settled_predictions, 3);

@@ -17,7 +17,8 @@
 // and while scanning: no camera frame -> return; link down past carry-on -> hold (the onboard
 // predictor carried on until then), back when the link is; no safe trajectory -> hold (the
 // planner keeps trying the route), back once it has had one for planner_recover_s, return after
-// planner_hover_s in the hold however it flickers (landing there could put it on the structure
+// planner_hover_s in the hold however it flickers (each viewpoint the local planner gives up in
+// the hold restarts that clock, a few times: it is working through the route) (landing there could put it on the structure
 // it scans), and land where it is when the way home has no safe trajectory for planner_hover_s
 // either; target never in the map -> return; scanning longer than max_scan_s -> return.
 #include <array>
@@ -44,6 +45,7 @@ struct MissionInputs {
   bool target_in_map = false;  // perception has labeled target voxels
   bool link_up = true;         // the ground link answers (prediction client's view)
   bool trajectory_ok = true;   // the local planner flies a checked trajectory (false: braking)
+  std::uint64_t viewpoints_given_up = 0;  // by the local planner so far (it grows: it is working through the route)
   // Prediction and route.
   double predicted_coverage = 0;  // share of the newest predicted surface seen
   std::uint64_t predictions = 0;  // predictions received so far; a new one when this grows
@@ -112,6 +114,11 @@ class MissionStateMachine {
   platform::Nanos link_down_since_{-1};
   platform::Nanos trajectory_bad_since_{-1}, trajectory_good_since_{-1};
   platform::Nanos unreachable_since_{-1};
+  // The planner-failure hover's clock: from entering the hold, or from the last viewpoint the
+  // local planner gave up in it (at most planner_give_ups_per_hold times).
+  platform::Nanos hover_clock_{0};
+  std::uint64_t given_up_seen_ = 0;
+  int hold_give_ups_ = 0;
   std::uint64_t predictions_seen_ = 0;
   std::int64_t settled_run_ = 0;       // successive predictions that changed less than settled_change_m
   bool target_found_ = false;
