@@ -273,22 +273,33 @@ BENCHMARK(BM_OctomapInsert)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iter
 // Exporting the local planner's clearance grid (22.4 x 22.4 x 9.6 m at 0.2 m, 602k cells) from
 // the steady-state map of the simulated scans: what the mapping thread adds per scan once
 // local planning runs.
-void BM_ClearanceExport(benchmark::State& state) {
+// The map and field after every simulated scan; false (and the state told) without scan data.
+struct SteadyMap {
+  std::unique_ptr<mapping::OccupancyMap> map;
+  std::unique_ptr<mapping::DistanceField> field;
+};
+bool steady_map(benchmark::State& state, SteadyMap& out) {
   const auto& scans = simulated_scans();
   if (scans.empty()) {
     state.SkipWithError("no scan data");
-    return;
+    return false;
   }
-  auto map = std::make_unique<mapping::OccupancyMap>(mapping::OccupancyMapConfig{});
-  map->recenter(scans.front().origin);
-  auto field = std::make_unique<mapping::DistanceField>(*map);
+  out.map = std::make_unique<mapping::OccupancyMap>(mapping::OccupancyMapConfig{});
+  out.map->recenter(scans.front().origin);
+  out.field = std::make_unique<mapping::DistanceField>(*out.map);
   for (const Scan& scan : scans) {
-    map->integrate(scan.points, scan.origin);
-    field->update();
+    out.map->integrate(scan.points, scan.origin);
+    out.field->update();
   }
+  return true;
+}
+
+void BM_ClearanceExport(benchmark::State& state) {
+  SteadyMap m;
+  if (!steady_map(state, m)) return;
   topics::ClearanceGrid grid;
   for (auto _ : state) {
-    mapping::export_clearance(*map, *field, scans.front().origin, grid);
+    mapping::export_clearance(*m.map, *m.field, simulated_scans().front().origin, grid);
     benchmark::DoNotOptimize(grid);
   }
   state.SetLabel("602k cells round the drone, simulated Mid-360 map of the default scene");
@@ -300,21 +311,11 @@ BENCHMARK(BM_ClearanceExport)->Unit(benchmark::kMillisecond)->Repetitions(5)->Re
 // and (Arg 1) the blind floor over a 20 x 20 m footprint as well. The grid is copied back to
 // the export before each call (a 1.2 MB copy, inside the timing).
 void BM_UnseenObstacles(benchmark::State& state) {
-  const auto& scans = simulated_scans();
-  if (scans.empty()) {
-    state.SkipWithError("no scan data");
-    return;
-  }
-  auto map = std::make_unique<mapping::OccupancyMap>(mapping::OccupancyMapConfig{});
-  map->recenter(scans.front().origin);
-  auto field = std::make_unique<mapping::DistanceField>(*map);
-  for (const Scan& scan : scans) {
-    map->integrate(scan.points, scan.origin);
-    field->update();
-  }
-  const Eigen::Vector3f drone = scans.front().origin + Eigen::Vector3f(0, 0, 6);
+  SteadyMap m;
+  if (!steady_map(state, m)) return;
+  const Eigen::Vector3f drone = simulated_scans().front().origin + Eigen::Vector3f(0, 0, 6);
   topics::ClearanceGrid exported, grid;
-  mapping::export_clearance(*map, *field, drone, exported);
+  mapping::export_clearance(*m.map, *m.field, drone, exported);
   std::vector<Eigen::Vector3f> roof;
   for (float x = -4; x <= 4; x += 0.1F)
     for (float y = -3; y <= 3; y += 0.1F) roof.push_back(drone + Eigen::Vector3f(x, y, -2));
