@@ -122,16 +122,12 @@ std::size_t FrontierExplorer::route(const Eigen::Vector3f& drone, const planning
       goals_.push_back({at, -0.3F, yaw_to(at - drone), key, 2});
     }
   // Given up by the local planner: done.
-  const std::uint64_t first = given_up.total - given_up.held();
   std::erase_if(goals_, [&](const Goal& g) {
-    for (std::uint64_t k = first; k < given_up.total; ++k)
-      if ((given_up.at(k) - g.at).norm() <= given_up_radius) {
-        if (g.kind == 0) done_frontiers_.insert(g.key);
-        if (g.kind == 1) surfaces_[g.key].seen = true;
-        if (g.kind == 2) windowed_.insert(g.key);
-        return true;
-      }
-    return false;
+    if (!given_up.near(g.at, given_up_radius)) return false;
+    if (g.kind == 0) done_frontiers_.insert(g.key);
+    if (g.kind == 1) surfaces_[g.key].seen = true;
+    if (g.kind == 2) windowed_.insert(g.key);
+    return true;
   });
   // Nearest first.
   out.count = 0;

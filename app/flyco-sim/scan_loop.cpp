@@ -17,6 +17,8 @@ using namespace std::chrono_literals;
 namespace {
 constexpr std::size_t kMaxObservers = 256;
 constexpr std::size_t kChangeSamples = 2000;  // points per prediction compared with the last
+// m: the local planner's given_up_radius, for the baselines' goals it gave up.
+const float kGivenUpRadius = float(planning::LocalPlannerConfig{}.given_up_radius);
 constexpr float kBottomBand = 0.5F;          // m above the prediction's lowest point: faces down there lie on the ground
 
 std::vector<Eigen::Vector3f> every_nth(const std::vector<Eigen::Vector3f>& points, std::size_t n) {
@@ -136,7 +138,7 @@ void ScanLoop::record_frames() {
 void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, Nanos now) {
   // The newly given up (those the local planner's ring no longer holds are lost: 32 in a second
   // does not happen).
-  for (std::uint64_t k = std::max<std::uint64_t>(given_up_.size(), given_up.total - given_up.held()); k < given_up.total; ++k)
+  for (std::uint64_t k = std::max<std::uint64_t>(given_up_.size(), given_up.first_held()); k < given_up.total; ++k)
     given_up_.push_back(given_up.at(k));
   if (const topics::ClearanceGrid* g = obstacle_grids_.acquire(); g != nullptr) obstacles_.grid = g;
   obstacles_.given_up = &given_up_;
@@ -147,9 +149,7 @@ void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::Un
   if (const auto p = client_.latest(); p != nullptr && p->request_id != prediction_id_) take_prediction(*p);
   record_frames();
   if (mesh_.triangles.empty()) return;
-  const double share = coverage_.covered_share(completion_targets_);
-  coverage_share_.store(share, std::memory_order_relaxed);
-  coverage_history_.push_back(share);
+  record_coverage();
   planning::PlannerInput in;
   in.mesh = &mesh_;
   in.observed = &coverage_;
@@ -167,19 +167,14 @@ void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::Un
 void ScanLoop::two_stage_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, Nanos now) {
   const TwoStageConfig& two = *config_.two_stage;
   record_frames();
-  if (!mesh_.triangles.empty()) {
-    const double share = coverage_.covered_share(completion_targets_);
-    coverage_share_.store(share, std::memory_order_relaxed);
-    coverage_history_.push_back(share);
-  }
+  if (!mesh_.triangles.empty()) record_coverage();
   if (const TargetSnapshot* s = snapshots_.acquire(); s != nullptr) snapshot_ = s;
-  const float radius = float(planning::LocalPlannerConfig{}.given_up_radius);
   if (stage_two_ == Stage::kSurvey && !survey_planned_) {
     progress_.reset(lawnmower(two.area, drone.position.head<2>(), two.lawnmower));
     survey_planned_ = true;
     FLYCO_LOG_INFO("scan", "two-stage: lawnmower of %zu points over the area", progress_.left());
   }
-  progress_.update(drone.position, given_up, radius);
+  progress_.update(drone.position, given_up, kGivenUpRadius);
   if (stage_two_ == Stage::kSurvey && progress_.finished()) {
     // The first pass is flown: an offline plan on the model of what it mapped, flown once.
     stage_two_ = Stage::kDone;
@@ -217,9 +212,7 @@ void ScanLoop::two_stage_cycle(const planning::Viewpoint& drone, const planning:
     return;
   }
   progress_.remaining(route_);
-  route_.cycle = ++route_cycle_;
-  route_.t_pub = now;
-  routes_.publish(route_);
+  publish_route(now);
   viewpoints_left_.store(int(progress_.left()), std::memory_order_relaxed);
 }
 
@@ -227,9 +220,18 @@ void ScanLoop::exploration_cycle(const planning::Viewpoint& drone, const plannin
   record_frames();
   if (obstacles_.grid == nullptr) return;  // nothing mapped yet
   explorer_->map(*obstacles_.grid, drone.position);
-  const std::size_t left = explorer_->route(drone.position, given_up, float(planning::LocalPlannerConfig{}.given_up_radius), route_);
+  const std::size_t left = explorer_->route(drone.position, given_up, kGivenUpRadius, route_);
   viewpoints_left_.store(int(left), std::memory_order_relaxed);
-  if (left == 0) return;
+  if (left > 0) publish_route(now);
+}
+
+void ScanLoop::record_coverage() {
+  const double share = coverage_.covered_share(completion_targets_);
+  coverage_share_.store(share, std::memory_order_relaxed);
+  coverage_history_.push_back(share);
+}
+
+void ScanLoop::publish_route(Nanos now) {
   route_.cycle = ++route_cycle_;
   route_.t_pub = now;
   routes_.publish(route_);

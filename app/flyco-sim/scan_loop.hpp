@@ -129,6 +129,8 @@ class ScanLoop {
   void take_prediction(const prediction::PublishedPrediction& p);
   void take_mesh(planning::SurfaceMesh mesh);
   void record_frames();
+  void record_coverage();      // the share of the surface's completion targets the camera saw, published
+  void publish_route(platform::Nanos now);  // route_ as the next route
   void two_stage_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, platform::Nanos now);
   void exploration_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, platform::Nanos now);
 

@@ -42,13 +42,7 @@ void RouteProgress::update(const Eigen::Vector3f& drone, const planning::Unreach
     if ((at(route_[i]) - drone).norm() <= reach_) reached = i + 1;
   done_ = reached;
   // Given up: the local planner could not reach it (inside a building, say).
-  const std::uint64_t first = given_up.total - given_up.held();
-  while (done_ < route_.size()) {
-    bool gone = false;
-    for (std::uint64_t k = first; k < given_up.total && !gone; ++k) gone = (given_up.at(k) - at(route_[done_])).norm() <= given_up_radius;
-    if (!gone) break;
-    ++done_;
-  }
+  while (done_ < route_.size() && given_up.near(at(route_[done_]), given_up_radius)) ++done_;
 }
 
 void RouteProgress::remaining(planning::GlobalPath& out) const {

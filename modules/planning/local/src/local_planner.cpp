@@ -42,10 +42,7 @@ LocalPlanner::LocalPlanner(LocalPlannerConfig config)
 }
 
 bool LocalPlanner::given_up_near(const UnreachablePoints& given_up, const Eigen::Vector3d& p) const {
-  const std::uint64_t first = given_up.total - given_up.held();
-  for (std::uint64_t k = first; k < given_up.total; ++k)
-    if ((given_up.at(k).cast<double>() - p).norm() <= config_.given_up_radius) return true;
-  return false;
+  return given_up.near(p.cast<float>(), float(config_.given_up_radius));
 }
 
 platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path, std::size_t from, const LocalPlannerMap& map,

@@ -53,10 +53,17 @@ struct UnreachablePoints {
     ++total;
   }
   std::size_t held() const { return total < kCapacity ? std::size_t(total) : kCapacity; }
+  std::uint64_t first_held() const { return total - held(); }
   // The k-th given up (0-based), while it is still held.
   Eigen::Vector3f at(std::uint64_t k) const {
     const Point& p = points[k % kCapacity];
     return {p.x, p.y, p.z};
+  }
+  // Whether a place still held lies within `radius` of `p`.
+  bool near(const Eigen::Vector3f& p, float radius) const {
+    for (std::uint64_t k = first_held(); k < total; ++k)
+      if ((at(k) - p).squaredNorm() <= radius * radius) return true;
+    return false;
   }
 };
 
