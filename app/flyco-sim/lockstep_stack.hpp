@@ -63,6 +63,7 @@ class LockstepStack {
         gimbal_(clock_, sim_.onboard_can(), gimbal_config()),
         threads_({.realtime = false, .fold_cpus = false, .lockstep = &clock_}),
         lidar_offset_(config.lidar_offset),
+        lidar_mount_(config.lidar_mount),
         camera_offset_(config.camera_offset) {}
 
   ~LockstepStack() { stop(); }
@@ -72,6 +73,8 @@ class LockstepStack {
   void enable_mapping(mapping::MappingStageConfig config) {
     config.scans.lidar_in_body.translation() =
         Eigen::Vector3d(lidar_offset_.x, lidar_offset_.y, lidar_offset_.z);
+    const std::array<double, 3> mount = hal::sensor_to_body_diagonal(lidar_mount_);
+    config.scans.lidar_in_body.linear() = Eigen::Vector3d(mount[0], mount[1], mount[2]).asDiagonal();
     mapping_ = std::make_unique<mapping::MappingStage>(config);
     packet_ring_ = std::make_unique<PacketRing>();
     pose_ring_ = std::make_unique<PoseRing>();
@@ -289,6 +292,7 @@ class LockstepStack {
   std::atomic<std::int64_t> mapping_cpu_max_ns_{0}, mapping_cpu_sum_ns_{0};  // written by the mapping thread only
   platform::ThreadGroup threads_;
   hal::Vec3 lidar_offset_;   // where the simulator mounts the Mid-360 on the body
+  hal::LidarMount lidar_mount_;  // and which way up
   hal::Vec3 camera_offset_;  // and the gimbal
   std::unique_ptr<SimPerception> perception_;
   std::unique_ptr<LocalFlight> local_;

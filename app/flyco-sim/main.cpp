@@ -36,6 +36,7 @@ struct Options {
 const char* kUsage =
     "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--box X0,Y0,X1,Y1]\n"
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
+    "                 [--lidar-mount upright|inverted]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
@@ -49,6 +50,7 @@ const char* kUsage =
     "  --free-viewpoints     ablation: the local planner may move the viewpoints like free waypoints\n"
     "  --synchronous         ablation: global planning runs serially on the local planner's thread\n"
     "  --blind-floor         safety variant: over the predicted structure, unseen space below the LiDAR's lower edge is an obstacle\n"
+    "  --lidar-mount M       the Mid-360 upright on top (blind below -7 degrees) or inverted under the body (blind above +7); default: the scene's\n"
     "  --two-stage           baseline (Plan3D paradigm): lawnmower over the target's area, then one offline coverage plan\n"
     "  --explore z1|z2       baseline (Star-Searcher paradigm): frontier exploration of a box 5 m (z1) or 15 m (z2) around the target\n"
     "  --hover S             fly the systems check (take-off, S s hover with a gimbal sweep, landing)\n";
@@ -78,7 +80,7 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.two_stage = true;
     } else if (a == "--blind-floor") {
       o.mission.blind_floor = true;
-    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore") && i + 1 < argc) {
+    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;
       if (a == "--out") o.out = v;
@@ -89,6 +91,13 @@ bool parse(int argc, char** argv, Options& o) {
           return false;
         }
         o.mission.explore_box = v == "z1" ? 1 : 2;
+      }
+      if (a == "--lidar-mount") {
+        if (v != "upright" && v != "inverted") {
+          std::fprintf(stderr, "flyco-sim: --lidar-mount: expected upright or inverted, got '%s'\n", v.c_str());
+          return false;
+        }
+        o.mission.lidar_mount = v == "inverted" ? hal::LidarMount::kInverted : hal::LidarMount::kUpright;
       }
       if (a == "--box") {
         std::array<int, 4> b{};

@@ -79,6 +79,12 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
     return 2;
   }
   hal::sim::Scene scene = seeded_scene(scene_as_written, world, opt.seed);
+  if (opt.lidar_mount) scene.lidar_mount = *opt.lidar_mount;
+  // Both predictors judge "the sensor looked there and saw nothing" with the mounted band.
+  const hal::ElevationBand lidar_band = hal::body_elevation_band(scene.lidar_mount);
+  prediction::GeometricPredictorConfig predictor_config;
+  predictor_config.observer_min_elevation_deg = lidar_band.min_deg;
+  predictor_config.observer_max_elevation_deg = lidar_band.max_deg;
   LockstepStack stack(world, simulator_config(scene));
   if (opt.seed != 0) {
     // The user draws the box on the first frame the drone sends from where it stands.
@@ -115,7 +121,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
 
   // The ground station: its own predictor, behind the simulated link; for the benchmark's
   // upper bound, the true surface instead.
-  prediction::GeometricPredictor geometric;
+  prediction::GeometricPredictor geometric(predictor_config);
   std::unique_ptr<TruthPredictor> truth;
   if (!opt.true_mesh.empty()) {
     const hal::sim::SceneObject* t = nullptr;
@@ -136,6 +142,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   if (opt.onboard_only) link.add_outage(0ns, seconds(1e9));
   ScanLoopConfig scan_config;
   scan_config.text = prompt.text;
+  scan_config.onboard_predictor = predictor_config;
   scan_config.planner.consistency = opt.consistency;
   // The baselines' areas come from the target's true extent (standing in for the user's).
   Eigen::AlignedBox3f target_extent;
@@ -165,10 +172,10 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   local.planner.astar.safe_radius = std::max(local.planner.astar.safe_radius, 1.0F);
   local.planner.viewpoints_fixed = opt.viewpoints_fixed;
   stack.enable_local_flight(local, {}, runner.routes());
-  // Where the LiDAR has not looked (a roof under the drone: the Mid-360 sees nothing below -7
-  // degrees), the newest prediction stands in as an obstacle for the local planner; with
+  // Where the LiDAR has not looked (a roof under the drone: upright, the Mid-360 sees nothing
+  // below -7 degrees), the newest prediction stands in as an obstacle for the local planner; with
   // --blind-floor, so does a floor under what some scan saw free over the predicted structure.
-  mapping::UnseenObstacles unseen;
+  mapping::UnseenObstacles unseen({.lower_fov_deg = float(-lidar_band.min_deg)});
   stack.local_flight()->set_after_export([&](topics::ClearanceGrid& grid, const Eigen::Vector3f& drone) {
     unseen.begin(grid);
     if (const auto p = scan.prediction(); p != nullptr) {

@@ -34,6 +34,7 @@ struct ScanMissionOptions {
   // free is an obstacle (mapping::UnseenObstacles). Off by default: on the small scene it kept
   // the drone from every roof viewpoint below its height (see issue 8's notes).
   bool blind_floor = false;
+  std::optional<hal::LidarMount> lidar_mount;  // instead of the scene's [lidar] mount
   // The two-stage baseline (Plan3D paradigm): a lawnmower over the target's true extent plus
   // two_stage_margin_m, the target picked by a perfect segmenter, one offline coverage plan.
   bool two_stage = false;

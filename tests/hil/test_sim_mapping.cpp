@@ -14,10 +14,17 @@ namespace {
 using namespace std::chrono_literals;
 const std::string kSceneDir = std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/default";
 
-TEST(SimMapping, TheMapOfTheSquareFlightMatchesTheWorld) {
+// Upright on top, or inverted under the body: the stack must deskew with the mount the
+// simulator uses (a wrong rotation mirrors every point).
+class SimMapping : public ::testing::TestWithParam<hal::LidarMount> {};
+
+TEST_P(SimMapping, TheMapOfTheSquareFlightMatchesTheWorld) {
   hal::sim::World world;
   ASSERT_TRUE(sim_app::build_test_world(world, kSceneDir));
-  sim_app::LockstepStack rig(world);
+  hal::sim::SimulatorConfig config;
+  config.lidar_mount = GetParam();
+  if (GetParam() == hal::LidarMount::kInverted) config.lidar_offset = {0.0, 0.0, 0.15};
+  sim_app::LockstepStack rig(world, config);
   rig.enable_mapping({});
   SquareMission mission;
   std::vector<hal::Vec3> path;
@@ -63,19 +70,24 @@ TEST(SimMapping, TheMapOfTheSquareFlightMatchesTheWorld) {
   // Where the drone flew is free, and the distance field agrees with the world's clearance.
   std::size_t free = 0, checked = 0;
   for (std::size_t i = 0; i < path.size(); i += 25) {
-    const Eigen::Vector3f p(float(path[i].x), float(path[i].y), float(path[i].z) + 0.45F);  // the sensor
+    const Eigen::Vector3f p(float(path[i].x), float(path[i].y), float(path[i].z + config.lidar_offset.z));  // the sensor
     ++checked;
     free += map.state(p) == mapping::VoxelState::kFree;
     const double truth = world.clearance(path[i], 1.5, true);
     EXPECT_NEAR(m.field().distance(p), std::min(truth, double(m.field().max_distance())), 0.25) << "at path sample " << i;
   }
   EXPECT_GT(double(free) / double(checked), 0.9);
-  std::printf("mapping: %llu scans in %.1f s, %.0f points per scan, %zu occupied voxels (%.1f%% on a surface); "
+  std::printf("mapping (%s): %llu scans in %.1f s, %.0f points per scan, %zu occupied voxels (%.1f%% on a surface); "
               "CPU per 10 Hz cycle: mean %.2f ms, max %.2f ms (this build)\n",
-              static_cast<unsigned long long>(m.counters().scans), seconds,
+              GetParam() == hal::LidarMount::kInverted ? "inverted" : "upright", static_cast<unsigned long long>(m.counters().scans), seconds,
               double(m.counters().points) / double(m.counters().scans), occupied, 100.0 * double(on_surface) / double(occupied),
               double(rig.mapping_cpu_sum_ns()) / double(loop.cycles) / 1e6, double(rig.mapping_cpu_max_ns()) / 1e6);
 }
+
+INSTANTIATE_TEST_SUITE_P(Mounts, SimMapping, ::testing::Values(hal::LidarMount::kUpright, hal::LidarMount::kInverted),
+                         [](const ::testing::TestParamInfo<hal::LidarMount>& info) {
+                           return info.param == hal::LidarMount::kInverted ? std::string("Inverted") : std::string("Upright");
+                         });
 
 }  // namespace
 }  // namespace flyco::test

@@ -217,7 +217,13 @@ platform::Status load_scene(const std::string& path, Scene& out) {
     s.takeoff_yaw = r.number(*t, "takeoff", "yaw_deg", 0, -360, 360) * M_PI / 180.0;
   }
   if (const toml::table* t = r.table(root, "lidar")) {
-    r.only(*t, "lidar", {"points_per_second", "range_min", "range_max", "range_noise_sigma"});
+    r.only(*t, "lidar", {"points_per_second", "range_min", "range_max", "range_noise_sigma", "mount"});
+    const std::string mount = r.text(*t, "lidar", "mount", false);
+    if (mount == "inverted") {
+      s.lidar_mount = LidarMount::kInverted;
+    } else if (!mount.empty() && mount != "upright") {
+      r.error(*t->get("mount"), "lidar.mount", "expected \"upright\" or \"inverted\", got \"" + mount + "\"");
+    }
     s.lidar.points_per_second = r.number(*t, "lidar", "points_per_second", s.lidar.points_per_second, 1000, 2e6);
     s.lidar.range_min = r.number(*t, "lidar", "range_min", s.lidar.range_min, 0, 10);
     s.lidar.range_max = r.number(*t, "lidar", "range_max", s.lidar.range_max, 1, 500);

@@ -39,7 +39,12 @@ platform::Status Simulator::open() {
 
 SensorPose Simulator::lidar_pose() const {
   const VehicleState& v = vehicle_.state();
-  return {body_to_world(v, config_.lidar_offset), yaw_rotation(v.yaw)};
+  // world <- body (yaw) <- sensor (the mount: a diagonal rotation, so it scales columns).
+  std::array<double, 9> r = yaw_rotation(v.yaw);
+  const std::array<double, 3> mount = sensor_to_body_diagonal(config_.lidar_mount);
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col) r[std::size_t(3 * row + col)] *= mount[std::size_t(col)];
+  return {body_to_world(v, config_.lidar_offset), r};
 }
 
 SensorPose Simulator::camera_pose() const {
@@ -78,10 +83,12 @@ void Simulator::step_to(platform::Nanos t) {
       const double c = std::cos(v.yaw), s = std::sin(v.yaw);
       constexpr double kG = 9.80665;
       livox::ImuRecord imu;
-      imu.gyro[2] = static_cast<float>(v.yaw_rate);
-      imu.accel[0] = static_cast<float>((c * v.acceleration.x + s * v.acceleration.y) / kG);
-      imu.accel[1] = static_cast<float>((-s * v.acceleration.x + c * v.acceleration.y) / kG);
-      imu.accel[2] = static_cast<float>((v.acceleration.z + kG) / kG);
+      // The IMU sits in the sensor, so the mount turns its axes too.
+      const std::array<double, 3> mount = sensor_to_body_diagonal(config_.lidar_mount);
+      imu.gyro[2] = static_cast<float>(mount[2] * v.yaw_rate);
+      imu.accel[0] = static_cast<float>(mount[0] * (c * v.acceleration.x + s * v.acceleration.y) / kG);
+      imu.accel[1] = static_cast<float>(mount[1] * (-s * v.acceleration.x + c * v.acceleration.y) / kG);
+      imu.accel[2] = static_cast<float>(mount[2] * (v.acceleration.z + kG) / kG);
       if (sampling && livox_.send_imu(imu, static_cast<std::uint64_t>(next_imu_.count()))) ++stats_.imu_packets;
       next_imu_ += config_.imu_period;
     }

@@ -94,6 +94,7 @@ TEST(Scene, BadScenesAreRefusedWithFileLineAndKey) {
        "text = \"t\"\nbox = [100, 1, 5, 5]\n",
        "prompt.box: box must satisfy"},
       {"[scene]\nname = \"x\"\n[lidar]\nrange_max = -4\n", "lidar.range_max: value"},
+      {"[scene]\nname = \"x\"\n[lidar]\nmount = \"sideways\"\n", "lidar.mount: expected \"upright\" or \"inverted\", got \"sideways\""},
       {"[scene\nname = 1\n", ":1:"},
   };
   for (const auto& c : cases) {

@@ -28,6 +28,30 @@ struct LidarPacket {
   std::array<LidarPoint, kMaxPoints> points{};
 };
 
+// How the LiDAR sits on the body. The Mid-360 sees 360 degrees around and from -7 to +52 degrees
+// about its own horizon. Upright on top of the aircraft it is blind below -7 degrees (a roof
+// under the drone is seen only from eight times its height difference away); inverted (rolled
+// 180 degrees about its forward axis, under the body) it sees from -52 to +7 degrees: everything
+// below but a 38 degree cone, and little above.
+enum class LidarMount : std::uint8_t { kUpright, kInverted };
+
+struct ElevationBand {
+  double min_deg = 0, max_deg = 0;  // about the body's horizon
+};
+
+constexpr ElevationBand kMid360Band{-7.0, 52.0};  // about the sensor's own horizon
+
+// Where the mounted Mid-360 sees, about the body's horizon (the small tilt of a multirotor
+// ignored, as the simulator does).
+constexpr ElevationBand body_elevation_band(LidarMount mount) {
+  return mount == LidarMount::kInverted ? ElevationBand{-kMid360Band.max_deg, -kMid360Band.min_deg} : kMid360Band;
+}
+
+// The sensor-to-body rotation's diagonal (both mounts are rotations about x by 0 or 180 degrees).
+constexpr std::array<double, 3> sensor_to_body_diagonal(LidarMount mount) {
+  return mount == LidarMount::kInverted ? std::array<double, 3>{1, -1, -1} : std::array<double, 3>{1, 1, 1};
+}
+
 struct LidarCounters {
   std::uint64_t packets = 0;      // accepted point packets
   std::uint64_t points = 0;

@@ -44,6 +44,7 @@ struct Scene {
   Vec3 takeoff_position;
   double takeoff_yaw = 0;  // rad
   LidarSimConfig lidar;
+  LidarMount lidar_mount = LidarMount::kUpright;  // [lidar] mount = "upright" | "inverted"
   CameraSimConfig camera;
   VehicleConfig vehicle;
 };

@@ -27,7 +27,8 @@ struct SimulatorConfig {
   platform::Nanos imu_period = std::chrono::milliseconds(5);  // 200 Hz
   // Body frame origin: the aircraft's reference point at the height of its landing gear's feet,
   // so the vehicle's z is its height above the ground.
-  Vec3 lidar_offset{0.0, 0.0, 0.45};   // m: the Mid-360 sits on top
+  Vec3 lidar_offset{0.0, 0.0, 0.45};   // m: the Mid-360 sits on top (for kUpright)
+  LidarMount lidar_mount = LidarMount::kUpright;
   Vec3 camera_offset{0.15, 0.0, 0.25};  // m: the gimbal hangs under the nose
   Vec3 start;
   double start_yaw = 0;
