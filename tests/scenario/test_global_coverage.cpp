@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "flyco/planning/global_planner.hpp"
+#include "flyco/planning/inside_tests.hpp"
 #include "planner_scene.hpp"
 
 namespace flyco {
@@ -31,6 +32,22 @@ class WorldObstacles final : public planning::ObstacleField {
   const hal::sim::World& world_;
   std::uint32_t target_;
 };
+
+// The committed closed surfaces stand for a perfect predictor and are what completeness is
+// scored on: each must be the building's outside. A wrap that went in through a door wraps
+// the rooms as well (their air then lies outside the "solid"), and every mission's
+// completeness is scored against walls and ceilings no outside camera sees.
+TEST(ClosedMeshes, EachBuildingsWrapIsItsOutsideNotItsRooms) {
+  for (const char* name : {"fire_station", "house_1", "office_building"}) {
+    planning::SurfaceMesh mesh;
+    ASSERT_TRUE(test::load_surface(kSource + "/tests/data/closed/" + name + ".obj", mesh).is_ok()) << name;
+    Eigen::AlignedBox3f box;
+    for (const Eigen::Vector3f& v : mesh.vertices) box.extend(v);
+    // Low in the middle of the footprint: a ground-floor room.
+    const Eigen::Vector3f room(box.center().x(), box.center().y(), box.min().z() + 0.25F * box.sizes().z());
+    EXPECT_NEAR(planning::winding_number(mesh, room), 1.0, 0.1) << name << ": a room at (" << room.transpose() << ") is not inside";
+  }
+}
 
 TEST(GlobalCoverage, OfficeBuildingFromTheCompleteMeshReaches98PercentSafely) {
   planning::SurfaceMesh office;
