@@ -19,6 +19,7 @@
 #include "scan_report.hpp"
 #include "scene_seed.hpp"
 #include "truth_predictor.hpp"
+#include "planner_camera.hpp"
 #include "scene_setup.hpp"
 #include "mission_runner.hpp"
 #include "scan_loop.hpp"
@@ -67,6 +68,21 @@ void write_refusal(const fs::path& out, const hal::sim::Scene& scene, const std:
   std::ofstream report(out / "report.json");
   report << "{\n  \"scene\": " << json_string(scene.name) << ",\n  \"flight\": \"scan mission\",\n  \"result\": \"prompt refused\",\n"
          << "  \"failure\": " << json_string(why) << "\n}\n";
+}
+
+// The first viewpoint of the newest route at or after the local planner's next point (when
+// the planner has moved on to a newer route than `stats` knew, its first viewpoint); null when
+// no route or none is left. Reads the route into `route`.
+const planning::GlobalPathPoint* next_viewpoint(const platform::LatestValue<planning::GlobalPath>& routes,
+                                                const planning::LocalStageStats& stats, planning::GlobalPath& route) {
+  if (!routes.read(route)) {
+    route.cycle = 0;
+    return nullptr;
+  }
+  const std::uint32_t from = stats.route_cycle == route.cycle ? stats.next_point : 0;
+  for (std::uint32_t i = from; i < route.count; ++i)
+    if (route.points[i].viewpoint >= 0) return &route.points[i];
+  return nullptr;
 }
 
 }  // namespace
@@ -143,6 +159,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   ScanLoopConfig scan_config;
   scan_config.text = prompt.text;
   scan_config.onboard_predictor = predictor_config;
+  scan_config.planner.camera = planner_camera(scene.camera, scan_config.planner.camera);
   scan_config.planner.consistency = opt.consistency;
   // The baselines' areas come from the target's true extent (standing in for the user's).
   Eigen::AlignedBox3f target_extent;
@@ -259,6 +276,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   platform::Nanos next_view{0}, next_line{0};
   std::ofstream timeline(out / "timeline.csv");
   timeline << kTimelineHeader << "\n";
+  planning::GlobalPath flown_route;  // the route the local planner flies, read for the timeline
   // Closest approach to any object while airborne, searched out to kClearanceSearch (further
   // reads as that); NaN while it never flew.
   double min_clearance = std::nan("");
@@ -277,7 +295,11 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
           }
           timeline << platform::to_seconds(now) << "," << mission::to_string(runner.state()) << "," << v.position.x << "," << v.position.y << ","
                    << v.position.z << "," << std::hypot(v.velocity.x, v.velocity.y, v.velocity.z) << "," << coverage.completeness()
-                   << "," << f.predicted_coverage << "," << f.predictions << "," << f.viewpoints_left << "," << recorder.kept() << "\n";
+                   << "," << f.predicted_coverage << "," << f.predictions << "," << f.viewpoints_left << "," << recorder.kept();
+          // Where the local planner is headed: the first viewpoint of its route it has not passed.
+          const planning::GlobalPathPoint* next = next_viewpoint(runner.routes(), stack.local_flight()->planner().published_stats().latest(), flown_route);
+          if (next != nullptr) timeline << "," << flown_route.cycle << "," << next->x << "," << next->y << "," << next->z << "\n";
+          else timeline << "," << flown_route.cycle << ",,,\n";
           next_view = now + 500ms;
         }
         if (now >= next_line) {

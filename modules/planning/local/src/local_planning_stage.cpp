@@ -163,6 +163,7 @@ platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const
   ++stats_.cycles;
   if (path.cycle != route_cycle_) {  // a new route: its progress starts again
     route_cycle_ = path.cycle;
+    stats_.route_cycle = path.cycle;
     stats_.next_point = 0;
     stats_.route_complete = false;
   }

@@ -58,7 +58,8 @@ struct LocalStageStats {
   std::uint64_t held = 0;    // cycles not replanned: the next path point is within commit_time, the way clear
   std::uint64_t brakes = 0;  // times braking started
   double last_ms = 0, max_ms = 0;  // compute time per cycle
-  std::uint32_t next_point = 0;    // first point of the current route not yet passed
+  std::uint64_t route_cycle = 0;   // the current route (GlobalPath::cycle)
+  std::uint32_t next_point = 0;    // its first point not yet passed
   std::uint32_t viewpoints_passed = 0;
   bool braking = false;
   bool route_complete = false;
