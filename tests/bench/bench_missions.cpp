@@ -5,7 +5,7 @@
 // the ratios against the better other method and the upper bound, every run as CSV, and a plot.
 //
 //   bench_missions [--setting quick|full] [--seeds N] [--scenes a,b] [--methods a,b] [--jobs N]
-//                  [--max-scan S] [--out DIR] [--manifest FILE]
+//                  [--max-scan S] [--lidar-mount upright|inverted] [--out DIR] [--manifest FILE]
 //
 // Methods: ours, upper-bound (the true closed mesh as the prediction), two-stage (the Plan3D
 // paradigm: lawnmower, ground-truth pick, one offline coverage plan), explore-z1 / explore-z2 (the
@@ -51,6 +51,7 @@ struct Options {
   std::vector<std::string> scenes, methods{"ours", "upper-bound", "two-stage", "explore-z1", "explore-z2", "no-consistency", "synchronous", "free-viewpoints"};
   int jobs = 1;
   double max_scan = 900;
+  std::string lidar_mount;  // empty: each scene's own
   fs::path out = "mission-benchmark";
   fs::path manifest = fs::path(FLYCO_SOURCE_DIR) / "tests/bench/missions/scenes.toml";
 };
@@ -84,6 +85,9 @@ bool parse(int argc, char** argv, Options& o) {
       o.jobs = std::max(1, std::atoi(v.c_str()));
     } else if (a == "--max-scan") {
       o.max_scan = std::atof(v.c_str());
+    } else if (a == "--lidar-mount") {
+      if (v != "upright" && v != "inverted") return std::fprintf(stderr, "bench_missions: --lidar-mount upright|inverted, got '%s'\n", v.c_str()), false;
+      o.lidar_mount = v;
     } else if (a == "--out") {
       o.out = v;
     } else if (a == "--manifest") {
@@ -217,7 +221,8 @@ int main(int argc, char** argv) {
       const SceneEntry& scene = *std::find_if(scenes.begin(), scenes.end(), [&](const SceneEntry& e) { return e.name == r.scene; });
       fs::create_directories(r.out);
       const std::string command = std::string(FLYCO_SIM_BINARY) + " --scene '" + scene.file.string() + "' --seed " + std::to_string(r.seed) +
-                                  " --max-scan " + std::to_string(opt.max_scan) + flags(r.method, scene) + " --out '" + r.out.string() +
+                                  " --max-scan " + std::to_string(opt.max_scan) + flags(r.method, scene) +
+                                  (opt.lidar_mount.empty() ? std::string() : " --lidar-mount " + opt.lidar_mount) + " --out '" + r.out.string() +
                                   "' > '" + (r.out / "flyco-sim.log").string() + "' 2>&1";
       (void)std::system(command.c_str());
       read_report(r);
@@ -240,7 +245,8 @@ int main(int argc, char** argv) {
           << r.flight_s << "," << r.completeness << "," << r.wall_s << "\n";
   }
   std::ofstream md(opt.out / "table.md");
-  md << "# Mission benchmark (" << opt.seeds << " seeds)\n\nFlight time (s) and information completeness (%): mean ± std [min, max] "
+  md << "# Mission benchmark (" << opt.seeds << " seeds, scan limit " << opt.max_scan << " s, LiDAR "
+     << (opt.lidar_mount.empty() ? std::string("as each scene mounts it") : opt.lidar_mount) << ")\n\nFlight time (s) and information completeness (%): mean ± std [min, max] "
      << "over the successful runs; success = landed, no contact within 0.55 m, within 1500 s.\n\n"
      << "| scene | method | flight time (s) | completeness (%) | success | vs ours (time) |\n|---|---|---|---|---|---|\n";
   for (const SceneEntry& s : scenes) {
