@@ -21,6 +21,7 @@ TEST(Scene, DefaultSceneLoadsAndBuilds) {
   EXPECT_EQ(scene.objects.size(), 4U);
   EXPECT_EQ(scene.prompt.text, "scan the red-brick building");
   ASSERT_TRUE(scene.prompt.box);
+  EXPECT_EQ(scene.lidar_mount, LidarMount::kInverted) << "[lidar] mount = \"inverted\"";
   World world;
   std::uint32_t target = 0;
   ASSERT_TRUE(build_world(scene, world, target));
