@@ -168,8 +168,12 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
       for (const auto& v : o.mesh.vertices) target_extent.extend(Eigen::Vector3f(v[0], v[1], v[2]));
   if (opt.two_stage) {
     const float margin = float(opt.two_stage_margin_m);
+    LawnmowerConfig survey;
+    // Upright, the Mid-360 sees the walls from below at 5 m; inverted it looks down, so the
+    // pass flies over the top (the true height stands in for the user's box, as the area does).
+    if (scene.lidar_mount == hal::LidarMount::kInverted) survey.height = target_extent.max().z() + 5.0F;
     scan_config.two_stage = TwoStageConfig{
-        Eigen::AlignedBox2f(target_extent.min().head<2>().array() - margin, target_extent.max().head<2>().array() + margin), {}, 0.5F};
+        Eigen::AlignedBox2f(target_extent.min().head<2>().array() - margin, target_extent.max().head<2>().array() + margin), survey, 0.5F};
     scan_config.planner.consistency = false;  // one plan, nothing to be consistent with
   }
   if (opt.explore_box != 0) {

@@ -17,7 +17,7 @@
 namespace flyco::sim_app {
 
 struct LawnmowerConfig {
-  float height = 5.0F;        // m: low enough that the Mid-360 (-7 to +52 degrees) sees the walls
+  float height = 5.0F;        // m: low enough that an upright Mid-360 (-7 to +52 degrees) sees the walls
   float lane_spacing = 10.0F; // m between lanes
   float point_step = 5.0F;    // m between the points of a lane
   float camera_pitch = -0.5F; // rad: the gimbal looks ahead and down
