@@ -39,7 +39,8 @@ TEST_P(SimMapping, TheMapOfTheSquareFlightMatchesTheWorld) {
   const double seconds = std::chrono::duration<double>(end).count();
 
   // 10 Hz scans, nothing dropped between the threads. Of the Mid-360's 20,000 rays per scan
-  // only a few thousand return here: from 3 m up most go to the sky.
+  // only a few thousand return here upright (from 3 m up most go to the sky); inverted, most
+  // reach the ground.
   EXPECT_NEAR(double(m.counters().scans), 10.0 * seconds, 3.0);
   EXPECT_GT(double(m.counters().points) / double(m.counters().scans), 1'500.0);
   EXPECT_EQ(rig.mapping_drops(), 0U);
