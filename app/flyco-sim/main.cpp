@@ -93,11 +93,12 @@ bool parse(int argc, char** argv, Options& o) {
         o.mission.explore_box = v == "z1" ? 1 : 2;
       }
       if (a == "--lidar-mount") {
-        if (v != "upright" && v != "inverted") {
+        hal::LidarMount mount{};
+        if (!hal::lidar_mount_from_name(v, mount)) {
           std::fprintf(stderr, "flyco-sim: --lidar-mount: expected upright or inverted, got '%s'\n", v.c_str());
           return false;
         }
-        o.mission.lidar_mount = v == "inverted" ? hal::LidarMount::kInverted : hal::LidarMount::kUpright;
+        o.mission.lidar_mount = mount;
       }
       if (a == "--box") {
         std::array<int, 4> b{};

@@ -14,8 +14,7 @@ hal::sim::SimulatorConfig simulator_config(const hal::sim::Scene& scene) {
   hal::sim::SimulatorConfig config;
   config.lidar = scene.lidar;
   config.lidar_mount = scene.lidar_mount;
-  // Inverted, the Mid-360 hangs under the body between the landing legs.
-  if (scene.lidar_mount == hal::LidarMount::kInverted) config.lidar_offset = {0.0, 0.0, 0.15};
+  if (scene.lidar_mount == hal::LidarMount::kInverted) config.lidar_offset = hal::sim::kUnderBodyLidarOffset;
   config.camera = scene.camera;
   config.vehicle = scene.vehicle;
   config.start = scene.takeoff_position;

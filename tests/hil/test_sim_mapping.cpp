@@ -23,7 +23,7 @@ TEST_P(SimMapping, TheMapOfTheSquareFlightMatchesTheWorld) {
   ASSERT_TRUE(sim_app::build_test_world(world, kSceneDir));
   hal::sim::SimulatorConfig config;
   config.lidar_mount = GetParam();
-  if (GetParam() == hal::LidarMount::kInverted) config.lidar_offset = {0.0, 0.0, 0.15};
+  if (GetParam() == hal::LidarMount::kInverted) config.lidar_offset = hal::sim::kUnderBodyLidarOffset;
   sim_app::LockstepStack rig(world, config);
   rig.enable_mapping({});
   SquareMission mission;

@@ -219,9 +219,7 @@ platform::Status load_scene(const std::string& path, Scene& out) {
   if (const toml::table* t = r.table(root, "lidar")) {
     r.only(*t, "lidar", {"points_per_second", "range_min", "range_max", "range_noise_sigma", "mount"});
     const std::string mount = r.text(*t, "lidar", "mount", false);
-    if (mount == "inverted") {
-      s.lidar_mount = LidarMount::kInverted;
-    } else if (!mount.empty() && mount != "upright") {
+    if (!mount.empty() && !lidar_mount_from_name(mount, s.lidar_mount)) {
       r.error(*t->get("mount"), "lidar.mount", "expected \"upright\" or \"inverted\", got \"" + mount + "\"");
     }
     s.lidar.points_per_second = r.number(*t, "lidar", "points_per_second", s.lidar.points_per_second, 1000, 2e6);

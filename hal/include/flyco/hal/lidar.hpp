@@ -4,6 +4,7 @@
 // LiDAR driver thread and hands them to consumers through a lock-free ring.
 #include <array>
 #include <cstdint>
+#include <string_view>
 
 #include "flyco/platform/clock.hpp"
 #include "flyco/platform/status.hpp"
@@ -45,6 +46,14 @@ constexpr ElevationBand kMid360Band{-7.0, 52.0};  // about the sensor's own hori
 // ignored, as the simulator does).
 constexpr ElevationBand body_elevation_band(LidarMount mount) {
   return mount == LidarMount::kInverted ? ElevationBand{-kMid360Band.max_deg, -kMid360Band.min_deg} : kMid360Band;
+}
+
+// "upright" or "inverted" (scene files, command lines); false for any other name.
+constexpr bool lidar_mount_from_name(std::string_view name, LidarMount& out) {
+  if (name == "upright") out = LidarMount::kUpright;
+  else if (name == "inverted") out = LidarMount::kInverted;
+  else return false;
+  return true;
 }
 
 // The sensor-to-body rotation's diagonal (both mounts are rotations about x by 0 or 180 degrees).

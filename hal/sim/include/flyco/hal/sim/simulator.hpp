@@ -17,6 +17,9 @@
 
 namespace flyco::hal::sim {
 
+// Where an inverted Mid-360 hangs: under the body, between the landing legs.
+inline constexpr Vec3 kUnderBodyLidarOffset{0.0, 0.0, 0.15};
+
 struct SimulatorConfig {
   LidarSimConfig lidar;
   VehicleConfig vehicle;
