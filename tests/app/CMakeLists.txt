@@ -4,7 +4,7 @@ flyco_test(onboard_app_tests
   SOURCES test_thread_table.cpp test_field_config.cpp test_cli.cpp test_health_monitor.cpp
           test_onboard_binary.cpp
   DEPS flyco::onboard_app
-  LABELS app
+  LABELS app threads
   TIMEOUT 120)
 target_compile_definitions(onboard_app_tests PRIVATE
   FLYCO_ONBOARD_BINARY="$<TARGET_FILE:flyco-onboard>"
@@ -14,7 +14,7 @@ target_include_directories(onboard_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests
 
 if(TARGET flyco-sim)
   flyco_test(sim_stack_tests SOURCES test_baselines.cpp test_planner_camera.cpp DEPS flyco::sim_stack LABELS app)
-  flyco_test(sim_app_tests SOURCES test_flyco_sim.cpp LABELS app scenario TIMEOUT 180)
+  flyco_test(sim_app_tests SOURCES test_flyco_sim.cpp LABELS app scenario threads TIMEOUT 180)
   target_compile_definitions(sim_app_tests PRIVATE FLYCO_SIM_BINARY="$<TARGET_FILE:flyco-sim>" FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(sim_app_tests flyco-sim)
   # One short mission end to end (three minutes of simulated flight, about two of wall time in

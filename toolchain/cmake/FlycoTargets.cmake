@@ -70,8 +70,16 @@ function(flyco_test name)
   flyco_warnings(${name})
   # PRE_TEST discovery: listing the tests at ctest time (under the emulator when cross-built)
   # instead of at build time keeps cross builds from needing qemu while compiling.
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  # Labels are set from a second ctest include file, run after discovery has listed the tests
+  # in ${name}_TESTS: passed through gtest_discover_tests' PROPERTIES, a list of labels is
+  # flattened on the way (only the first would apply, the second read as a property name).
+  if(ARG_LABELS)
+    set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+    file(WRITE ${labels_file}
+      "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\nendif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
+  endif()
 endfunction()
 
 function(flyco_bench name)

@@ -3,7 +3,7 @@ if(TARGET flyco_perception)
   flyco_test(perception_unit_tests
              SOURCES test_memory_and_tracking.cpp test_geometric_clusters.cpp test_cross_modal_refiner.cpp
                      test_camera_and_buffer.cpp
-             DEPS flyco::perception_sim flyco::opencv_imgproc LABELS perception)
+             DEPS flyco::perception_sim flyco::opencv_imgproc LABELS perception threads)
   target_compile_options(perception_unit_tests PRIVATE $<$<CONFIG:Debug>:-O1>)
 endif()
 if(TARGET flyco_perception_dnn)

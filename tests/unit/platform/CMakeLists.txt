@@ -16,5 +16,5 @@ flyco_test(platform_unit_tests
     test_param_file.cpp
     test_log.cpp
   DEPS flyco::platform
-  LABELS cross platform
+  LABELS cross platform threads
   TIMEOUT 120)
