@@ -21,6 +21,7 @@ else()
   set(_flyco_sim_default ON)
 endif()
 option(FLYCO_BUILD_SIM "Build the simulator (hal/sim) and what depends on it" ${_flyco_sim_default})
+option(FLYCO_UNITY_TESTS "Compile each test suite's sources a few to a translation unit (faster builds)" ON)
 option(FLYCO_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 set(FLYCO_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address;undefined' or 'thread'")
 

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hil_scene.hpp"
+
 #include "lockstep_stack.hpp"
 #include "square_mission.hpp"
 
@@ -14,7 +16,6 @@ namespace flyco::test {
 namespace {
 
 using namespace std::chrono_literals;
-const std::string kSceneDir = std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/default";
 
 TEST(SimFlight, TakeOffFlySquareAndLand) {
   hal::sim::World world;

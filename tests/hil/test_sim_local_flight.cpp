@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hil_scene.hpp"
+
 #include "lockstep_stack.hpp"
 #include "orchard_scene.hpp"
 
@@ -16,7 +18,6 @@ namespace flyco::test {
 namespace {
 
 using namespace std::chrono_literals;
-const std::string kSceneDir = std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/default";
 
 // Under the sanitizers (ThreadSanitizer runs this 10x slower) the route ends at its third
 // viewpoint, past the first pine: every thread and hand-over has run by then, and the test

@@ -5,6 +5,8 @@
 // flew, distances consistent with the world's own.
 #include <gtest/gtest.h>
 
+#include "hil_scene.hpp"
+
 #include "lockstep_stack.hpp"
 #include "square_mission.hpp"
 
@@ -12,7 +14,6 @@ namespace flyco::test {
 namespace {
 
 using namespace std::chrono_literals;
-const std::string kSceneDir = std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/default";
 
 // Upright on top, or inverted under the body: the stack must deskew with the mount the
 // simulator uses (a wrong rotation mirrors every point).
@@ -86,8 +87,8 @@ TEST_P(SimMapping, TheMapOfTheSquareFlightMatchesTheWorld) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Mounts, SimMapping, ::testing::Values(hal::LidarMount::kUpright, hal::LidarMount::kInverted),
-                         [](const ::testing::TestParamInfo<hal::LidarMount>& info) {
-                           return info.param == hal::LidarMount::kInverted ? std::string("Inverted") : std::string("Upright");
+                         [](const ::testing::TestParamInfo<hal::LidarMount>& mount_info) {
+                           return mount_info.param == hal::LidarMount::kInverted ? std::string("Inverted") : std::string("Upright");
                          });
 
 }  // namespace

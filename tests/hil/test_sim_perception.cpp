@@ -5,6 +5,8 @@
 // feedback. The target map must hold the fire station and little else.
 #include <gtest/gtest.h>
 
+#include "hil_scene.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include "lockstep_stack.hpp"
@@ -14,7 +16,6 @@ namespace flyco::test {
 namespace {
 
 using namespace std::chrono_literals;
-const std::string kSceneDir = std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/default";
 
 TEST(SimPerception, LabeledScansBuildTheTargetMap) {
   hal::sim::World world;

@@ -68,6 +68,10 @@ function(flyco_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   flyco_warnings(${name})
+  # Test sources are compiled a few to a translation unit: each includes GoogleTest and the
+  # module headers it tests, and parsing those again per file was near half of every build's
+  # time (CI builds the suites four times: debug, ASan, TSan, aarch64).
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${FLYCO_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 6)
   # PRE_TEST discovery: listing the tests at ctest time (under the emulator when cross-built)
   # instead of at build time keeps cross builds from needing qemu while compiling.
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT ${ARG_TIMEOUT})
