@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 
 #include "hil_scene.hpp"
-
 #include "lockstep_stack.hpp"
 #include "square_mission.hpp"
 

@@ -10,7 +10,6 @@
 #include <gtest/gtest.h>
 
 #include "hil_scene.hpp"
-
 #include "lockstep_stack.hpp"
 #include "orchard_scene.hpp"
 

@@ -5,10 +5,9 @@
 // feedback. The target map must hold the fire station and little else.
 #include <gtest/gtest.h>
 
-#include "hil_scene.hpp"
-
 #include <opencv2/imgproc.hpp>
 
+#include "hil_scene.hpp"
 #include "lockstep_stack.hpp"
 #include "square_mission.hpp"
 

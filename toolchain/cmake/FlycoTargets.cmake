@@ -84,6 +84,14 @@ function(flyco_test name)
       "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\nendif()\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
   endif()
+  # Suites labelled "threads" (they start threads) are what ThreadSanitizer's CI step builds and
+  # runs: the target threaded_tests builds all of them, so the label is their only list.
+  if("threads" IN_LIST ARG_LABELS)
+    if(NOT TARGET threaded_tests)
+      add_custom_target(threaded_tests)
+    endif()
+    add_dependencies(threaded_tests ${name})
+  endif()
 endfunction()
 
 function(flyco_bench name)
