@@ -61,6 +61,10 @@ MissionParams::MissionParams() {
                "Height above the take-off point beyond which the drone returns; 0: no ceiling.");
   b.add_double("home_radius_m", config.home_radius_m, d.home_radius_m, 0.1, 100.0, "m",
                "Horizontal distance from the take-off point at which a return counts as arrived.");
+  b.add_double("return_progress_m", config.return_progress_m, d.return_progress_m, 0.1, 100.0, "m",
+               "How much closer (horizontally) to the take-off point a return must come within return_progress_s.");
+  b.add_double("return_progress_s", config.return_progress_s, d.return_progress_s, 5.0, 3600.0, "s",
+               "A return that comes no return_progress_m closer to the take-off point for this long lands where it is.");
 }
 
 }  // namespace flyco::mission

@@ -186,10 +186,30 @@ void MissionStateMachine::returning(const MissionInputs& in) {
   const Nanos now = in.now;
   // A second abort: land where it is.
   if (in.command == GroundCommand::kAbort) return go(MissionState::kLanding, Reason::kAbortedFromGround, now);
-  // The hover that sent it home does not count against the way home: that gets its own.
-  if (trajectory_bad_since_.count() >= 0 && now - std::max(trajectory_bad_since_, since_) > seconds(c_.planner_hover_s))
+  const double to_home = in.position.head<2>().norm();
+  if (return_started_ != since_) {
+    // A new way home (or one resumed from a pause): its clocks start now. The hover that sent it
+    // home does not count against the way home: that gets its own planner_hover_s.
+    return_started_ = since_;
+    closest_to_home_ = to_home;
+    closer_since_ = now;
+    way_home_failing_since_ = Nanos{-1};
+  }
+  // As in the hold, a trajectory that comes and goes is not a recovery: only one that lasts
+  // planner_recover_s stops the clock.
+  if (!in.trajectory_ok) {
+    if (way_home_failing_since_.count() < 0) way_home_failing_since_ = now;
+  } else if (trajectory_good_since_.count() >= 0 && now - trajectory_good_since_ >= seconds(c_.planner_recover_s)) {
+    way_home_failing_since_ = Nanos{-1};
+  }
+  if (way_home_failing_since_.count() >= 0 && now - way_home_failing_since_ > seconds(c_.planner_hover_s))
     return end_scan(MissionState::kLanding, Reason::kPlannerFailed, now);
-  if (in.position.head<2>().norm() <= c_.home_radius_m) return go(MissionState::kLanding, Reason::kArrivedHome, now);
+  if (to_home <= c_.home_radius_m) return go(MissionState::kLanding, Reason::kArrivedHome, now);
+  if (std::isfinite(to_home) && to_home < closest_to_home_ - c_.return_progress_m) {
+    closest_to_home_ = to_home;
+    closer_since_ = now;
+  }
+  if (now - closer_since_ > seconds(c_.return_progress_s)) return end_scan(MissionState::kLanding, Reason::kNoProgressHome, now);
   if (in.command == GroundCommand::kPause) {
     paused_from_ = MissionState::kReturning;
     return go(MissionState::kPaused, Reason::kPausedFromGround, now);

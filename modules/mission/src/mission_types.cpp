@@ -50,6 +50,7 @@ const char* to_string(Reason r) {
     case Reason::kTelemetryTimeout: return "no valid flight-controller telemetry within the sensor timeout";
     case Reason::kPlannerFailed: return "no safe trajectory";
     case Reason::kPlannerBack: return "safe trajectory again";
+    case Reason::kNoProgressHome: return "no progress towards the take-off point";
     case Reason::kGeofence: return "outside the geofence";
     case Reason::kTargetNotFound: return "target never found";
     case Reason::kScanTimeLimit: return "scan time limit reached";

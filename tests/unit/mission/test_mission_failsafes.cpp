@@ -195,6 +195,61 @@ TEST(MissionFailsafe, NoSafeTrajectoryForTooLongReturnsAndLandsWhenTheWayHomeHas
   EXPECT_EQ(home.sm.state(), MissionState::kLanding);
 }
 
+TEST(MissionFailsafe, AWayHomeWhoseTrajectoryFlickersLandsAfterPlannerHover) {
+  MissionHarness h;
+  h.fly_to_scanning();
+  h.command(GroundCommand::kAbort);
+  ASSERT_EQ(h.sm.state(), MissionState::kReturning);
+  int step = 0;
+  h.run_for(5300ms, [&step](MissionInputs& in) { in.trajectory_ok = (++step % 3) == 0; });
+  EXPECT_EQ(h.sm.state(), MissionState::kLanding) << "short good spells must not put the landing off";
+  EXPECT_TRUE(h.saw(Reason::kPlannerFailed));
+}
+
+TEST(MissionFailsafe, AReturnThatGetsNoCloserToHomeLandsWhereItIs) {
+  MissionHarness h;
+  h.fly_to_scanning();
+  h.command(GroundCommand::kAbort);
+  ASSERT_EQ(h.sm.state(), MissionState::kReturning);
+  // Safe trajectories all along, but the aircraft stays 20 m out (the harness does not move it).
+  h.run_for(59s);
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning);
+  h.run_for(1300ms);  // return_progress_s is 60 s (the landing touches down half a second later)
+  EXPECT_EQ(h.sm.state(), MissionState::kLanding);
+  EXPECT_EQ(h.sm.action(), FlightAction::kLand);
+  EXPECT_TRUE(h.saw(Reason::kNoProgressHome));
+  EXPECT_EQ(h.sm.outcome(), Reason::kAbortedFromGround) << "the outcome is why scanning ended";
+}
+
+TEST(MissionFailsafe, ASlowReturnThatKeepsGettingCloserIsNotCutShort) {
+  MissionHarness h;
+  h.fly_to_scanning();
+  h.command(GroundCommand::kAbort);
+  ASSERT_EQ(h.sm.state(), MissionState::kReturning);
+  // 0.1 m/s towards home, with a 4 m detour away from it half way: 1 m closer every 10 s on
+  // average, never 60 s without a metre gained.
+  double t = 0;
+  h.run_for(150s, [&t](MissionInputs& in) {
+    t += 0.1;
+    const double detour = (t > 60 && t < 80) ? 0.2 * (t - 60) : (t >= 80 && t < 100) ? 4 - 0.2 * (t - 80) : 0;
+    in.position.x() = 20 - 0.1 * t + detour;
+  });
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning);
+  EXPECT_FALSE(h.saw(Reason::kNoProgressHome));
+  // A pause does not count against it: the return's clocks start again when it resumes.
+  h.command(GroundCommand::kPause);
+  ASSERT_EQ(h.sm.state(), MissionState::kPaused);
+  h.run_for(120s);
+  h.command(GroundCommand::kResume);
+  ASSERT_EQ(h.sm.state(), MissionState::kReturning);
+  h.run_for(30s);
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning);
+  h.auto_home = true;
+  h.run_for(200ms);
+  EXPECT_EQ(h.sm.state(), MissionState::kLanding);
+  EXPECT_TRUE(h.saw(Reason::kArrivedHome));
+}
+
 TEST(MissionFailsafe, GeofenceRadiusAndCeilingReturn) {
   MissionConfig c;
   c.geofence_radius_m = 15;  // the harness's route goes 20 m out
@@ -268,7 +323,7 @@ TEST(MissionConfig, TheParameterBlockDescribesEveryFieldWithItsDefault) {
   MissionParams p;
   const platform::ParamBlock& b = p.block();
   EXPECT_EQ(b.module(), "mission");
-  EXPECT_EQ(b.specs().size(), 20U);
+  EXPECT_EQ(b.specs().size(), 22U);
   for (const auto& spec : b.specs()) EXPECT_FALSE(spec.description.empty()) << spec.name;
   EXPECT_DOUBLE_EQ(p.config.battery_return_reserve, 0.25);
   EXPECT_EQ(p.config.settled_predictions, 3);

@@ -35,6 +35,12 @@ struct MissionConfig {
   double geofence_radius_m = 0;          // horizontal distance from take-off; 0: no fence
   double geofence_max_height_m = 0;      // above take-off; 0: no ceiling
   double home_radius_m = 1.5;            // this close (horizontally) above take-off counts as home
+  // The way home must get somewhere: a return that comes no return_progress_m closer (horizontally)
+  // to the take-off point than it has been for return_progress_s lands where it is. Without it a
+  // planner that keeps finding short trajectories which end short of home (a home point it cannot
+  // reach, an optimiser that fails on most cycles) hovers until the battery is critical.
+  double return_progress_m = 1.0;
+  double return_progress_s = 60;
 };
 
 // Checks what the parameter ranges cannot: relations between fields. The error names them.

@@ -20,7 +20,9 @@
 // planner_hover_s in the hold however it flickers (each viewpoint the local planner gives up in
 // the hold restarts that clock, a few times: it is working through the route) (landing there could put it on the structure
 // it scans), and land where it is when the way home has no safe trajectory for planner_hover_s
-// either; target never in the map -> return; scanning longer than max_scan_s -> return.
+// either (flickering or not); target never in the map -> return; scanning longer than
+// max_scan_s -> return. And while returning: no return_progress_m closer to the take-off point
+// for return_progress_s -> land where it is.
 #include <array>
 #include <cstdint>
 
@@ -117,6 +119,13 @@ class MissionStateMachine {
   // The planner-failure hover's clock: from entering the hold, or from the last viewpoint the
   // local planner gave up in it (at most planner_give_ups_per_hold times).
   platform::Nanos hover_clock_{0};
+  // The way home's clocks (returning()): which return they belong to (its state_since), the
+  // closest it has come to the take-off point and when, and since when it has had no lasting
+  // safe trajectory.
+  platform::Nanos return_started_{-1};
+  double closest_to_home_ = 0;
+  platform::Nanos closer_since_{0};
+  platform::Nanos way_home_failing_since_{-1};
   std::uint64_t given_up_seen_ = 0;
   int hold_give_ups_ = 0;
   std::uint64_t predictions_seen_ = 0;

@@ -51,6 +51,7 @@ enum class Reason : std::uint8_t {
   kTelemetryTimeout,   // no (finite) flight controller state
   kPlannerFailed,      // no safe trajectory: hover, then land
   kPlannerBack,
+  kNoProgressHome,     // the return got no closer to the take-off point for too long: land
   kGeofence,
   kTargetNotFound,
   kScanTimeLimit,      // scanned for max_scan_s
