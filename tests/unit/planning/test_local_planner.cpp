@@ -137,5 +137,48 @@ TEST(LocalPlanner, ADroneInsideTheClearanceMayFlyAwayButNotCloser) {
   }
 }
 
+TEST(LocalPlanner, ADroneDriftingTowardsAWallInsideTheClearanceStillGetsAwayFromIt) {
+  // As above, 0.65 m from the wall, but the hover drifts towards it (a few cm/s of tracking
+  // error). No trajectory can avoid the first centimetres towards the wall: the check allows
+  // what the quickest stop needs, and the plan first moves straight out of the clearance.
+  const BoxWorld world({{{5.0, -5.0, 0.0}, {6.0, 5.0, 5.0}}});
+  LocalPlannerConfig config;
+  config.limits.clearance = 0.85;
+  config.astar.safe_radius = 1.0F;
+  for (const double drift : {0.05, 0.1})
+    for (const float goal_x : {1.0F, 4.3F}) {  // away from the wall, and along it
+      SCOPED_TRACE(testing::Message() << "drift " << drift << " m/s, goal x " << goal_x);
+      LocalPlanner planner(config);
+      LocalState s;
+      s.position = {4.35, 0, 2};
+      s.velocity = {drift, 0, 0};
+      GlobalPath path;
+      path.points[path.count++] = {goal_x, -6, 2, 0, 0, -1};
+      path.cycle = 1;
+      const auto status = planner.plan(s, path, 0, world);
+      ASSERT_TRUE(status.is_ok()) << status.message();
+      EXPECT_EQ(planner.stats().escapes, 1U);
+      EXPECT_GE(planner.stats().min_clearance, planner.stats().required_clearance);
+      EXPECT_GE(planner.stats().required_clearance, config.drone_radius);
+      EXPECT_LT(planner.stats().required_clearance, 0.63) << "more than the tolerance: the stop is allowed for";
+      // Where the trajectory ends, it is out of the clearance.
+      const MincoSnap& traj = planner.trajectory();
+      const std::size_t last = traj.pieces() - 1;
+      const Eigen::Vector3d end = traj.evaluate(last, traj.durations()[Eigen::Index(last)], 0).head(3).transpose();
+      EXPECT_GE(world.clearance(end.cast<float>()), 0.85F);
+    }
+  // Too fast towards it: the quickest stop would end within the drone's radius. Refused.
+  LocalPlanner planner(config);
+  LocalState fast;
+  fast.position = {4.35, 0, 2};
+  fast.velocity = {0.5, 0, 0};
+  GlobalPath path;
+  path.points[path.count++] = {1, -6, 2, 0, 0, -1};
+  path.cycle = 1;
+  const auto status = planner.plan(fast, path, 0, world);
+  ASSERT_FALSE(status.is_ok());
+  EXPECT_NE(status.message().find("required"), std::string::npos) << status.message();
+}
+
 }  // namespace
 }  // namespace flyco::planning

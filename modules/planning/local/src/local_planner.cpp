@@ -23,6 +23,16 @@ LocalPathPoint make_point(const Eigen::Vector3d& p, double pitch, double yaw, bo
   return out;
 }
 
+// How far a drone moving at `speed` travels before it stops, braking as hard as the limits let
+// it from zero acceleration: the jerk ramps the deceleration up and down again (a triangle while
+// the speed is below a^2/j, a trapezoid above).
+double stopping_distance(double speed, const TrajectoryLimits& limits) {
+  const double a = limits.max_acceleration, j = limits.max_jerk;
+  if (!(speed > 0) || !(a > 0) || !(j > 0)) return 0;
+  if (speed <= a * a / j) return speed * std::sqrt(speed / j);
+  return speed * speed / (2 * a) + speed * a / (2 * j);
+}
+
 // The message to the controller holds LocalTrajectory::kMaxPieces pieces, one per point.
 LocalPlannerConfig clamped(LocalPlannerConfig c) {
   c.max_points = std::min(c.max_points, LocalTrajectory::kMaxPieces);
@@ -39,6 +49,24 @@ LocalPlanner::LocalPlanner(LocalPlannerConfig config)
   hints_.reserve(config.max_points);
   x_.setZero(Eigen::Index(6 * config_.max_points));
   gradient_.setZero(x_.size());
+}
+
+bool LocalPlanner::add_escape_point(const LocalState& s, const LocalPlannerMap& map) {
+  // A drone inside the clearance (a gust, an obstacle seen late, the predicted surface standing
+  // in for one) first moves straight out along the distance field's gradient, to the clearance
+  // plus a step, within a short first piece. Left to the optimiser, a long first piece carries
+  // on whatever drift the drone has towards what it is near, and the plan is refused for
+  // getting closer (see check()); hover after hover, the planner-failure failsafe lands it there.
+  Eigen::Vector3d away;
+  const double d = map.distance(s.position, away);
+  const double need = config_.limits.clearance + kEscapeStep - d;
+  if (!(d > 0) || !(need > 0) || !away.allFinite() || away.norm() < 0.5) return false;
+  const Eigen::Vector3d out = s.position + away.normalized() * std::min(need, kMaxEscape);
+  Eigen::Vector3d unused;
+  if (!(map.distance(out, unused) > d)) return false;  // no better out there (a corner, a slot)
+  points_.push_back(make_point(out, s.pitch, s.yaw, false, -1));
+  ++stats_.escapes;
+  return true;
 }
 
 bool LocalPlanner::given_up_near(const UnreachablePoints& given_up, const Eigen::Vector3d& p) const {
@@ -64,6 +92,10 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
   };
   Eigen::Vector3d at = s.position;
   double at_pitch = s.pitch, at_yaw = s.yaw, travelled = 0;
+  if (add_escape_point(s, map)) {
+    at = points_.back().q.head<3>().transpose();
+    travelled = (at - s.position).norm();
+  }
   for (std::size_t k = from; k < path.count && travelled < config_.horizon; ++k) {
     const GlobalPathPoint& g = path.points[k];
     Eigen::Vector3d q(g.x, g.y, g.z);
@@ -192,9 +224,36 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
   for (int attempt = 0;; ++attempt) {
     if (check(map)) return platform::Status::ok();
     const bool dynamic_only = stats_.min_clearance >= stats_.required_clearance;
+    if (!dynamic_only && stats_.escapes > 0 && fly_out(head, map)) return platform::Status::ok();
     if (!dynamic_only || attempt == 2 || !cost_.stretch_time(1.02 * stats_.time_ratio)) return breach();
     ++stats_.stretches;
   }
+}
+
+bool LocalPlanner::fly_out(const MincoSnap::BoundaryState& head, const LocalPlannerMap& map) {
+  // The whole horizon could not be optimised clear from inside the clearance: fly the escape
+  // move alone, to rest at the escape point, in the shortest of a few durations that passes the
+  // check. The next cycle plans the route from outside the clearance.
+  const LocalPathPoint out = points_.front();
+  points_.assign(1, out);
+  const double length = (out.q.head(3) - head.row(0).head(3)).norm();
+  const TrajectoryLimits& hard = config_.limits;
+  TrajectoryLimits soft = hard;
+  soft.clearance += config_.clearance_margin;
+  double duration = std::max(0.6, length / (0.8 * hard.max_speed));
+  for (int attempt = 0; attempt < 6; ++attempt, duration *= 1.3) {
+    durations_.assign(1, duration);
+    cost_.setup(head, MincoSnap::BoundaryState::Zero(), points_, durations_, &map, soft, config_.weights);
+    auto x = x_.head(Eigen::Index(cost_.variables()));
+    cost_.initial(x);
+    if (!std::isfinite(cost_.evaluate(x, gradient_.head(x.size())))) continue;
+    if (check(map)) {
+      stats_.points = 1;
+      stats_.viewpoints = 0;
+      return true;
+    }
+  }
+  return false;
 }
 
 void LocalPlanner::hint_arrival(std::int32_t source, double seconds) {
@@ -231,10 +290,25 @@ bool LocalPlanner::check(const LocalPlannerMap& map) {
   // seen late) must still be allowed to fly away: it may not get any closer than it is now,
   // rather than keep the whole clearance from its first metre. Else every plan is refused,
   // it hovers where it is, and the planner-failure failsafe lands it there.
+  // And one still moving towards it cannot stop at once: the distance the quickest stop at the
+  // hard limits needs is allowed on top, down to the drone's radius at most.
   constexpr double kEscapeTolerance = 0.02;  // m, the map's interpolation between two samples
-  Eigen::Vector3d unused_gradient;
-  const double at_start = map.distance(traj.evaluate(0, 0.0, 0).head(3).transpose(), unused_gradient);
-  stats_.required_clearance = at_start < hard.clearance ? std::max(0.0, at_start - kEscapeTolerance) : hard.clearance;
+  Eigen::Vector3d away;
+  MincoSnap::Row start[3];
+  traj.evaluate_derivatives(0, 0.0, 3, start);
+  const double at_start = map.distance(start[0].head(3).transpose(), away);
+  const double approach = away.allFinite() ? std::max(0.0, -start[1].head(3).dot(away.transpose())) : 0.0;
+  const double unavoidable = kEscapeTolerance + stopping_distance(approach, hard);
+  stats_.required_clearance =
+      at_start < hard.clearance
+          ? std::max(0.0, std::min(at_start - kEscapeTolerance, std::max(config_.drone_radius, at_start - unavoidable)))
+          : hard.clearance;
+  // The limits are on what the plan asks, not on where it starts: the trajectory in use, checked
+  // a sample apart, can be a hair over a limit between two samples, and a plan from there that
+  // had to be under it at once would be refused however it is timed (stretching cannot change
+  // the start). Such a start is allowed to its own speed and acceleration, never more.
+  const double top_speed = std::max(hard.max_speed, start[1].head(3).norm());
+  const double top_acceleration = std::max(hard.max_acceleration, start[2].head(3).norm());
   stats_.top_speed = stats_.top_gimbal_rate = stats_.time_ratio = 0;
   // The worst sample of each kind, so a breach is reported where it is worst.
   worst_ = {};
@@ -257,9 +331,9 @@ bool LocalPlanner::check(const LocalPlannerMap& map) {
       // How much slower the trajectory would have to be flown for this sample to keep every
       // dynamic limit: speed and gimbal rate scale with 1/k, acceleration 1/k^2, jerk 1/k^3.
       const std::pair<double, const char*> ratios[] = {
-          {speed / hard.max_speed, "speed"},
+          {speed / top_speed, "speed"},
           {rate / hard.max_gimbal_rate, "gimbal rate"},
-          {std::sqrt(z[2].head(3).norm() / hard.max_acceleration), "acceleration"},
+          {std::sqrt(z[2].head(3).norm() / top_acceleration), "acceleration"},
           {std::cbrt(z[3].head(3).norm() / hard.max_jerk), "jerk"}};
       for (const auto& [ratio, kind] : ratios)
         if (ratio > stats_.time_ratio) {

@@ -37,6 +37,9 @@ struct LocalPlannerConfig {
   // like any other path point, so the camera no longer passes through them exactly).
   bool viewpoints_fixed = true;
   double given_up_radius = 1.0;  // m: viewpoints this close to a place given up are left out
+  // m, contact: a drone that starts inside the clearance moving towards an obstacle may get
+  // closer while it stops (check()), never closer than this.
+  double drone_radius = 0.55;
 };
 
 // Places the local planner gave up on, newest last; a ring once full (the global planner keeps
@@ -89,6 +92,7 @@ struct LocalPlanStats {
   double time_ratio = 0;     // how much slower it must fly to keep every dynamic limit (<= 1: none broken)
   std::uint32_t reoptimised = 0;  // optimised again with tighter soft limits after a breach
   std::uint32_t stretches = 0;    // times the durations were stretched to keep them
+  std::uint32_t escapes = 0;      // 1: it started inside the clearance and first moves out of it
 };
 
 class LocalPlanner {
@@ -120,6 +124,12 @@ class LocalPlanner {
   // Samples the trajectory against the hard limits into stats_ and worst_; true when it keeps
   // them all. breach() says which it broke, and where.
   bool check(const LocalPlannerMap& map);
+  // Starting inside the clearance: a first, free point straight out of it (true when added).
+  bool add_escape_point(const LocalState& s, const LocalPlannerMap& map);
+  // The escape move alone, when the whole horizon failed the check (true: it passed).
+  bool fly_out(const MincoSnap::BoundaryState& head, const LocalPlannerMap& map);
+  static constexpr double kEscapeStep = 0.1;  // m beyond the clearance
+  static constexpr double kMaxEscape = 0.5;   // m, the longest escape move
   platform::Status breach() const;
   void apply_arrival_hints();
 
