@@ -223,6 +223,34 @@ TEST(LocalPlanningStage, ANewRouteStartsItsProgressAgain) {
   EXPECT_FALSE(stage.stats().route_complete);
 }
 
+TEST(LocalPlanningStage, EveryViewpointFlownThroughCountsOnceWhileNewRoutesKeepComing) {
+  // As the global planner does: a new route every second (here what is left of the last one),
+  // most of them before the drone reaches the next viewpoint. Each viewpoint flown through
+  // counts once, whichever route the trajectory that passed it was planned on.
+  const BoxWorld world(test::wall_with_door(true));
+  LocalPlanningStage stage;
+  GlobalPath path = door_route();
+  platform::Nanos next_route = 1s;
+  int routes = 1;
+  fly_ideal(stage, path, world, hovering(0, 0, 2), 180s, [&](platform::Nanos now, const LocalTrajectory&, const LocalTrajectory*) {
+    if (stage.stats().route_complete) return false;
+    if (now >= next_route) {
+      next_route += 1s;
+      GlobalPath rest;
+      for (std::uint32_t i = stage.stats().next_point; i < path.count; ++i) rest.points[rest.count++] = path.points[i];
+      rest.cycle = path.cycle + 1;
+      if (rest.count > 0) {
+        path = rest;
+        ++routes;
+      }
+    }
+    return true;
+  });
+  EXPECT_TRUE(stage.stats().route_complete);
+  EXPECT_GT(routes, 10) << "the routes changed under the drone all along";
+  EXPECT_EQ(stage.stats().viewpoints_passed, 5U);
+}
+
 // A viewpoint inside a block (the prediction put it inside the real structure): the stage
 // brakes in front of it, gives it up after give_up_after, flies on to the next one, and a
 // later route with the same place in it is flown without stopping there again.

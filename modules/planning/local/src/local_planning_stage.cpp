@@ -20,16 +20,22 @@ bool finite(const LocalState& s) {
 LocalPlanningStage::LocalPlanningStage(LocalStageConfig config) : config_(config), planner_(config.planner) {
   in_use_sources_.reserve(config.planner.max_points);
   in_use_times_.reserve(config.planner.max_points);
+  in_use_viewpoints_.reserve(config.planner.max_points);
 }
 
 void LocalPlanningStage::advance_progress(const GlobalPath& path, platform::Nanos now) {
-  if (message_.mode != TrajectoryMode::kFollow || in_use_cycle_ != route_cycle_) return;
+  if (message_.mode != TrajectoryMode::kFollow) return;
   const double elapsed = to_seconds(now - message_.t_start);
+  // Viewpoints the trajectory in use has flown through, whatever route came since: the global
+  // planner sends a new route every second, often before the drone reaches the first viewpoint
+  // of the last one, and counting only on the route it was planned on missed nearly all of them.
+  for (; in_use_counted_ < in_use_times_.size() && in_use_times_[in_use_counted_] <= elapsed; ++in_use_counted_)
+    if (in_use_viewpoints_[in_use_counted_]) ++stats_.viewpoints_passed;
+  if (in_use_cycle_ != route_cycle_) return;  // the progress along the route in use, in its own numbering
   for (std::size_t i = 0; i < in_use_sources_.size() && in_use_times_[i] <= elapsed; ++i) {
     const std::int32_t source = in_use_sources_[i];
     if (source < 0 || std::uint32_t(source) < stats_.next_point || std::uint32_t(source) >= path.count) continue;
     stats_.next_point = std::uint32_t(source) + 1;
-    if (path.points[std::size_t(source)].viewpoint >= 0) ++stats_.viewpoints_passed;
   }
 }
 
@@ -153,8 +159,14 @@ void LocalPlanningStage::brake(const char* why) {
   stats_.braking = true;
   message_.mode = TrajectoryMode::kBrake;
   message_.pieces = 0;
+  forget_trajectory_in_use();
+}
+
+void LocalPlanningStage::forget_trajectory_in_use() {
   in_use_sources_.clear();
   in_use_times_.clear();
+  in_use_viewpoints_.clear();
+  in_use_counted_ = 0;
 }
 
 platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const GlobalPath& path, const LocalPlannerMap& map,
@@ -197,13 +209,14 @@ platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const
       } else {
         ++stats_.plans;
         in_use_cycle_ = route_cycle_;
-        in_use_sources_.clear();
-        in_use_times_.clear();
+        forget_trajectory_in_use();
         double t = 0;
         for (std::size_t i = 0; i < planner_.points().size(); ++i) {
           t += message_.durations[i];
-          in_use_sources_.push_back(planner_.points()[i].source);
+          const std::int32_t source = planner_.points()[i].source;
+          in_use_sources_.push_back(source);
           in_use_times_.push_back(t);
+          in_use_viewpoints_.push_back(source >= 0 && std::uint32_t(source) < path.count && path.points[std::size_t(source)].viewpoint >= 0);
         }
         if (stats_.braking) FLYCO_LOG_INFO("local", "trajectory found again: resuming the route at point %u", stats_.next_point);
         stats_.braking = false;

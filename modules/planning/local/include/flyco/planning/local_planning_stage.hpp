@@ -60,7 +60,7 @@ struct LocalStageStats {
   double last_ms = 0, max_ms = 0;  // compute time per cycle
   std::uint64_t route_cycle = 0;   // the current route (GlobalPath::cycle)
   std::uint32_t next_point = 0;    // its first point not yet passed
-  std::uint32_t viewpoints_passed = 0;
+  std::uint32_t viewpoints_passed = 0;  // flown through, over every route
   bool braking = false;
   bool route_complete = false;
   UnreachablePoints unreachable;
@@ -99,6 +99,7 @@ class LocalPlanningStage {
   bool collision_ahead(const LocalPlannerMap& map, const LocalState& measured, platform::Nanos now) const;
   void publish(platform::Nanos now);
   void brake(const char* why);  // to the message; published at the cycle's end
+  void forget_trajectory_in_use();  // its points, times and viewpoints
   // Passes the route's next points that lie near a place already given up.
   void pass_unreachable(const GlobalPath& path);
   // After a failed replan: gives the next path point up once it has failed long enough.
@@ -113,6 +114,8 @@ class LocalPlanningStage {
   std::uint64_t in_use_cycle_ = 0;    // the route the trajectory in use was planned on
   std::vector<std::int32_t> in_use_sources_;  // per point of the trajectory in use
   std::vector<double> in_use_times_;          // s from t_start at which it passes that point
+  std::vector<bool> in_use_viewpoints_;       // whether that point is a viewpoint of its route
+  std::size_t in_use_counted_ = 0;            // its points already counted in viewpoints_passed
   LocalStageStats stats_;
   platform::LatestValue<LocalStageStats> stats_out_;
   std::string last_error_;
