@@ -99,6 +99,8 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
       {"Last prediction's shape completeness", fixed(100 * r.final_prediction, 1) + " %"},
       {"Onboard coverage estimate", fixed(100 * r.onboard_estimate, 1) + " % of the predicted surface"},
       {"Closest approach to any object", closest_text(r.min_clearance)},
+      {"Viewpoints flown through", std::to_string(ls.viewpoints_passed) + " (" + std::to_string(ls.unreachable.total) + " given up; local planner braked " +
+                                       std::to_string(ls.brakes) + " times)"},
       {"Predictions", std::to_string(ps.responses_accepted) + " from the ground station, " + std::to_string(ps.fallback_runs) + " onboard"},
       {"Battery left", fixed(100 * r.battery, 0) + " %"},
       {"Simulated / wall time", fixed(r.simulated_s, 1) + " s / " + fixed(r.wall_s, 1) + " s"},

@@ -34,15 +34,20 @@ double stopping_distance(double speed, const TrajectoryLimits& limits) {
 }
 
 // The message to the controller holds LocalTrajectory::kMaxPieces pieces, one per point.
+// A* needs no cell the trajectory check will refuse: its radius next to the start and the goal
+// is at least the trajectory's clearance (a drone that starts closer has A*'s own escape rule,
+// as the check has).
 LocalPlannerConfig clamped(LocalPlannerConfig c) {
   c.max_points = std::min(c.max_points, LocalTrajectory::kMaxPieces);
+  c.astar.min_radius = std::max(c.astar.min_radius, float(c.limits.clearance));
+  c.astar.safe_radius = std::max(c.astar.safe_radius, c.astar.min_radius);
   return c;
 }
 
 }  // namespace
 
 LocalPlanner::LocalPlanner(LocalPlannerConfig config)
-    : config_(clamped(config)), astar_(config.astar), lbfgs_(6 * config_.max_points, config.lbfgs) {
+    : config_(clamped(config)), astar_(config_.astar), lbfgs_(6 * config_.max_points, config.lbfgs) {
   points_.reserve(config.max_points);
   durations_.reserve(config.max_points);
   detour_.reserve(config.max_points);
