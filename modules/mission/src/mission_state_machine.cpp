@@ -39,6 +39,10 @@ void MissionStateMachine::end_scan(MissionState to, Reason why, Nanos now) {
   go(to, why, now);
 }
 
+bool MissionStateMachine::trajectory_recovered(Nanos now) const {
+  return trajectory_good_since_.count() >= 0 && now - trajectory_good_since_ >= seconds(c_.planner_recover_s);
+}
+
 bool MissionStateMachine::airborne() const {
   switch (state_) {
     case MissionState::kTakingOff:
@@ -75,12 +79,10 @@ void MissionStateMachine::track(const MissionInputs& in) {
   } else if (link_down_since_.count() < 0) {
     link_down_since_ = in.now;
   }
-  if (in.trajectory_ok) {
-    trajectory_bad_since_ = Nanos{-1};
-    if (trajectory_good_since_.count() < 0) trajectory_good_since_ = in.now;
-  } else {
+  if (!in.trajectory_ok) {
     trajectory_good_since_ = Nanos{-1};
-    if (trajectory_bad_since_.count() < 0) trajectory_bad_since_ = in.now;
+  } else if (trajectory_good_since_.count() < 0) {
+    trajectory_good_since_ = in.now;
   }
   // Given-up viewpoints are counted where the hold reads them (holding()); here only the mark.
   if (state_ != MissionState::kHolding) given_up_seen_ = in.viewpoints_given_up;
@@ -168,8 +170,7 @@ void MissionStateMachine::holding(const MissionInputs& in) {
   }
   // The planner keeps trying while the aircraft hovers. A trajectory that comes and goes is
   // not a recovery: it must last, and the hold's own length decides the landing.
-  if (trajectory_good_since_.count() >= 0 && now - trajectory_good_since_ >= seconds(c_.planner_recover_s))
-    return go(MissionState::kScanning, Reason::kPlannerBack, now);
+  if (trajectory_recovered(now)) return go(MissionState::kScanning, Reason::kPlannerBack, now);
   // Landing where it hovers could put it on the structure it scans (a roof under it): it
   // goes home instead, and lands where it is only if no way home can be planned either.
   if (in.viewpoints_given_up > given_up_seen_) {
@@ -199,7 +200,7 @@ void MissionStateMachine::returning(const MissionInputs& in) {
   // planner_recover_s stops the clock.
   if (!in.trajectory_ok) {
     if (way_home_failing_since_.count() < 0) way_home_failing_since_ = now;
-  } else if (trajectory_good_since_.count() >= 0 && now - trajectory_good_since_ >= seconds(c_.planner_recover_s)) {
+  } else if (trajectory_recovered(now)) {
     way_home_failing_since_ = Nanos{-1};
   }
   if (way_home_failing_since_.count() >= 0 && now - way_home_failing_since_ > seconds(c_.planner_hover_s))

@@ -242,13 +242,11 @@ bool LocalPlanner::fly_out(const MincoSnap::BoundaryState& head, const LocalPlan
   const LocalPathPoint out = points_.front();
   points_.assign(1, out);
   const double length = (out.q.head(3) - head.row(0).head(3)).norm();
-  const TrajectoryLimits& hard = config_.limits;
-  TrajectoryLimits soft = hard;
-  soft.clearance += config_.clearance_margin;
-  double duration = std::max(0.6, length / (0.8 * hard.max_speed));
+  // Nothing is optimised here: the cost only forms the trajectory, and check() judges it.
+  double duration = std::max(0.6, length / (0.8 * config_.limits.max_speed));
   for (int attempt = 0; attempt < 6; ++attempt, duration *= 1.3) {
     durations_.assign(1, duration);
-    cost_.setup(head, MincoSnap::BoundaryState::Zero(), points_, durations_, &map, soft, config_.weights);
+    cost_.setup(head, MincoSnap::BoundaryState::Zero(), points_, durations_, &map, config_.limits, config_.weights);
     auto x = x_.head(Eigen::Index(cost_.variables()));
     cost_.initial(x);
     if (!std::isfinite(cost_.evaluate(x, gradient_.head(x.size())))) continue;

@@ -96,6 +96,8 @@ class MissionStateMachine {
   void go(MissionState to, Reason why, platform::Nanos now);
   void end_scan(MissionState to, Reason why, platform::Nanos now);  // records the outcome once
   bool airborne() const;
+  // A safe trajectory for planner_recover_s at least: a recovery, not a flicker.
+  bool trajectory_recovered(platform::Nanos now) const;
   void track(const MissionInputs& in);
   bool failsafe(const MissionInputs& in);  // true when it made a transition
   void scanning(const MissionInputs& in);
@@ -114,7 +116,7 @@ class MissionStateMachine {
   platform::Nanos scan_started_{0};
   platform::Nanos last_telemetry_{0};  // newest valid, finite telemetry
   platform::Nanos link_down_since_{-1};
-  platform::Nanos trajectory_bad_since_{-1}, trajectory_good_since_{-1};
+  platform::Nanos trajectory_good_since_{-1};  // the planner's safe trajectory, unbroken since then
   platform::Nanos unreachable_since_{-1};
   // The planner-failure hover's clock: from entering the hold, or from the last viewpoint the
   // local planner gave up in it (at most planner_give_ups_per_hold times).
