@@ -175,6 +175,69 @@ TEST(GlobalPlannerConsistency, WithConsistencyOffTheSameRefinementReshuffles) {
   EXPECT_LT(test::first_groups_kept(off.first, off.second, 2), 0.5 * test::first_groups_kept(on.first, on.second, 2));
 }
 
+// The viewpoint the drone is flying to stays the route's first while it has something left to
+// see, even when the drone has drifted nearer another one and the mesh was refined.
+TEST(GlobalPlannerConsistency, TheViewpointTheDroneFliesToStaysFirst) {
+  for (const bool consistency : {true, false}) {
+    GlobalPlannerConfig config = small_config();
+    config.consistency = consistency;
+    GlobalPlanner planner(config);
+    const SurfaceMesh u = test::u_block();
+    const SurfaceMesh u2 = test::nudged(u, 1);
+    GlobalPlan first, second;
+    ASSERT_TRUE(planner.plan(input_for(u), first).is_ok());
+    ASSERT_GE(first.route.order.size(), 4U);
+    const Eigen::Vector3f lead = first.viewpoints[first.route.order.front()].position;
+    // The drone is now a fifth of the way from the third viewpoint of the route to the lead: the
+    // third is far nearer, so a route planned afresh from here starts elsewhere.
+    const Eigen::Vector3f third = first.viewpoints[first.route.order[2]].position;
+    PlannerInput in = input_for(u2);
+    in.drone.position = third + 0.2F * (lead - third);
+    ASSERT_TRUE(planner.plan(in, second).is_ok());
+    ASSERT_FALSE(second.route.order.empty());
+    const Eigen::Vector3f now_first = second.viewpoints[second.route.order.front()].position;
+    if (consistency) {
+      EXPECT_EQ(second.stats.lead, LeadOutcome::kKept);
+      EXPECT_LT((now_first - lead).norm(), 1e-4F) << "the lead moved to " << now_first.transpose();
+    } else {
+      EXPECT_EQ(second.stats.lead, LeadOutcome::kNoLead);
+      EXPECT_GT((now_first - lead).norm(), 0.5F) << "planned afresh, the route starts nearer the drone";
+    }
+  }
+}
+
+// A drone at its lead has reached it: the next route is planned as Eq. 11 alone has it, even
+// when the camera missed what the lead was to see.
+TEST(GlobalPlannerConsistency, AReachedLeadIsReleased) {
+  GlobalPlanner planner(small_config());
+  const SurfaceMesh u = test::u_block();
+  GlobalPlan first, second;
+  ASSERT_TRUE(planner.plan(input_for(u), first).is_ok());
+  ASSERT_FALSE(first.route.order.empty());
+  const SurfaceMesh u2 = test::nudged(u, 1);
+  PlannerInput in = input_for(u2);
+  in.drone.position = first.viewpoints[first.route.order.front()].position + Eigen::Vector3f(0.5F, 0, 0);
+  ASSERT_TRUE(planner.plan(in, second).is_ok());
+  EXPECT_EQ(second.stats.lead, LeadOutcome::kReached);
+}
+
+// Once everything the lead saw is observed it is dropped like any other viewpoint.
+TEST(GlobalPlannerConsistency, AnObservedLeadIsDropped) {
+  struct All final : ObservedSurface {
+    bool observed(const Eigen::Vector3f&, const Eigen::Vector3f&) const override { return true; }
+  } all;
+  GlobalPlanner planner(small_config());
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  GlobalPlan plan;
+  ASSERT_TRUE(planner.plan(input_for(box), plan).is_ok());
+  EXPECT_EQ(plan.stats.lead, LeadOutcome::kNoLead) << "no last route";
+  PlannerInput in = input_for(box);
+  in.observed = &all;
+  ASSERT_TRUE(planner.plan(in, plan).is_ok());
+  EXPECT_EQ(plan.stats.lead, LeadOutcome::kNothingLeft);
+  EXPECT_TRUE(plan.route.order.empty());
+}
+
 TEST(GlobalPlanningStage, PublishesEachGoodRouteAndKeepsItThroughAFailedCycle) {
   GlobalPlanningStage stage(small_config());
   GlobalPath path;

@@ -65,9 +65,14 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
   problem.camera = config_.camera;
   const bool with_history = config_.consistency && history_.valid;
   PreviousViewpoints previous;
+  bool reached_lead = false;
   if (with_history) {
     previous = history_.viewpoints;
     previous.sigma = std::max(history_.mean_edge, mean_edge);
+    const auto lead = std::size_t(previous.lead);
+    reached_lead = previous.lead >= 0 && lead < previous.viewpoints.size() &&
+                   (previous.viewpoints[lead].position - input.drone.position).norm() < config_.lead_release_radius;
+    if (reached_lead) previous.lead = -1;
   }
   ViewpointSet set = generate_viewpoints(problem, config_.viewpoints, with_history ? &previous : nullptr);
   out.stats.viewpoints_ms = elapsed_ms(t);
@@ -109,7 +114,9 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
     }
   }
   out.stats.matched = prefix.size();
-  if (auto status = plan_route(input.drone, set.viewpoints, std::move(groups), prefix, bvh, config_.route, pool_.get(),
+  out.stats.lead = reached_lead ? LeadOutcome::kReached : set.lead;
+  const long lead = set.lead == LeadOutcome::kKept ? 0 : -1;  // a kept lead is viewpoints[0]
+  if (auto status = plan_route(input.drone, set.viewpoints, std::move(groups), prefix, lead, bvh, config_.route, pool_.get(),
                                out.route);
       !status.is_ok())
     return status;
@@ -119,6 +126,7 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
   history_.valid = true;
   history_.mean_edge = mean_edge;
   history_.viewpoints.viewpoints = set.viewpoints;
+  history_.viewpoints.lead = out.route.order.empty() ? -1 : long(out.route.order.front());
   history_.viewpoints.observations.assign(set.viewpoints.size(), {});
   for (std::size_t v = 0; v < set.viewpoints.size(); ++v)
     for (std::uint32_t g : set.seen[v]) history_.viewpoints.observations[v].push_back(targets.points[g]);

@@ -282,15 +282,25 @@ std::vector<ViewpointGroup> group_viewpoints(const std::vector<Viewpoint>& viewp
 }
 
 platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>& viewpoints,
-                            std::vector<ViewpointGroup> groups, const std::vector<std::uint32_t>& fixed_prefix,
-                            const TriangleBvh& bvh, const RouteOptions& options, platform::WorkerPool* pool,
+                            std::vector<ViewpointGroup> groups, const std::vector<std::uint32_t>& matched_prefix,
+                            long lead, const TriangleBvh& bvh, const RouteOptions& options, platform::WorkerPool* pool,
                             GlobalRoute& out) {
   out = {};
   out.groups = std::move(groups);
   const std::size_t n = viewpoints.size(), ng = out.groups.size();
   if (n == 0) return platform::Status::ok();
-  for (std::uint32_t g : fixed_prefix)
+  for (std::uint32_t g : matched_prefix)
     if (g >= ng) return platform::Status::error("route: fixed group " + std::to_string(g) + " of " + std::to_string(ng));
+  if (lead >= long(n)) return platform::Status::error("route: lead viewpoint " + std::to_string(lead) + " of " + std::to_string(n));
+  // The lead's group first, then the matched groups.
+  std::vector<std::uint32_t> fixed_prefix;
+  std::uint32_t lead_group = std::uint32_t(ng);
+  for (std::uint32_t g = 0; g < ng && lead >= 0; ++g)
+    if (std::find(out.groups[g].members.begin(), out.groups[g].members.end(), std::uint32_t(lead)) != out.groups[g].members.end())
+      lead_group = g;
+  if (lead_group < ng) fixed_prefix.push_back(lead_group);
+  for (std::uint32_t g : matched_prefix)
+    if (g != lead_group) fixed_prefix.push_back(g);
   // Roadmap nodes: the viewpoints, then the drone.
   std::vector<Viewpoint> nodes = viewpoints;
   nodes.push_back(drone);
@@ -342,10 +352,12 @@ platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>
     const std::uint32_t g = out.group_sequence[k];
     const auto& members = out.groups[g].members;
     const Eigen::Vector3f from = k == 0 ? drone.position : viewpoints[medoid[out.group_sequence[k - 1]]].position;
-    const std::size_t entry = std::size_t(std::min_element(members.begin(), members.end(), [&](auto a, auto b) {
-                                            return (viewpoints[a].position - from).squaredNorm() <
-                                                   (viewpoints[b].position - from).squaredNorm();
-                                          }) - members.begin());
+    const std::size_t entry =
+        k == 0 && g == lead_group
+            ? std::size_t(std::find(members.begin(), members.end(), std::uint32_t(lead)) - members.begin())
+            : std::size_t(std::min_element(members.begin(), members.end(), [&](auto a, auto b) {
+                return (viewpoints[a].position - from).squaredNorm() < (viewpoints[b].position - from).squaredNorm();
+              }) - members.begin());
     if (members.size() == 1) {
       inside[g] = members;
       return;

@@ -63,6 +63,17 @@ float unidirectional_chamfer(const std::vector<Eigen::Vector3f>& now, const std:
   return float(sum / double(now.size()));
 }
 
+const char* to_string(LeadOutcome outcome) {
+  switch (outcome) {
+    case LeadOutcome::kNoLead: return "none";
+    case LeadOutcome::kReached: return "reached";
+    case LeadOutcome::kKept: return "kept";
+    case LeadOutcome::kUnsafe: return "unsafe";
+    case LeadOutcome::kNothingLeft: return "nothing left to see";
+  }
+  return "?";
+}
+
 ViewpointSet generate_viewpoints(const CoverageProblem& problem, const ViewpointOptions& options,
                                  const PreviousViewpoints* previous) {
   ViewpointSet result;
@@ -76,7 +87,10 @@ ViewpointSet generate_viewpoints(const CoverageProblem& problem, const Viewpoint
     targets.push_back(g);
   }
   result.targets = targets.size();
-  if (targets.empty()) return result;
+  if (targets.empty()) {
+    if (previous != nullptr && previous->lead >= 0) result.lead = LeadOutcome::kNothingLeft;
+    return result;
+  }
   std::vector<Eigen::Vector3f> target_points(targets.size());
   for (std::size_t t = 0; t < targets.size(); ++t) target_points[t] = all.points[targets[t]];
   PointKdTree target_tree;
@@ -85,8 +99,21 @@ ViewpointSet generate_viewpoints(const CoverageProblem& problem, const Viewpoint
   const detail::Visibility visibility(problem, target_tree, targets);
   std::vector<detail::Candidate> reused;
   if (previous != nullptr) {
+    const auto lead = std::size_t(previous->lead);
+    if (previous->lead >= 0 && lead < previous->viewpoints.size()) {
+      const Viewpoint& vp = previous->viewpoints[lead];
+      if (check_viewpoint_position(vp.position, problem, options) != Unsafe::kSafe) {
+        result.lead = LeadOutcome::kUnsafe;
+      } else if (detail::Candidate c = visibility.evaluate(vp, true); c.seen.empty()) {
+        result.lead = LeadOutcome::kNothingLeft;
+      } else {
+        result.lead = LeadOutcome::kKept;
+        reused.push_back(std::move(c));
+      }
+    }
     std::vector<Eigen::Vector3f> now;
     for (std::size_t i = 0; i < previous->viewpoints.size(); ++i) {
+      if (previous->lead >= 0 && i == lead) continue;
       const Viewpoint& vp = previous->viewpoints[i];
       if (check_viewpoint_position(vp.position, problem, options) != Unsafe::kSafe) continue;
       detail::Candidate c = visibility.evaluate(vp, true);

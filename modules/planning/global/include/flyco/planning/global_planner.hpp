@@ -34,6 +34,10 @@ struct GlobalPlannerConfig {
   }
   bool consistency = true;         // Algorithm 2's reuse, seeding and matching
   std::size_t matched_groups = 2;  // m (paper, Implementation Details)
+  // m: within this of the last route's first viewpoint the drone has reached it, and that
+  // viewpoint is no longer held first (see PreviousViewpoints::lead). Without a release, a
+  // viewpoint whose view the camera missed on arrival would head every route for ever.
+  float lead_release_radius = 1.5F;
   std::size_t workers = 0;         // extra threads for the per-group routes (0: the caller only)
 };
 
@@ -54,6 +58,7 @@ struct CycleStats {
   std::size_t targets = 0, coverable = 0;
   std::size_t reused = 0;   // viewpoints carried over from the last cycle
   std::size_t matched = 0;  // leading groups matched to the last sequence
+  LeadOutcome lead = LeadOutcome::kNoLead;  // the last route's first viewpoint, this cycle
   InlierStats inliers;
 };
 

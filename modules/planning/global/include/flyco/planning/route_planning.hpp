@@ -88,9 +88,11 @@ platform::Status refine_order(const Viewpoint& drone, const std::vector<Viewpoin
 
 // `fixed_prefix` are groups that must come first, in that order (the sequence matching of
 // Algorithm 2); the rest are ordered by the first-level ATSP from the last of them (or from the
-// drone). `pool` may be null (everything on the calling thread).
+// drone). `lead` (a viewpoint index, or -1): the viewpoint the drone is flying to, which the
+// route starts with; its group goes first, ahead of the fixed prefix. `pool` may be null
+// (everything on the calling thread).
 platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>& viewpoints,
-                            std::vector<ViewpointGroup> groups, const std::vector<std::uint32_t>& fixed_prefix,
+                            std::vector<ViewpointGroup> groups, const std::vector<std::uint32_t>& fixed_prefix, long lead,
                             const TriangleBvh& bvh, const RouteOptions& options, platform::WorkerPool* pool,
                             GlobalRoute& out);
 

@@ -71,6 +71,16 @@ struct CoverageProblem {
   CameraModel camera;
 };
 
+// What became of the viewpoint the drone was flying to (the last route's first) this cycle.
+enum class LeadOutcome : std::uint8_t {
+  kNoLead,       // no last route, or the caller named none
+  kReached,      // the drone is at it: an ordinary last-cycle viewpoint now (Eq. 11)
+  kKept,         // carried over, first in `viewpoints`
+  kUnsafe,       // too close to the mesh or an obstacle now (or the local planner gave it up)
+  kNothingLeft,  // every target it saw is observed (it was flown to, or seen on the way)
+};
+const char* to_string(LeadOutcome outcome);
+
 struct ViewpointSet {
   std::vector<Viewpoint> viewpoints;
   std::vector<std::vector<std::uint32_t>> seen;  // per viewpoint, the unobserved targets it covers
@@ -80,6 +90,7 @@ struct ViewpointSet {
   std::size_t covered = 0;     // seen by the chosen viewpoints (equals coverable by construction)
   std::size_t candidates = 0;  // generated
   std::size_t safe_candidates = 0;
+  LeadOutcome lead = LeadOutcome::kNoLead;  // when kKept, the lead is viewpoints[0]
 };
 
 // Why a position is not a safe viewpoint; kSafe when it is.
@@ -96,6 +107,11 @@ struct PreviousViewpoints {
   std::vector<Viewpoint> viewpoints;
   std::vector<std::vector<Eigen::Vector3f>> observations;  // per viewpoint, the surface points it covered
   float sigma = 0;  // m, Eq. 11's threshold: the larger mean edge length of the last and current mesh
+  // The viewpoint the drone is flying to (index into `viewpoints`), or -1. It is carried over
+  // whenever it is safe and still sees an unobserved target, whatever the chamfer test says,
+  // and comes first: not in the paper. Without it a new prediction every second replaced the
+  // drone's next viewpoint before it got there in about 3 changes out of 4 (default scene).
+  long lead = -1;
 };
 
 // CD_u of Eq. 11: the mean distance from each point of `now` to its nearest point of `before`
@@ -104,7 +120,7 @@ float unidirectional_chamfer(const std::vector<Eigen::Vector3f>& now, const std:
 
 // A previous viewpoint is reused (kept first; the candidates only cover what the reused ones
 // leave) when it is still safe and the surface it sees now lies within sigma of what it saw
-// (Eq. 11); `previous` may be null.
+// (Eq. 11); the lead, before the others, needs only the first. `previous` may be null.
 ViewpointSet generate_viewpoints(const CoverageProblem& problem, const ViewpointOptions& options,
                                  const PreviousViewpoints* previous = nullptr);
 
