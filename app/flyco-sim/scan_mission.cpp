@@ -16,6 +16,7 @@
 #include "delivery_evaluation.hpp"
 #include "lockstep_stack.hpp"
 #include "mission_report.hpp"
+#include "route_record.hpp"
 #include "scan_report.hpp"
 #include "scene_seed.hpp"
 #include "truth_predictor.hpp"
@@ -226,6 +227,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   }
   LatencyRecord global_latency(std::size_t(opt.max_time_s) + 16), local_latency(std::size_t(20 * opt.max_time_s) + 64);
   stack.record_local_latency(&local_latency);
+  RouteRecord route_record(std::size_t(opt.max_time_s) + 16);
   stack.add_loop("prediction", 100ms, 100ms, [&](platform::Nanos now) { scan.prediction_cycle(now); });
   const auto global_cycle = [&](platform::Nanos now) {
     const hal::FcTelemetry t = stack.fc().telemetry();
@@ -236,7 +238,10 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
     drone.pitch = g.valid ? float(g.pitch) : 0.0F;
     drone.yaw = float(hal::yaw_of(t.attitude) + (g.valid ? g.yaw : 0.0));
     const planning::LocalStageStats local_stats = stack.local_flight()->planner().published_stats().latest();
+    const std::uint64_t cycles_before = scan.stage().stats().cycles - scan.stage().stats().failures;
     global_latency.time(now, [&] { scan.global_cycle(drone, local_stats.unreachable, now); });
+    if (scan.stage().stats().cycles - scan.stage().stats().failures != cycles_before)
+      route_record.add(now, scan.stage().last_plan(), drone.position);
   };
   if (opt.synchronous) {
     // The paper's ablation of the asynchronous framework: the local planner waits for each
@@ -334,6 +339,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   };
   note(write_mission_map(stack, octree, out / "map"));
   note(write_target_cloud(mapped.targets(), out / "target.ply"));
+  note(route_record.write_csv(out / "routes.csv"));
   const DeliveryEvaluation delivered = evaluate_delivery(truth_surface, out, recorder.images(), scan_config.coverage.max_range);
   note(delivered.model);
   PlotInputs plots;
@@ -375,6 +381,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   r.collided_with = v.collided ? object_name(world, v.collided_with) : "";
   r.battery = v.battery;
   r.delivery_problems = problems;
+  r.leads = route_record.lead_counts();
   write_scan_report(out, r, scan, stack, link, machine);
   std::printf("flyco-sim: %s (%s) after %.1f s of flight, %.1f s simulated in %.1f s; completeness %.1f %% (%zu images), closest approach %.2f m\n",
               r.result.c_str(), r.outcome.c_str(), flight_s, platform::to_seconds(end), wall_s, 100 * delivered.completeness, delivered.images, min_clearance);

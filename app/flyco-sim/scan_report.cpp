@@ -71,7 +71,9 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
          << "  \"prediction\": {\"requests\": " << ps.requests_sent << ", \"ground_answers\": " << ps.responses_accepted
          << ", \"onboard_runs\": " << ps.fallback_runs << ", \"timeouts\": " << ps.timeouts << ", \"to_fallback\": " << ps.switches_to_fallback
          << ", \"to_ground\": " << ps.switches_to_ground << ", \"link_lost_messages\": " << link.lost() << "},\n"
-         << "  \"global_planner\": {\"cycles\": " << gs.cycles << ", \"failures\": " << gs.failures << ", \"max_ms\": " << gs.max_ms << "},\n"
+         << "  \"global_planner\": {\"cycles\": " << gs.cycles << ", \"failures\": " << gs.failures << ", \"max_ms\": " << gs.max_ms
+         << ", \"first_viewpoint_next_cycle\": {\"kept_first\": " << r.leads.kept << ", \"reached\": " << r.leads.reached
+         << ", \"seen_on_the_way\": " << r.leads.nothing_left << ", \"unsafe\": " << r.leads.unsafe << "}},\n"
          << "  \"local_planner\": {\"cycles\": " << ls.cycles << ", \"failures\": " << ls.failures << ", \"brakes\": " << ls.brakes
          << ", \"viewpoints_passed\": " << ls.viewpoints_passed << ", \"viewpoints_given_up\": " << ls.unreachable.total
          << ", \"max_ms\": " << ls.max_ms << "},\n"
@@ -101,6 +103,9 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
       {"Closest approach to any object", closest_text(r.min_clearance)},
       {"Viewpoints flown through", std::to_string(ls.viewpoints_passed) + " (" + std::to_string(ls.unreachable.total) + " given up; local planner braked " +
                                        std::to_string(ls.brakes) + " times)"},
+      {"Next viewpoint, one planning cycle later", "still first " + std::to_string(r.leads.kept) + ", reached " + std::to_string(r.leads.reached) +
+                                                   ", seen on the way " + std::to_string(r.leads.nothing_left) + ", no longer safe " +
+                                                   std::to_string(r.leads.unsafe)},
       {"Predictions", std::to_string(ps.responses_accepted) + " from the ground station, " + std::to_string(ps.fallback_runs) + " onboard"},
       {"Battery left", fixed(100 * r.battery, 0) + " %"},
       {"Simulated / wall time", fixed(r.simulated_s, 1) + " s / " + fixed(r.wall_s, 1) + " s"},

@@ -9,6 +9,7 @@
 
 #include "flyco/mission/mission_state_machine.hpp"
 #include "lockstep_stack.hpp"
+#include "route_record.hpp"
 #include "scan_loop.hpp"
 #include "sim_ground_link.hpp"
 
@@ -31,6 +32,7 @@ struct ScanReport {
   // kClearanceSearch: a value of it means "at least that".
   double min_clearance = 0, battery = 0;
   std::vector<std::string> delivery_problems;
+  RouteRecord::LeadCounts leads;  // what became of each route's first viewpoint by the next cycle
 };
 
 constexpr double kClearanceSearch = 5.0;  // m
