@@ -238,10 +238,11 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
     drone.pitch = g.valid ? float(g.pitch) : 0.0F;
     drone.yaw = float(hal::yaw_of(t.attitude) + (g.valid ? g.yaw : 0.0));
     const planning::LocalStageStats local_stats = stack.local_flight()->planner().published_stats().latest();
-    const std::uint64_t cycles_before = scan.stage().stats().cycles - scan.stage().stats().failures;
+    // A cycle that planned (the two-stage and exploration methods seldom do) goes on record.
+    const auto planned = [&] { return scan.stage().stats().cycles - scan.stage().stats().failures; };
+    const std::uint64_t planned_before = planned();
     global_latency.time(now, [&] { scan.global_cycle(drone, local_stats.unreachable, now); });
-    if (scan.stage().stats().cycles - scan.stage().stats().failures != cycles_before)
-      route_record.add(now, scan.stage().last_plan(), drone.position);
+    if (planned() != planned_before) route_record.add(now, scan.stage().last_plan(), drone.position);
   };
   if (opt.synchronous) {
     // The paper's ablation of the asynchronous framework: the local planner waits for each

@@ -99,25 +99,24 @@ ViewpointSet generate_viewpoints(const CoverageProblem& problem, const Viewpoint
   const detail::Visibility visibility(problem, target_tree, targets);
   std::vector<detail::Candidate> reused;
   if (previous != nullptr) {
-    const auto lead = std::size_t(previous->lead);
-    if (previous->lead >= 0 && lead < previous->viewpoints.size()) {
-      const Viewpoint& vp = previous->viewpoints[lead];
-      if (check_viewpoint_position(vp.position, problem, options) != Unsafe::kSafe) {
-        result.lead = LeadOutcome::kUnsafe;
-      } else if (detail::Candidate c = visibility.evaluate(vp, true); c.seen.empty()) {
-        result.lead = LeadOutcome::kNothingLeft;
-      } else {
-        result.lead = LeadOutcome::kKept;
-        reused.push_back(std::move(c));
-      }
-    }
     std::vector<Eigen::Vector3f> now;
     for (std::size_t i = 0; i < previous->viewpoints.size(); ++i) {
-      if (previous->lead >= 0 && i == lead) continue;
+      const bool is_lead = previous->lead >= 0 && i == std::size_t(previous->lead);
       const Viewpoint& vp = previous->viewpoints[i];
-      if (check_viewpoint_position(vp.position, problem, options) != Unsafe::kSafe) continue;
+      if (check_viewpoint_position(vp.position, problem, options) != Unsafe::kSafe) {
+        if (is_lead) result.lead = LeadOutcome::kUnsafe;
+        continue;
+      }
       detail::Candidate c = visibility.evaluate(vp, true);
-      if (c.seen.empty()) continue;
+      if (c.seen.empty()) {
+        if (is_lead) result.lead = LeadOutcome::kNothingLeft;
+        continue;
+      }
+      if (is_lead) {  // no chamfer test, and first of the reused
+        result.lead = LeadOutcome::kKept;
+        reused.insert(reused.begin(), std::move(c));
+        continue;
+      }
       now.clear();
       for (std::uint32_t t : c.seen) now.push_back(target_points[t]);
       if (i < previous->observations.size() && unidirectional_chamfer(now, previous->observations[i]) < previous->sigma)
