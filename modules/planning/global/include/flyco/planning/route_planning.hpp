@@ -9,6 +9,7 @@
 // mutually visible viewpoints, and that path's nodes become the route's intermediate waypoints.
 #include <Eigen/Core>
 #include <cstdint>
+#include <cmath>
 #include <vector>
 
 #include "flyco/planning/atsp.hpp"
@@ -20,9 +21,13 @@ namespace flyco::planning {
 
 struct RouteOptions {
   float group_radius = 8.0F;   // m, R_g (paper, Implementation Details)
-  float max_speed = 2.0F;      // m/s
-  float yaw_rate = 1.0F;       // rad/s, the gimbal/aircraft yaw rate limit
-  float pitch_rate = 1.0F;     // rad/s
+  // The cost model's vehicle: the limits the local planner flies by (TrajectoryLimits; paper,
+  // Implementation Details: 1 m/s, gimbal 20 deg/s). Faster numbers here make the route's time
+  // an underestimate and, worse, weigh a turn of the camera too lightly against a metre of
+  // travel, so the order sweeps the camera back and forth.
+  float max_speed = 1.0F;                       // m/s
+  float yaw_rate = float(20.0 * M_PI / 180.0);  // rad/s, the gimbal's heading rate limit
+  float pitch_rate = float(20.0 * M_PI / 180.0);  // rad/s
   float roadmap_radius = 16.0F;  // m, longest roadmap edge between mutually visible viewpoints
   std::size_t lloyd_iterations = 4;
   // Both levels are small (tens of nodes): a bound on kicks ends the search long before the
