@@ -109,7 +109,7 @@ void write_markdown_summary(const fs::path& out, const std::string& title, const
     md << "![" << png.substr(0, png.size() - 4) << "](plots/" << png << ")\n\n";
   }
   md << "\nDelivered with this report: `images/` with `cameras.txt`, `images.txt`, `points3D.txt` (COLMAP text model), "
-        "`target.ply` (target point cloud), `map.bt` and `map_target.bt` (OctoMap), `mission.log`, `timeline.csv`, `routes.csv` (one row per global planning cycle), `report.json`.\n";
+        "`target.ply` (target point cloud), `prediction.ply` (the last predicted surface), `map.bt` and `map_target.bt` (OctoMap), `mission.log`, `timeline.csv`, `routes.csv` (one row per global planning cycle), `report.json`.\n";
 }
 
 }  // namespace flyco::sim_app

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "flyco/delivery/image_recorder.hpp"
+#include "flyco/delivery/point_cloud_ply.hpp"
 #include "flyco/hal/sim/coverage_evaluator.hpp"
 #include "flyco/mapping/mission_octree.hpp"
 #include "flyco/mapping/unseen_obstacles.hpp"
@@ -340,6 +341,8 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   };
   note(write_mission_map(stack, octree, out / "map"));
   note(write_target_cloud(mapped.targets(), out / "target.ply"));
+  // The last predicted surface, to compare with the truth and with target.ply offline.
+  if (const auto last = scan.prediction(); last != nullptr) note(delivery::write_point_cloud_ply(out / "prediction.ply", last->surface.points));
   note(route_record.write_csv(out / "routes.csv"));
   const DeliveryEvaluation delivered = evaluate_delivery(truth_surface, out, recorder.images(), scan_config.coverage.max_range);
   note(delivered.model);
@@ -386,7 +389,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   write_scan_report(out, r, scan, stack, link, machine);
   std::printf("flyco-sim: %s (%s) after %.1f s of flight, %.1f s simulated in %.1f s; completeness %.1f %% (%zu images), closest approach %.2f m\n",
               r.result.c_str(), r.outcome.c_str(), flight_s, platform::to_seconds(end), wall_s, 100 * delivered.completeness, delivered.images, min_clearance);
-  std::printf("flyco-sim: delivery in %s/: images/ + COLMAP model, target.ply, map.bt, mission.log, report.json, report.md, plots/%s\n",
+  std::printf("flyco-sim: delivery in %s/: images/ + COLMAP model, target.ply, prediction.ply, map.bt, mission.log, report.json, report.md, plots/%s\n",
               opt.out.c_str(), problems.empty() ? "" : " (INCOMPLETE, see above)");
   return landed && problems.empty() ? 0 : 1;
 }

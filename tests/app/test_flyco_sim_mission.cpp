@@ -51,7 +51,7 @@ TEST(FlycoSimMission, FliesTheSmallSceneLandsAndDelivers) {
   // The delivery folder, complete: the images and their COLMAP model, the target cloud, the
   // map, the log, the report with its plots.
   for (const char* file : {"first_frame.png", "timeline.csv", "routes.csv", "mission.log", "map.bt", "map_target.bt", "report.json", "report.md",
-                           "cameras.txt", "images.txt", "points3D.txt", "target.ply", "images/000001.jpg", "plots/trajectory_top.png",
+                           "cameras.txt", "images.txt", "points3D.txt", "target.ply", "prediction.ply", "images/000001.jpg", "plots/trajectory_top.png",
                            "plots/trajectory_side.png", "plots/completeness.png", "plots/speed.png", "plots/latency.png"})
     EXPECT_GT(fs::exists(out / file) ? fs::file_size(out / file) : 0U, 100U) << file;
   const std::string images = read(out / "images.txt");
