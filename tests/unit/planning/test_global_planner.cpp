@@ -12,6 +12,7 @@
 
 #include "flyco/planning/global_planner.hpp"
 #include "flyco/planning/global_planning_stage.hpp"
+#include "flyco/planning/trajectory_cost.hpp"
 #include "route_consistency.hpp"
 #include "voxel_solids.hpp"
 
@@ -96,6 +97,16 @@ TEST(GlobalPlanner, ObstaclesKeepViewpointsAway) {
   GlobalPlan plan;
   ASSERT_TRUE(planner.plan(in, plan).is_ok());
   for (const Viewpoint& vp : plan.viewpoints) EXPECT_GE(wall.clearance(vp.position), 1.0F) << vp.position.transpose();
+}
+
+// The route's cost model orders viewpoints by the time the local planner will take between them;
+// with other limits it weighs a turn of the camera wrongly against travel.
+TEST(GlobalPlanner, TheRouteCostModelUsesTheLimitsTheLocalPlannerFliesBy) {
+  const RouteOptions route;
+  const TrajectoryLimits flown;
+  EXPECT_FLOAT_EQ(route.max_speed, float(flown.max_speed));
+  EXPECT_FLOAT_EQ(route.yaw_rate, float(flown.max_gimbal_rate));
+  EXPECT_FLOAT_EQ(route.pitch_rate, float(flown.max_gimbal_rate));
 }
 
 TEST(GlobalPlanner, DegenerateMeshesGetAClearErrorAndNoRoute) {
