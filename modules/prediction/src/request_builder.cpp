@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "flyco/geometry/farthest_point_sampling.hpp"
+#include "flyco/geometry/main_parts.hpp"
 
 namespace flyco::prediction {
 
@@ -127,6 +128,16 @@ Status RequestBuilder::build(const RequestInputs& in, PredictionRequest& out, Re
     for (std::size_t i = 0; i < config_.fps_pool; ++i) pool_points_.push_back(in.target_points[pool_index_[i]]);
     pool = pool_points_;
   }
+  const geometry::MainPartsStats parts = geometry::keep_main_parts(pool, config_.part_link_m, config_.min_part_share, main_index_);
+  if (parts.dropped_points > 0) {
+    main_points_.clear();
+    for (std::uint32_t i : main_index_) main_points_.push_back(pool[i]);
+    pool = main_points_;
+  }
+  if (pool.size() < config_.min_points) {
+    return Status::error("prediction request: " + std::to_string(pool.size()) + " target points in the map's main parts, fewer than " +
+                         std::to_string(config_.min_points));
+  }
   geometry::farthest_point_sample(pool, config_.sample_count, chosen_, scratch_);
   sampled_.clear();
   for (std::size_t i : chosen_) sampled_.push_back(pool[i]);
@@ -175,8 +186,10 @@ Status RequestBuilder::build(const RequestInputs& in, PredictionRequest& out, Re
   }
   std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   RequestChoice best;
+  best.stray_points = parts.dropped_points;
   if (!ranked.empty()) {
-    best = {int(ranked[0].second), ranked[0].first};
+    best.frame_index = int(ranked[0].second);
+    best.mask_fraction = ranked[0].first;
     crop_frame(in.frames[ranked[0].second], config_, req, req.normalisation);
     for (std::size_t next = 1; next < ranked.size() && req.silhouettes.size() < config_.silhouettes; ++next) {
       req.silhouettes.push_back(silhouette(in.frames[ranked[next].second], config_.silhouette_side, req.normalisation));

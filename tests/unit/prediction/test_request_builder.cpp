@@ -111,6 +111,25 @@ TEST(RequestBuilder, WithoutAFrameOnTheTargetTheRequestGoesWithoutAnImage) {
   EXPECT_TRUE(std::isnan(req.ground_z));
 }
 
+TEST(RequestBuilder, AFewTargetPointsFarFromTheBodyAreNotSampled) {
+  // A tree 20 m off that the segmentation once took for the target: farthest-point sampling
+  // alone would pick all of its points, being the farthest from everything.
+  auto points = cube_points(6000);
+  for (int i = 0; i < 12; ++i) points.push_back(Eigen::Vector3f(45.0F + 0.3F * float(i % 4), 20.0F, 3.0F + 0.3F * float(i / 4)));
+  RequestInputs in{points, {}, {}, 0.0, nullptr, {}, 1, 0};
+  RequestBuilder builder;
+  PredictionRequest req;
+  RequestChoice choice;
+  ASSERT_TRUE(builder.build(in, req, &choice).is_ok());
+  EXPECT_EQ(choice.stray_points, 12U);
+  for (const auto& p : req.points) {
+    const Eigen::Vector3d w = req.normalisation.to_world(p);
+    EXPECT_LT(w.x(), 25.5) << "a stray point was sampled: " << w.transpose();
+    EXPECT_LT(w.y(), 5.5) << "a stray point was sampled: " << w.transpose();
+  }
+  EXPECT_NEAR(req.normalisation.centroid.x(), 20.0, 0.3) << "the centroid is the body's";
+}
+
 TEST(RequestBuilder, RefusesTooFewOrNonFinitePoints) {
   RequestBuilder builder;
   PredictionRequest req;

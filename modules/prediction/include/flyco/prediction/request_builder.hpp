@@ -21,6 +21,12 @@ struct RequestBuilderConfig {
   // many by a fixed-seed random draw (a whole building's map is 100k voxels, 200M distances a
   // second at 1 Hz otherwise); FPS over 8 N_i uniform draws keeps its even spread.
   std::size_t fps_pool = 16384;
+  // Target points in a part of the map detached from the main body (cells of part_link_m
+  // touching) and under min_part_share of its largest part are left out: a tree or a wall
+  // the segmentation once took for the target is a handful of voxels, but farthest-point
+  // sampling picks every one of them, and the predicted volume then spans the gap to it.
+  float part_link_m = 2.0F;
+  double min_part_share = 0.05;
   int crop_side = 252;              // px, long side of the crop as sent
   double crop_margin = 0.08;        // of the mask's box, each side
   std::size_t max_observers = 16;   // LiDAR positions kept, farthest-point sampled
@@ -47,6 +53,7 @@ struct RequestInputs {
 struct RequestChoice {
   int frame_index = -1;       // into inputs.frames; -1 when no frame saw the target
   double mask_fraction = 0;   // of the sampled points that project inside its mask
+  std::size_t stray_points = 0;  // of the sampling pool, left out as detached parts
 };
 
 class RequestBuilder {
@@ -61,7 +68,8 @@ class RequestBuilder {
  private:
   RequestBuilderConfig config_;
   std::vector<std::size_t> chosen_, pool_index_;
-  std::vector<Eigen::Vector3f> pool_points_;
+  std::vector<Eigen::Vector3f> pool_points_, main_points_;
+  std::vector<std::uint32_t> main_index_;
   std::vector<float> scratch_;
   std::vector<Eigen::Vector3f> sampled_;
 };
