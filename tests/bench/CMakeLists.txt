@@ -51,6 +51,10 @@ if(FLYCO_BUILD_SIM AND TARGET flyco_prediction AND CGAL_FOUND AND NOT FLYCO_SANI
               DEPS flyco::prediction flyco::hal_sim flyco::planning_global flyco::opencv_imgcodecs flyco::opencv_imgproc CGAL::CGAL)
   target_compile_definitions(bench_prediction PRIVATE FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+if(TARGET flyco_prediction)
+  #   ./build/host-release/tests/bench/bench_request_builder
+  flyco_bench(bench_request_builder SOURCES bench_request_builder.cpp DEPS flyco::prediction)
+endif()
 if(TARGET flyco-ground AND TARGET flyco_fake_cellular_link)
   #   ./build/host-release/tests/bench/bench_prediction_link [--requests N]   (spawns flyco-ground)
   flyco_bench(bench_prediction_link SOURCES bench_prediction_link.cpp DEPS flyco::prediction_dds flyco::fake_cellular_link)

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Builds a PredictionRequest from what perception and mapping hold (paper, "Multi-modal Inputs
-// and Preprocessing"): the target voxels farthest-point-sampled to N_i points; the segmented
+// and Preprocessing"): the target voxels, less small parts detached from the main body (not in
+// the paper), farthest-point-sampled to N_i points; the segmented
 // frame in which the largest fraction of those points projects inside the mask; its camera;
 // the prompt text; then the Eq. 5 normalisation. The frame goes as its masked crop, resized so
 // that its long side is `crop_side` px (the paper's DINO input is 18 x 18 patches of 14 px).
