@@ -17,7 +17,7 @@
 namespace flyco::sim_app {
 
 // The timeline flyco-sim writes during the flight (timeline.csv), one row per 0.5 s.
-inline constexpr const char* kTimelineHeader = "t_s,state,x,y,z,speed_mps,camera_seen,onboard_estimate,predictions,viewpoints_left,images,route_cycle,next_viewpoint_x,next_viewpoint_y,next_viewpoint_z";
+inline constexpr const char* kTimelineHeader = "t_s,state,x,y,z,speed_mps,camera_seen,onboard_estimate,predictions,viewpoints_left,images,route_cycle,next_viewpoint_x,next_viewpoint_y,next_viewpoint_z,prediction_change_m,local_plans,local_failures,local_held,local_brakes";
 
 struct PlotInputs {
   std::filesystem::path timeline_csv;

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "scan_mission.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -291,6 +293,8 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   // Closest approach to any object while airborne, searched out to kClearanceSearch (further
   // reads as that); NaN while it never flew.
   double min_clearance = std::nan("");
+  std::vector<double> prediction_changes;  // one per prediction the scan loop took
+  std::uint64_t predictions_seen = 0;
   const platform::Nanos end = stack.run_until(
       [&] {
         const platform::Nanos now = stack.clock().now();
@@ -298,6 +302,8 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
         if (v.flight == hal::FlightState::kInAir) min_clearance = std::fmin(min_clearance, world.clearance(v.position, kClearanceSearch));
         if (now >= next_view) {  // the timeline at 2 Hz
           const ScanFigures f = scan.figures();
+          if (f.predictions != predictions_seen && std::isfinite(f.prediction_change_m)) prediction_changes.push_back(f.prediction_change_m);
+          predictions_seen = f.predictions;
           if (v.flight == hal::FlightState::kInAir) coverage.observe(stack.sim().camera_pose(), stack.sim().camera_intrinsics());
           if (const auto p = scan.prediction(); p != nullptr && p->request_id != scored_prediction && now >= next_score) {
             scored_prediction = p->request_id;
@@ -308,9 +314,15 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
                    << v.position.z << "," << std::hypot(v.velocity.x, v.velocity.y, v.velocity.z) << "," << coverage.completeness()
                    << "," << f.predicted_coverage << "," << f.predictions << "," << f.viewpoints_left << "," << recorder.kept();
           // Where the local planner is headed: the first viewpoint of its route it has not passed.
-          const planning::GlobalPathPoint* next = next_viewpoint(runner.routes(), stack.local_flight()->planner().published_stats().latest(), flown_route);
-          if (next != nullptr) timeline << "," << flown_route.cycle << "," << next->x << "," << next->y << "," << next->z << "\n";
-          else timeline << "," << flown_route.cycle << ",,,\n";
+          const planning::LocalStageStats local_stats = stack.local_flight()->planner().published_stats().latest();
+          const planning::GlobalPathPoint* next = next_viewpoint(runner.routes(), local_stats, flown_route);
+          if (next != nullptr) timeline << "," << flown_route.cycle << "," << next->x << "," << next->y << "," << next->z;
+          else timeline << "," << flown_route.cycle << ",,,";
+          // Chamfer distance (m) of the newest prediction to the one before: how far the surface moves.
+          if (std::isfinite(f.prediction_change_m)) timeline << "," << f.prediction_change_m;
+          else timeline << ",";
+          // The local planner's running counts, to tell a slow leg's replans from its failures.
+          timeline << "," << local_stats.plans << "," << local_stats.failures << "," << local_stats.held << "," << local_stats.brakes << "\n";
           next_view = now + 500ms;
         }
         if (now >= next_line) {
@@ -382,6 +394,10 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   r.onboard_estimate = scan.figures().predicted_coverage;
   r.final_prediction = predicted_curve.empty() ? 0.0 : predicted_curve.back().value;
   r.min_clearance = min_clearance;
+  if (!prediction_changes.empty()) {
+    std::nth_element(prediction_changes.begin(), prediction_changes.begin() + std::ptrdiff_t(prediction_changes.size() / 2), prediction_changes.end());
+    r.prediction_change_m = prediction_changes[prediction_changes.size() / 2];
+  }
   r.collided_with = v.collided ? object_name(world, v.collided_with) : "";
   r.battery = v.battery;
   r.delivery_problems = problems;

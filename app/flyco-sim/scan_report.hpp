@@ -2,6 +2,7 @@
 #pragma once
 // The scan mission's report: report.json (every figure, the stages' counters, the mission's
 // events) and report.md (the summary a person reads first, with the plots).
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -28,6 +29,9 @@ struct ScanReport {
   double camera_seen = 0;        // share of the surface the camera saw once (live evaluator)
   double onboard_estimate = 0;   // the mission's own coverage of its predicted surface
   double final_prediction = 0;   // shape completeness of the last prediction
+  // m, median chamfer distance between successive predictions (NaN: fewer than two): how far
+  // the predicted surface moves from one second to the next.
+  double prediction_change_m = std::nan("");
   // m, to any object while airborne; NaN: never airborne. The search stops at
   // kClearanceSearch: a value of it means "at least that".
   double min_clearance = 0, battery = 0;

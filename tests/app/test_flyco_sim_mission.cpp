@@ -48,6 +48,8 @@ TEST(FlycoSimMission, FliesTheSmallSceneLandsAndDelivers) {
   EXPECT_GT(number_after(report, "completeness"), 0.6) << "two delivered images saw most of the shed: " << report;
   EXPECT_GE(number_after(report, "images"), 20) << report;
   EXPECT_NE(report.find("\"delivery_problems\": []"), std::string::npos) << report;
+  EXPECT_GE(number_after(report, "prediction_change_median_m"), 0.0) << report;
+  EXPECT_EQ(report.find("\"prediction_change_median_m\": null"), std::string::npos) << "successive predictions were compared: " << report;
   // The delivery folder, complete: the images and their COLMAP model, the target cloud, the
   // map, the log, the report with its plots.
   for (const char* file : {"first_frame.png", "timeline.csv", "routes.csv", "mission.log", "map.bt", "map_target.bt", "report.json", "report.md",
