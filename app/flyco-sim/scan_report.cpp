@@ -32,6 +32,9 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
+// A JSON number, or null for NaN (a figure the run has none of).
+std::string number_or_null(double v, int digits) { return std::isnan(v) ? std::string("null") : fixed(v, digits); }
+
 // The closest approach in words: never airborne, at least the search range, or the figure.
 std::string closest_text(double m) {
   if (std::isnan(m)) return "none (never airborne)";
@@ -61,8 +64,8 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
          << "  \"camera_seen\": " << r.camera_seen << ",\n"
          << "  \"coverage_onboard_estimate\": " << r.onboard_estimate << ",\n"
          << "  \"final_prediction_completeness\": " << r.final_prediction << ",\n"
-         << "  \"prediction_change_median_m\": " << (std::isnan(r.prediction_change_m) ? std::string("null") : fixed(r.prediction_change_m, 3)) << ",\n"
-         << "  \"closest_approach_m\": " << (std::isnan(r.min_clearance) ? std::string("null") : fixed(r.min_clearance, 3))
+         << "  \"prediction_change_median_m\": " << number_or_null(r.prediction_change_m, 3) << ",\n"
+         << "  \"closest_approach_m\": " << number_or_null(r.min_clearance, 3)
          << ", \"closest_approach_searched_to_m\": " << kClearanceSearch << ",\n"
          << "  \"collided_with\": " << json_string(r.collided_with) << ",\n"
          << "  \"battery_left\": " << r.battery << ",\n"

@@ -57,9 +57,11 @@ MainPartsStats keep_main_parts(std::span<const Eigen::Vector3f> points, float li
           if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
         }
   }
+  // Each cell's part, once; then the points per part.
+  for (std::uint32_t c = 0; c < cells.size(); ++c) parent[c] = root_of(parent, c);
   std::vector<std::size_t> part_points(cells.size(), 0);
   for (std::int64_t c : point_cell)
-    if (c >= 0) ++part_points[root_of(parent, std::uint32_t(c))];
+    if (c >= 0) ++part_points[parent[std::size_t(c)]];
   const std::size_t largest = *std::max_element(part_points.begin(), part_points.end());
   const double needed = min_share * double(largest);
   for (std::size_t n : part_points) {
@@ -67,7 +69,7 @@ MainPartsStats keep_main_parts(std::span<const Eigen::Vector3f> points, float li
     stats.kept_parts += n > 0 && double(n) >= needed ? 1 : 0;
   }
   for (std::size_t i = 0; i < points.size(); ++i) {
-    if (point_cell[i] >= 0 && double(part_points[root_of(parent, std::uint32_t(point_cell[i]))]) >= needed) keep.push_back(std::uint32_t(i));
+    if (point_cell[i] >= 0 && double(part_points[parent[std::size_t(point_cell[i])]]) >= needed) keep.push_back(std::uint32_t(i));
   }
   stats.dropped_points = points.size() - keep.size();
   return stats;
