@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <limits>
 #include <algorithm>
+#include <chrono>
 #include <set>
 
 #include "flyco/planning/global_planner.hpp"
@@ -25,6 +26,11 @@ GlobalPlannerConfig small_config() {
   c.camera.max_range = 6.0F;
   c.route.group_radius = 5.0F;
   c.target_spacing = 0.8F;
+  // The route's searches stop at a kick count or a 20 ms clock, whichever comes first. Under a
+  // sanitizer the clock comes first and the route (and what consistency keeps of it) then
+  // depends on the machine's speed; with the clock out of reach every run searches the same.
+  for (AtspOptions* search : {&c.route.group_order, &c.route.within_group, &c.route.refine})
+    search->time_limit = std::chrono::seconds(60);
   return c;
 }
 
