@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "flyco/mapping/clearance_export.hpp"
+#include "flyco/planning/surface_change.hpp"
 #include "flyco/platform/log.hpp"
 #include "height_field_model.hpp"
 
@@ -16,7 +17,7 @@ using namespace std::chrono_literals;
 
 namespace {
 constexpr std::size_t kMaxObservers = 256;
-constexpr std::size_t kChangeSamples = 2000;  // points per prediction compared with the last
+constexpr std::size_t kChangeSamples = 2000;  // samples of each prediction's surface measured against the last one's
 // m: the local planner's given_up_radius, for the baselines' goals it gave up.
 const float kGivenUpRadius = float(planning::LocalPlannerConfig{}.given_up_radius);
 constexpr float kBottomBand = 0.5F;          // m above the prediction's lowest point: faces down there lie on the ground
@@ -110,9 +111,14 @@ void ScanLoop::take_prediction(const prediction::PublishedPrediction& p) {
     return;
   }
   take_mesh(std::move(mesh));
-  std::vector<Eigen::Vector3f> points = every_nth(p.surface.points, kChangeSamples);
-  const double change = previous_points_.empty() ? std::nan("") : double(planning::chamfer_distance(previous_points_, points));
-  previous_points_ = std::move(points);
+  // How far it moved: samples of each surface against the other's triangles, so that a surface
+  // that stayed reads 0 however the two were sampled. A part farther than a viewing distance
+  // from the other surface needs viewpoints of its own; it counts as that far.
+  change_samples_ = every_nth(targets_.points, kChangeSamples);
+  const double change = double(planning::surface_change({&previous_samples_, &previous_bvh_}, {&change_samples_, &bvh_},
+                                                        config_.planner.viewpoints.viewing_distance));
+  previous_bvh_ = bvh_;
+  previous_samples_.swap(change_samples_);
   change_m_.store(change, std::memory_order_relaxed);
   predictions_.fetch_add(1, std::memory_order_relaxed);
 }

@@ -157,7 +157,8 @@ class ScanLoop {
   planning::TriangleBvh bvh_;
   planning::CoverageTargets targets_;
   planning::CoverageTargets completion_targets_;  // targets_ less the bottom along the ground
-  std::vector<Eigen::Vector3f> previous_points_;
+  planning::TriangleBvh previous_bvh_;             // the prediction before mesh_, for its movement
+  std::vector<Eigen::Vector3f> previous_samples_, change_samples_;
   std::vector<perception::SegmentedFrame> coverage_frames_;
   std::uint64_t prediction_id_ = 0, last_frame_ = 0;
   bool frames_seen_ = false;

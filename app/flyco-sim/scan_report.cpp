@@ -103,7 +103,7 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
       {"Information completeness", fixed(100 * r.completeness, 1) + " % of " + std::to_string(r.surface_cells) + " cells (0.05 m)"},
       {"Delivered images", std::to_string(r.images) + " (" + fixed(double(r.image_bytes) / 1e6, 1) + " MB)"},
       {"Last prediction's shape completeness", fixed(100 * r.final_prediction, 1) + " %"},
-      {"Predicted surface movement, one prediction to the next", std::isnan(r.prediction_change_m) ? std::string("none") : fixed(r.prediction_change_m, 2) + " m (median chamfer distance)"},
+      {"Predicted surface movement, one prediction to the next", std::isnan(r.prediction_change_m) ? std::string("none") : fixed(r.prediction_change_m, 2) + " m (median mean distance between the two surfaces)"},
       {"Onboard coverage estimate", fixed(100 * r.onboard_estimate, 1) + " % of the predicted surface"},
       {"Closest approach to any object", closest_text(r.min_clearance)},
       {"Viewpoints flown through", std::to_string(ls.viewpoints_passed) + " (" + std::to_string(ls.unreachable.total) + " given up; local planner braked " +

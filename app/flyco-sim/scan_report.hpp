@@ -29,7 +29,7 @@ struct ScanReport {
   double camera_seen = 0;        // share of the surface the camera saw once (live evaluator)
   double onboard_estimate = 0;   // the mission's own coverage of its predicted surface
   double final_prediction = 0;   // shape completeness of the last prediction
-  // m, median chamfer distance between successive predictions (NaN: fewer than two): how far
+  // m, median of planning::surface_change between successive predictions (NaN: fewer than two): how far
   // the predicted surface moves from one second to the next.
   double prediction_change_m = std::nan("");
   // m, to any object while airborne; NaN: never airborne. The search stops at

@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "flyco/planning/surface_change.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flyco::planning {
+namespace {
+
+// Mean distance of `samples` to the surface `to`, each capped.
+double mean_distance_to(const std::vector<Eigen::Vector3f>& samples, const TriangleBvh& to, float cap) {
+  double sum = 0;
+  for (const Eigen::Vector3f& p : samples) sum += double(std::min(to.closest(p, cap).distance, cap));
+  return sum / double(samples.size());
+}
+
+bool usable(const SampledSurface& s) {
+  return s.samples != nullptr && s.triangles != nullptr && !s.samples->empty() && !s.triangles->empty();
+}
+
+}  // namespace
+
+float surface_change(const SampledSurface& a, const SampledSurface& b, float cap) {
+  if (!usable(a) || !usable(b) || !(cap > 0)) return std::nanf("");
+  return float(0.5 * (mean_distance_to(*a.samples, *b.triangles, cap) + mean_distance_to(*b.samples, *a.triangles, cap)));
+}
+
+}  // namespace flyco::planning
