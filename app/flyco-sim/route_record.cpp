@@ -19,6 +19,9 @@ void RouteRecord::add(platform::Nanos now, const planning::GlobalPlan& plan, con
   c.reused = std::uint32_t(plan.stats.reused);
   c.groups = std::uint32_t(plan.route.groups.size());
   c.matched = std::uint32_t(plan.stats.matched);
+  c.surface_targets = std::uint32_t(plan.stats.surface_targets);
+  c.open_targets = std::uint32_t(plan.stats.targets);
+  c.coverable_targets = std::uint32_t(plan.stats.coverable);
   c.drone = drone;
   if (!plan.route.order.empty()) c.first_viewpoint = plan.viewpoints[plan.route.order.front()].position;
   c.route_time_s = float(plan.route.flight_time);
@@ -45,7 +48,7 @@ RouteRecord::LeadCounts RouteRecord::lead_counts() const {
 platform::Status RouteRecord::write_csv(const std::filesystem::path& file) const {
   std::ofstream out(file);
   out << "t_s,viewpoints,reused,groups,matched,drone_x,drone_y,drone_z,first_viewpoint_x,first_viewpoint_y,first_viewpoint_z,"
-         "route_time_s,previous_first_at,lead\n";
+         "route_time_s,previous_first_at,lead,surface_targets,open_targets,coverable_targets\n";
   for (const Cycle& c : cycles_) {
     out << c.t_s << ',' << c.viewpoints << ',' << c.reused << ',' << c.groups << ',' << c.matched << ',' << c.drone.x() << ','
         << c.drone.y() << ',' << c.drone.z() << ',';
@@ -53,7 +56,8 @@ platform::Status RouteRecord::write_csv(const std::filesystem::path& file) const
       out << c.first_viewpoint.x() << ',' << c.first_viewpoint.y() << ',' << c.first_viewpoint.z();
     else
       out << ",,";
-    out << ',' << c.route_time_s << ',' << c.previous_first_at << ',' << planning::to_string(c.lead) << '\n';
+    out << ',' << c.route_time_s << ',' << c.previous_first_at << ',' << planning::to_string(c.lead) << ',' << c.surface_targets << ','
+        << c.open_targets << ',' << c.coverable_targets << '\n';
   }
   out.close();
   if (!out) return platform::Status::error("routes record: cannot write " + file.string());

@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -61,6 +63,23 @@ TEST(FlycoSimMission, FliesTheSmallSceneLandsAndDelivers) {
   for (std::size_t at = images.find(".jpg\n"); at != std::string::npos; at = images.find(".jpg\n", at + 1)) ++entries;
   EXPECT_EQ(double(entries), number_after(report, "images")) << "one model entry per delivered image";
   EXPECT_NE(read(out / "report.md").find("![completeness](plots/completeness.png)"), std::string::npos);
+  // routes.csv: each planning cycle's targets on the predicted surface, the open ones among them.
+  std::istringstream routes(read(out / "routes.csv"));
+  std::string header, row;
+  std::getline(routes, header);
+  EXPECT_NE(header.find(",lead,surface_targets,open_targets,coverable_targets"), std::string::npos) << header;
+  std::size_t cycles = 0;
+  while (std::getline(routes, row)) {
+    std::vector<double> column;
+    std::istringstream fields(row);
+    for (std::string f; std::getline(fields, f, ',');) column.push_back(f.empty() ? -1.0 : std::atof(f.c_str()));
+    ASSERT_EQ(column.size(), 17U) << row;
+    EXPECT_GT(column[14], 0) << row;
+    EXPECT_LE(column[15], column[14]) << row;
+    EXPECT_LE(column[16], column[15]) << row;
+    ++cycles;
+  }
+  EXPECT_GT(cycles, 10U);
   fs::remove_all(out);
   fs::remove(log);
 }

@@ -76,6 +76,7 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
   }
   ViewpointSet set = generate_viewpoints(problem, config_.viewpoints, with_history ? &previous : nullptr);
   out.stats.viewpoints_ms = elapsed_ms(t);
+  out.stats.surface_targets = targets.points.size();
   out.stats.targets = set.targets;
   out.stats.coverable = set.coverable;
   out.stats.reused = std::size_t(std::count(set.reused.begin(), set.reused.end(), 1));

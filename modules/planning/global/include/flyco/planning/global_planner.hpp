@@ -55,7 +55,8 @@ struct CycleStats {
   double grouping_ms = 0;    // skeleton and groups
   double route_ms = 0;       // matching and both ATSP levels
   double total_ms = 0;
-  std::size_t targets = 0, coverable = 0;
+  std::size_t surface_targets = 0;  // coverage targets on the whole mesh
+  std::size_t targets = 0, coverable = 0;  // of those, not yet observed; of those, seen by a safe candidate
   std::size_t reused = 0;   // viewpoints carried over from the last cycle
   std::size_t matched = 0;  // leading groups matched to the last sequence
   LeadOutcome lead = LeadOutcome::kNoLead;  // the last route's first viewpoint, this cycle
