@@ -24,7 +24,7 @@ MissionParams::MissionParams() {
   b.add_double("coverage_threshold", config.coverage_threshold, d.coverage_threshold, 0.05, 1.0, "",
                "Share of the predicted surface seen at which scanning may end (with the prediction settled).");
   b.add_double("settled_change_m", config.settled_change_m, d.settled_change_m, 0.0, 10.0, "m",
-               "Chamfer distance between successive predictions below which the prediction counts as unchanged.");
+               "Mean distance between successive predicted surfaces below which the prediction counts as unchanged.");
   b.add_int("settled_predictions", config.settled_predictions, d.settled_predictions, 1, 100, "predictions",
                "Successive unchanged predictions after which the prediction counts as settled.");
   b.add_double("nothing_reachable_s", config.nothing_reachable_s, d.nothing_reachable_s, 0.0, 600.0, "s",

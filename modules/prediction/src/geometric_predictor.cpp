@@ -505,7 +505,15 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
   // faceted patch by up to a cell, which is more than the scores' tolerance.
   snap_to_observed(r, snap_points, std::span<Eigen::Vector3f>(out.points).subspan(r.points.size()), cell);
   stats_.ms_densify = lap();
-  // The planner's mesh: coarser copies of the solid until it fits the triangle budget.
+  // The planner's mesh: the solid closed over openings no viewpoint fits through (a cube of
+  // 2 * reach + 1 cells about as wide as the opening), then coarser copies until it fits the
+  // triangle budget.
+  const int reach = int(std::lround((config_.planning_min_opening / (double(cell) * r.normalisation.scale) - 1.0) / 2.0));
+  if (reach > 0 && (stats_.opening_filled = close_narrow_openings(solid_, reach, reached_, near_, stack_)) > 0) {
+    fill_diagonal_squares(solid_);
+    mesh_solid(solid_, mesh_, {}, &mesher_);
+    snap_mesh_to_observed(r, snap_points, mesh_, cell);
+  }
   VoxelGrid coarse;
   for (int factor = 2; mesh_.triangles.size() > config_.max_mesh_triangles && factor <= 6; ++factor) {
     pool(solid_, factor, coarse);

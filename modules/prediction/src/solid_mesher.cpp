@@ -94,6 +94,86 @@ std::size_t fill_enclosed_cavities(VoxelGrid& s, std::vector<std::uint8_t>& reac
   return filled;
 }
 
+namespace {
+
+// Grows the nonzero cells of `mask` (nx x ny x nz, row-major like VoxelGrid) by `reach` cells
+// along each axis in turn: a cube, in three passes of a running count. `line` is one axis's
+// copy of the values before its pass.
+void dilate_by_cube(std::vector<std::uint8_t>& mask, int nx, int ny, int nz, int reach, std::vector<std::uint8_t>& line) {
+  const int size[3] = {nx, ny, nz};
+  const std::size_t stride[3] = {1, std::size_t(nx), std::size_t(nx) * std::size_t(ny)};
+  for (int axis = 0; axis < 3; ++axis) {
+    const int n = size[axis];
+    const int a = axis == 0 ? 1 : 0, b = axis == 2 ? 1 : 2;  // the other two axes
+    line.resize(std::size_t(n));
+    for (int v = 0; v < size[b]; ++v) {
+      for (int u = 0; u < size[a]; ++u) {
+        const std::size_t base = std::size_t(u) * stride[a] + std::size_t(v) * stride[b];
+        for (int t = 0; t < n; ++t) line[std::size_t(t)] = mask[base + std::size_t(t) * stride[axis]];
+        // count: set cells of line within [t - reach, t + reach].
+        int count = 0;
+        for (int t = 0; t <= std::min(reach, n - 1); ++t) count += line[std::size_t(t)] != 0;
+        for (int t = 0; t < n; ++t) {
+          mask[base + std::size_t(t) * stride[axis]] = count > 0 ? 1 : 0;
+          if (t + reach + 1 < n) count += line[std::size_t(t + reach + 1)] != 0;
+          if (t - reach >= 0) count -= line[std::size_t(t - reach)] != 0;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::size_t close_narrow_openings(VoxelGrid& s, int reach, std::vector<std::uint8_t>& outside, std::vector<std::uint8_t>& near,
+                                  std::vector<std::size_t>& stack) {
+  if (reach <= 0 || s.value.empty()) return 0;
+  // Worked on a copy padded with reach + 1 empty cells on every side: beyond the box is open
+  // sky, and a box drawn tight around the target must not keep the cube from its walls.
+  const int pad = reach + 1;
+  const int px = s.nx + 2 * pad, py = s.ny + 2 * pad, pz = s.nz + 2 * pad;
+  auto padded = [&](int i, int j, int k) { return (std::size_t(k + pad) * std::size_t(py) + std::size_t(j + pad)) * std::size_t(px) + std::size_t(i + pad); };
+  near.assign(std::size_t(px) * std::size_t(py) * std::size_t(pz), 0);
+  for (int k = 0; k < s.nz; ++k)
+    for (int j = 0; j < s.ny; ++j)
+      for (int i = 0; i < s.nx; ++i) near[padded(i, j, k)] = s.at(i, j, k) != 0 ? 1 : 0;
+  // Where the cube's centre may be: no solid cell within `reach` along any axis.
+  std::vector<std::uint8_t> line;
+  dilate_by_cube(near, px, py, pz, reach, line);
+  // Every centre reachable from the padded border.
+  VoxelGrid shape;  // only for its neighbour walk
+  shape.nx = px;
+  shape.ny = py;
+  shape.nz = pz;
+  outside.assign(near.size(), 0);
+  stack.clear();
+  auto seed = [&](std::size_t idx) {
+    if (near[idx] == 0 && outside[idx] == 0) {
+      outside[idx] = 1;
+      stack.push_back(idx);
+    }
+  };
+  seed(0);  // a corner of the padding: the padding is one connected shell of free centres
+  while (!stack.empty()) {
+    const std::size_t idx = stack.back();
+    stack.pop_back();
+    shape.for_each_face_neighbour(idx, seed);
+  }
+  // What the cube touches from there.
+  dilate_by_cube(outside, px, py, pz, reach, line);
+  std::size_t filled = 0;
+  for (int k = 0; k < s.nz; ++k)
+    for (int j = 0; j < s.ny; ++j)
+      for (int i = 0; i < s.nx; ++i) {
+        std::uint8_t& cell = s.at(i, j, k);
+        if (cell == 0 && outside[padded(i, j, k)] == 0) {
+          cell = 1;
+          ++filled;
+        }
+      }
+  return filled;
+}
+
 void mesh_solid(const VoxelGrid& s, SolidMesh& out, const SolidMesherConfig& config, SolidMesherScratch* scratch) {
   SolidMesherScratch local;
   SolidMesherScratch& w = scratch != nullptr ? *scratch : local;

@@ -62,12 +62,12 @@ TEST(MissionStateMachine, KeepsScanningWhileThePredictionStillChanges) {
   predict(h, 0.99, std::nan(""));
   for (int i = 0; i < 10; ++i) predict(h, 0.99, 2.0);  // covered, but the shape keeps moving
   EXPECT_EQ(h.sm.state(), MissionState::kScanning);
-  predict(h, 0.99, 0.2);
+  predict(h, 0.99, 0.1);
   predict(h, 0.99, 2.0);  // a change resets the run
-  predict(h, 0.99, 0.2);
-  predict(h, 0.99, 0.2);
+  predict(h, 0.99, 0.1);
+  predict(h, 0.99, 0.1);
   EXPECT_EQ(h.sm.state(), MissionState::kScanning);
-  predict(h, 0.99, 0.2);
+  predict(h, 0.99, 0.1);
   EXPECT_EQ(h.sm.state(), MissionState::kReturning);
   EXPECT_EQ(h.sm.outcome(), Reason::kScanComplete);
 }

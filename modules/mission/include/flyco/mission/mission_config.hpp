@@ -12,7 +12,11 @@ struct MissionConfig {
   // Completion (issue: "the predicted surface is covered to a threshold and the prediction has
   // stopped changing, or nothing reachable is left to see").
   double coverage_threshold = 0.95;   // share of the predicted surface seen
-  double settled_change_m = 0.5;      // change between successive predictions counted as none
+  // Change between successive predictions counted as none: planning::surface_change, the mean
+  // distance between the two surfaces (an unchanged one reads 0). Below the camera record's
+  // 0.35 m cell, so that a settled prediction keeps the marks of what was seen; on the default
+  // scene ours reads 0.05 / 0.12 / 0.23 m (p10 / median / p90) mid-scan.
+  double settled_change_m = 0.2;
   std::int64_t settled_predictions = 3;  // that many successive unchanged predictions: settled
   double nothing_reachable_s = 5;     // no viewpoint left for this long (rides out a replan)
   double target_search_s = 60;        // scanning without the target in the map for this long: return

@@ -51,6 +51,11 @@ struct GeometricPredictorConfig {
   double depth_per_width = 1.5;     // hidden depth behind a surface per unit of its seen width
   double floater_share = 0.02;      // of the solid; smaller pieces without observations go
   std::size_t max_mesh_triangles = 20000;  // for the planner
+  // m: the planner's mesh is closed over openings narrower than this (close_narrow_openings),
+  // so that rooms the LiDAR saw through a window or door are not surface to scan. 2 m: a
+  // viewpoint keeps the global planner's 1 m safe distance from the surface, so it fits through
+  // no narrower. The dense output points keep the rooms. 0: off.
+  double planning_min_opening = 2.0;
   std::uint32_t seed = 1;           // mesh sampling
   int carving_rounds = 2;           // of carving surface an observer saw through
   float snap_radius_spacings = 5;   // plane fits for snapping span this many observed spacings
@@ -64,7 +69,7 @@ struct GeometricPredictionStats {
   int cells[3] = {0, 0, 0};
   float cell = 0;                // normalised
   std::size_t prior_cells = 0, free_carved = 0, map_free_carved = 0, silhouette_carved = 0, depth_carved = 0, observed_cells = 0;
-  std::size_t rays = 0, rays_blocked = 0, floaters_removed = 0, cavity_filled = 0, solid_cells = 0, seen_but_empty = 0, visibility_carved = 0;
+  std::size_t rays = 0, rays_blocked = 0, floaters_removed = 0, cavity_filled = 0, opening_filled = 0, solid_cells = 0, seen_but_empty = 0, visibility_carved = 0;
   int mesh_pooling = 1;
   float ms_prior = 0, ms_free_space = 0, ms_silhouettes = 0, ms_cleanup = 0, ms_mesh_and_visibility = 0, ms_densify = 0;
 };
@@ -103,7 +108,7 @@ class GeometricPredictor final : public Predictor {
   SolidMesh mesh_;
   SolidMesherScratch mesher_;
   std::vector<std::int32_t> label_;
-  std::vector<std::uint8_t> reached_;
+  std::vector<std::uint8_t> reached_, near_;
   std::vector<std::size_t> stack_;
 };
 

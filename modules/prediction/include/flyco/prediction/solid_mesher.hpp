@@ -39,6 +39,16 @@ std::size_t fill_diagonal_squares(VoxelGrid& solid);
 // many; `reached` and `stack` are working memory.
 std::size_t fill_enclosed_cavities(VoxelGrid& solid, std::vector<std::uint8_t>& reached, std::vector<std::size_t>& stack);
 
+// Fills the empty cells that a cube of (2 * reach + 1) cells cannot get to from the box's
+// outside through empty cells, nor touch from where it can: a room seen through a window, a
+// hall through a door narrower than the cube, the innermost corner of a nook. This is a
+// morphological closing of the solid, for the planner's mesh: a viewpoint, which keeps its
+// safe distance from the surface, cannot enter such space, and cameras outside see no more of
+// its inner walls than of a closed facade. Returns how many cells it filled; `outside`, `near`
+// and `stack` are working memory.
+std::size_t close_narrow_openings(VoxelGrid& solid, int reach, std::vector<std::uint8_t>& outside, std::vector<std::uint8_t>& near,
+                                  std::vector<std::size_t>& stack);
+
 // Working memory of mesh_solid, kept by a caller that meshes often so that the megabyte-size
 // buffers are not allocated (and page-faulted in) every time.
 struct SolidMesherScratch {
