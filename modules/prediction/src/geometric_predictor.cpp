@@ -508,7 +508,8 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
   // The planner's mesh: the solid closed over openings no viewpoint fits through (a cube of
   // 2 * reach + 1 cells about as wide as the opening), then coarser copies until it fits the
   // triangle budget.
-  const int reach = int(std::lround((config_.planning_min_opening / (double(cell) * r.normalisation.scale) - 1.0) / 2.0));
+  const double opening_cells = config_.planning_min_opening / (double(cell) * r.normalisation.scale);
+  const int reach = std::isfinite(opening_cells) && opening_cells > 1 ? int(std::lround((opening_cells - 1.0) / 2.0)) : 0;
   if (reach > 0 && (stats_.opening_filled = close_narrow_openings(solid_, reach, reached_, near_, stack_)) > 0) {
     fill_diagonal_squares(solid_);
     mesh_solid(solid_, mesh_, {}, &mesher_);
