@@ -21,13 +21,6 @@ constexpr std::size_t kChangeSamples = 2000;  // samples of each prediction's su
 // m: the local planner's given_up_radius, for the baselines' goals it gave up.
 const float kGivenUpRadius = float(planning::LocalPlannerConfig{}.given_up_radius);
 constexpr float kBottomBand = 0.5F;          // m above the prediction's lowest point: faces down there lie on the ground
-
-std::vector<Eigen::Vector3f> every_nth(const std::vector<Eigen::Vector3f>& points, std::size_t n) {
-  std::vector<Eigen::Vector3f> out;
-  const std::size_t stride = std::max<std::size_t>(1, points.size() / n);
-  for (std::size_t i = 0; i < points.size(); i += stride) out.push_back(points[i]);
-  return out;
-}
 }  // namespace
 
 ScanLoop::ScanLoop(ScanLoopConfig config, prediction::PredictionLink& link, perception::SegmentedFrameBuffer& frames)
@@ -114,7 +107,7 @@ void ScanLoop::take_prediction(const prediction::PublishedPrediction& p) {
   // How far it moved: samples of each surface against the other's triangles, so that a surface
   // that stayed reads 0 however the two were sampled. A part farther than a viewing distance
   // from the other surface needs viewpoints of its own; it counts as that far.
-  change_samples_ = every_nth(targets_.points, kChangeSamples);
+  planning::thin_samples(targets_.points, kChangeSamples, change_samples_);
   const double change = double(planning::surface_change({&previous_samples_, &previous_bvh_}, {&change_samples_, &bvh_},
                                                         config_.planner.viewpoints.viewing_distance));
   previous_bvh_ = bvh_;

@@ -318,7 +318,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
           const planning::GlobalPathPoint* next = next_viewpoint(runner.routes(), local_stats, flown_route);
           if (next != nullptr) timeline << "," << flown_route.cycle << "," << next->x << "," << next->y << "," << next->z;
           else timeline << "," << flown_route.cycle << ",,,";
-          // Chamfer distance (m) of the newest prediction to the one before: how far the surface moves.
+          // How far (m) the newest predicted surface moved from the one before (planning::surface_change).
           if (std::isfinite(f.prediction_change_m)) timeline << "," << f.prediction_change_m;
           else timeline << ",";
           // The local planner's running counts, to tell a slow leg's replans from its failures.

@@ -26,13 +26,6 @@ struct Pair {
   std::vector<Eigen::Vector3f> before_samples, after_samples;
 };
 
-std::vector<Eigen::Vector3f> thinned(const std::vector<Eigen::Vector3f>& points, std::size_t n) {
-  std::vector<Eigen::Vector3f> out;
-  const std::size_t stride = std::max<std::size_t>(1, points.size() / n);
-  for (std::size_t i = 0; i < points.size(); i += stride) out.push_back(points[i]);
-  return out;
-}
-
 const Pair& fire_station() {
   static const Pair pair = [] {
     Pair p;
@@ -45,8 +38,8 @@ const Pair& fire_station() {
     p.before_bvh.build(p.before);
     p.after_bvh.build(p.after);
     // The scan loop's sampling: its planning targets (0.35 m), thinned to 2000.
-    p.before_samples = thinned(planning::sample_surface(p.before, 0.35F).points, 2000);
-    p.after_samples = thinned(planning::sample_surface(p.after, 0.35F).points, 2000);
+    planning::thin_samples(planning::sample_surface(p.before, 0.35F).points, 2000, p.before_samples);
+    planning::thin_samples(planning::sample_surface(p.after, 0.35F).points, 2000, p.after_samples);
     return p;
   }();
   return pair;

@@ -70,5 +70,16 @@ TEST(SurfaceChange, NothingToCompareIsNotANumber) {
   EXPECT_TRUE(std::isnan(surface_change(box.view(), box.view(), 0.0F)));
 }
 
+TEST(SurfaceChange, ThinnedSamplesAreEveryKthFromTheFirst) {
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < 10; ++i) points.emplace_back(float(i), 0, 0);
+  std::vector<Eigen::Vector3f> out{Eigen::Vector3f::Constant(99)};  // what was there goes
+  thin_samples(points, 3, out);
+  ASSERT_EQ(out.size(), 4U);
+  for (std::size_t k = 0; k < out.size(); ++k) EXPECT_EQ(out[k].x(), float(3 * k));
+  thin_samples(points, 50, out);
+  EXPECT_EQ(out.size(), points.size()) << "asking for more than there are gives them all";
+}
+
 }  // namespace
 }  // namespace flyco::planning

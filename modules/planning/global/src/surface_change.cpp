@@ -25,4 +25,10 @@ float surface_change(const SampledSurface& a, const SampledSurface& b, float cap
   return float(0.5 * (mean_distance_to(*a.samples, *b.triangles, cap) + mean_distance_to(*b.samples, *a.triangles, cap)));
 }
 
+void thin_samples(const std::vector<Eigen::Vector3f>& points, std::size_t n, std::vector<Eigen::Vector3f>& out) {
+  out.clear();
+  const std::size_t stride = std::max<std::size_t>(1, n > 0 ? points.size() / n : points.size());
+  for (std::size_t i = 0; i < points.size(); i += stride) out.push_back(points[i]);
+}
+
 }  // namespace flyco::planning

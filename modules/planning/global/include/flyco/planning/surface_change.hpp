@@ -27,4 +27,8 @@ struct SampledSurface {
 // weighs by its size, not by how far away it is. NaN when either side is empty.
 float surface_change(const SampledSurface& a, const SampledSurface& b, float cap);
 
+// About n of `points`, every k-th from the first, into `out` (its capacity kept): the samples a
+// surface is measured by, spread over the sampling's order.
+void thin_samples(const std::vector<Eigen::Vector3f>& points, std::size_t n, std::vector<Eigen::Vector3f>& out);
+
 }  // namespace flyco::planning
