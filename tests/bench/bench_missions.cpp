@@ -5,17 +5,25 @@
 // the ratios against the better other method and the upper bound, every run as CSV, and a plot.
 //
 //   bench_missions [--setting quick|full] [--seeds N] [--scenes a,b] [--methods a,b] [--jobs N]
-//                  [--max-scan S] [--lidar-mount upright|inverted] [--out DIR] [--manifest FILE]
+//                  [--max-scan S] [--lidar-mount upright|inverted] [--out DIR] [--manifest FILE] [--resume]
 //
 // Methods: ours, upper-bound (the true closed mesh as the prediction), two-stage (the Plan3D
 // paradigm: lawnmower, ground-truth pick, one offline coverage plan), explore-z1 / explore-z2 (the
 // Star-Searcher paradigm: frontier exploration of a tight or loose box), and the paper's planning
 // ablations: no-consistency, synchronous (global and local planning serial), free-viewpoints. quick = 5 seeds, full = 20 (seeds 1..N).
+//
+// Runs go seed by seed (every scene and method of seed 1, then seed 2, ...) and the table is
+// rewritten after each one, so a benchmark stopped part way leaves a table of whole seeds so far.
+// --resume keeps a run already in --out when it was flown by the same flyco-sim binary (a hash of
+// the file) with the same arguments: on a 2-core machine the quick setting takes several sittings.
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -24,6 +32,11 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
@@ -41,7 +54,8 @@ struct Run {
   std::string scene, method;
   int seed = 0;
   fs::path out;
-  bool ran = false, success = false;
+  std::vector<std::string> args;  // flyco-sim's arguments, without the binary
+  bool ran = false, reused = false, success = false;
   double flight_s = NAN, completeness = NAN, wall_s = NAN;
   std::string result;
 };
@@ -54,6 +68,7 @@ struct Options {
   std::string lidar_mount;  // empty: each scene's own
   fs::path out = "mission-benchmark";
   fs::path manifest = fs::path(FLYCO_SOURCE_DIR) / "tests/bench/missions/scenes.toml";
+  bool resume = false;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -67,6 +82,10 @@ std::vector<std::string> split(const std::string& s) {
 bool parse(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--resume") {
+      o.resume = true;
+      continue;
+    }
     if (i + 1 >= argc) {
       std::fprintf(stderr, "bench_missions: %s needs a value\n", a.c_str());
       return false;
@@ -131,15 +150,76 @@ bool load_manifest(const fs::path& path, std::vector<SceneEntry>& out) {
   return true;
 }
 
-std::string flags(const std::string& method, const SceneEntry& scene) {
-  if (method == "upper-bound") return " --true-mesh '" + scene.true_mesh.string() + "'";
-  if (method == "two-stage") return " --two-stage";
-  if (method == "explore-z1") return " --explore z1";
-  if (method == "explore-z2") return " --explore z2";
-  if (method == "no-consistency") return " --no-consistency";
-  if (method == "free-viewpoints") return " --free-viewpoints";
-  if (method == "synchronous") return " --synchronous";
-  return "";
+// flyco-sim's arguments for one run; passed as a vector, so no path is ever parsed by a shell.
+std::vector<std::string> sim_arguments(const Run& r, const SceneEntry& scene, const Options& opt) {
+  char scan[32];
+  std::snprintf(scan, sizeof scan, "%g", opt.max_scan);
+  std::vector<std::string> a{"--scene", scene.file.string(), "--seed", std::to_string(r.seed), "--max-scan", scan};
+  if (r.method == "upper-bound") a.insert(a.end(), {"--true-mesh", scene.true_mesh.string()});
+  if (r.method == "two-stage") a.push_back("--two-stage");
+  if (r.method == "explore-z1") a.insert(a.end(), {"--explore", "z1"});
+  if (r.method == "explore-z2") a.insert(a.end(), {"--explore", "z2"});
+  if (r.method == "no-consistency") a.push_back("--no-consistency");
+  if (r.method == "free-viewpoints") a.push_back("--free-viewpoints");
+  if (r.method == "synchronous") a.push_back("--synchronous");
+  if (!opt.lidar_mount.empty()) a.insert(a.end(), {"--lidar-mount", opt.lidar_mount});
+  a.insert(a.end(), {"--out", r.out.string()});
+  return a;
+}
+
+// Runs `binary args...` in `cwd` (empty: ours) with stdout and stderr into `log`; returns its exit
+// status, or -1 when it could not be started. posix_spawn, not std::system: no shell ever parses a path.
+int spawn_and_wait(const std::string& binary, const std::vector<std::string>& args, const fs::path& log, const fs::path& cwd = {}) {
+  std::vector<char*> argv;
+  std::string bin = binary;
+  argv.push_back(bin.data());
+  std::vector<std::string> copy = args;
+  for (std::string& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
+  pid_t pid = 0;
+  const int err = posix_spawnp(&pid, bin.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (err != 0) {
+    std::fprintf(stderr, "bench_missions: cannot start %s: %s\n", bin.c_str(), std::strerror(err));
+    return -1;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// FNV-1a over the binary's bytes: names the build a run was flown with, so --resume never mixes
+// results of two builds in one table.
+std::string file_fingerprint(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::uint64_t h = 1469598103934665603ull;
+  std::vector<char> buf(1 << 20);
+  while (in.read(buf.data(), std::streamsize(buf.size())) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) h = (h ^ std::uint8_t(buf[std::size_t(i)])) * 1099511628211ull;
+    if (!in) break;
+  }
+  char hex[24];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+nlohmann::json run_stamp(const Run& r, const std::string& fingerprint) { return {{"flyco_sim_fnv1a", fingerprint}, {"args", r.args}}; }
+
+// True when `r.out` holds a finished run of this build with these arguments.
+bool already_flown(const Run& r, const std::string& fingerprint) {
+  std::ifstream in(r.out / "bench_run.json");
+  if (!in || !fs::exists(r.out / "report.json")) return false;
+  try {
+    return nlohmann::json::parse(in) == run_stamp(r, fingerprint);
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
 }
 
 void read_report(Run& r) {
@@ -183,71 +263,28 @@ std::string cell(const Summary& s, double scale, int digits) {
   return buf;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options opt;
-  if (!parse(argc, argv, opt)) return 2;
-  std::vector<SceneEntry> scenes;
-  if (!load_manifest(opt.manifest, scenes)) return 2;
-  if (!opt.scenes.empty()) {
-    std::vector<SceneEntry> chosen;
-    for (const std::string& n : opt.scenes) {
-      const auto it = std::find_if(scenes.begin(), scenes.end(), [&](const SceneEntry& e) { return e.name == n; });
-      if (it == scenes.end()) return std::fprintf(stderr, "bench_missions: no scene '%s' in %s\n", n.c_str(), opt.manifest.c_str()), 2;
-      chosen.push_back(*it);
-    }
-    scenes = chosen;
-  }
-  std::vector<Run> runs;
-  for (const SceneEntry& s : scenes)
-    for (const std::string& m : opt.methods)
-      for (int seed = 1; seed <= opt.seeds; ++seed) {
-        Run r;
-        r.scene = s.name;
-        r.method = m;
-        r.seed = seed;
-        r.out = opt.out / s.name / m / ("seed-" + std::to_string(seed));
-        runs.push_back(r);
-      }
-  std::printf("bench_missions: %zu runs (%zu scenes x %zu methods x %d seeds), %d at a time\n", runs.size(), scenes.size(),
-              opt.methods.size(), opt.seeds, opt.jobs);
-
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex print;
-  const auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < runs.size();) {
-      Run& r = runs[i];
-      const SceneEntry& scene = *std::find_if(scenes.begin(), scenes.end(), [&](const SceneEntry& e) { return e.name == r.scene; });
-      fs::create_directories(r.out);
-      const std::string command = std::string(FLYCO_SIM_BINARY) + " --scene '" + scene.file.string() + "' --seed " + std::to_string(r.seed) +
-                                  " --max-scan " + std::to_string(opt.max_scan) + flags(r.method, scene) +
-                                  (opt.lidar_mount.empty() ? std::string() : " --lidar-mount " + opt.lidar_mount) + " --out '" + r.out.string() +
-                                  "' > '" + (r.out / "flyco-sim.log").string() + "' 2>&1";
-      (void)std::system(command.c_str());
-      read_report(r);
-      std::lock_guard<std::mutex> lock(print);
-      std::printf("  [%zu/%zu] %-14s %-16s seed %2d: %s, %.1f s, completeness %.1f %%\n", done.fetch_add(1) + 1, runs.size(), r.scene.c_str(),
-                  r.method.c_str(), r.seed, r.ran ? r.result.c_str() : "no report", r.flight_s, 100 * r.completeness);
-      std::fflush(stdout);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int j = 0; j < opt.jobs; ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-
+// runs.csv and table.md from the runs flown so far; called after every run, so that a benchmark
+// stopped part way still leaves its table. A cell counts only the seeds that were flown.
+void write_outputs(const std::vector<Run>& runs, const std::vector<SceneEntry>& scenes, const Options& opt, const std::string& fingerprint) {
   fs::create_directories(opt.out);
+  std::size_t flown = 0;
   {
-    std::ofstream csv(opt.out / "runs.csv");
+    std::ofstream csv(opt.out / "runs.csv.part");
     csv << "scene,method,seed,result,success,flight_time_s,completeness,wall_s\n";
-    for (const Run& r : runs)
-      csv << r.scene << "," << r.method << "," << r.seed << "," << (r.ran ? r.result : "no report") << "," << (r.success ? 1 : 0) << ","
-          << r.flight_s << "," << r.completeness << "," << r.wall_s << "\n";
+    for (const Run& r : runs) {
+      if (!r.ran) continue;
+      ++flown;
+      csv << r.scene << "," << r.method << "," << r.seed << "," << r.result << "," << (r.success ? 1 : 0) << "," << r.flight_s << ","
+          << r.completeness << "," << r.wall_s << "\n";
+    }
   }
-  std::ofstream md(opt.out / "table.md");
+  fs::rename(opt.out / "runs.csv.part", opt.out / "runs.csv");
+  std::ofstream md(opt.out / "table.md.part");
   md << "# Mission benchmark (" << opt.seeds << " seeds, scan limit " << opt.max_scan << " s, LiDAR "
-     << (opt.lidar_mount.empty() ? std::string("as each scene mounts it") : opt.lidar_mount) << ")\n\nFlight time (s) and information completeness (%): mean ± std [min, max] "
-     << "over the successful runs; success = landed, no contact within 0.55 m, within 1500 s.\n\n"
+     << (opt.lidar_mount.empty() ? std::string("as each scene mounts it") : opt.lidar_mount) << ")\n\n"
+     << flown << " of " << runs.size() << " runs flown (flyco-sim build " << fingerprint << ", FNV-1a of the binary).\n\n"
+     << "Flight time (s) and information completeness (%): mean ± std [min, max] over the successful runs; success = landed, no "
+        "contact within 0.55 m, within 1500 s, out of the seeds flown.\n\n"
      << "| scene | method | flight time (s) | completeness (%) | success | vs ours (time) |\n|---|---|---|---|---|---|\n";
   for (const SceneEntry& s : scenes) {
     std::map<std::string, Summary> time_of;
@@ -255,7 +292,7 @@ int main(int argc, char** argv) {
       std::vector<double> t, c;
       int ok = 0, n = 0;
       for (const Run& r : runs) {
-        if (r.scene != s.name || r.method != m) continue;
+        if (r.scene != s.name || r.method != m || !r.ran) continue;
         ++n;
         if (!r.success) continue;
         ++ok;
@@ -277,7 +314,11 @@ int main(int argc, char** argv) {
   md << "\n'vs ours' is the method's mean flight time over ours (above 1: ours is faster; for the upper bound, ours is within "
         "1/x - 1 of it).\n";
   md.close();
-  // One plot: completeness against flight time, a point per run, per method.
+  fs::rename(opt.out / "table.md.part", opt.out / "table.md");
+}
+
+// One plot: completeness against flight time, a point per run, per method.
+void plot_runs(const Options& opt) {
   {
     std::ofstream gp(opt.out / "plot.gp");
     gp << "set datafile separator ','\nset terminal pngcairo size 900,600 font 'sans,10'\nset output 'runs.png'\nset grid\n"
@@ -287,8 +328,75 @@ int main(int argc, char** argv) {
          << " ps 1.2 title '" << opt.methods[i] << "'";
     gp << "\n";
   }
-  const std::string plot = "cd '" + opt.out.string() + "' && gnuplot plot.gp > gnuplot.log 2>&1";
-  if (std::system(plot.c_str()) != 0) std::fprintf(stderr, "bench_missions: gnuplot failed (see %s/gnuplot.log)\n", opt.out.c_str());
+  if (spawn_and_wait("gnuplot", {"plot.gp"}, opt.out / "gnuplot.log", opt.out) != 0)
+    std::fprintf(stderr, "bench_missions: gnuplot failed (see %s/gnuplot.log)\n", opt.out.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  if (!parse(argc, argv, opt)) return 2;
+  std::vector<SceneEntry> scenes;
+  if (!load_manifest(opt.manifest, scenes)) return 2;
+  if (!opt.scenes.empty()) {
+    std::vector<SceneEntry> chosen;
+    for (const std::string& n : opt.scenes) {
+      const auto it = std::find_if(scenes.begin(), scenes.end(), [&](const SceneEntry& e) { return e.name == n; });
+      if (it == scenes.end()) return std::fprintf(stderr, "bench_missions: no scene '%s' in %s\n", n.c_str(), opt.manifest.c_str()), 2;
+      chosen.push_back(*it);
+    }
+    scenes = chosen;
+  }
+  const std::string fingerprint = file_fingerprint(FLYCO_SIM_BINARY);
+  std::vector<Run> runs;
+  for (int seed = 1; seed <= opt.seeds; ++seed)
+    for (const SceneEntry& s : scenes)
+      for (const std::string& m : opt.methods) {
+        Run r;
+        r.scene = s.name;
+        r.method = m;
+        r.seed = seed;
+        r.out = opt.out / s.name / m / ("seed-" + std::to_string(seed));
+        r.args = sim_arguments(r, s, opt);
+        if (opt.resume && already_flown(r, fingerprint)) {
+          read_report(r);
+          r.reused = r.ran;
+        }
+        runs.push_back(r);
+      }
+  const std::size_t reused = std::size_t(std::count_if(runs.begin(), runs.end(), [](const Run& r) { return r.reused; }));
+  std::printf("bench_missions: %zu runs (%zu scenes x %zu methods x %d seeds), %zu kept from an earlier sitting, %d at a time; flyco-sim %s\n",
+              runs.size(), scenes.size(), opt.methods.size(), opt.seeds, reused, opt.jobs, fingerprint.c_str());
+
+  std::atomic<std::size_t> next{0}, done{reused};
+  std::mutex print;
+  const auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < runs.size();) {
+      Run& r = runs[i];
+      if (r.reused) continue;
+      fs::create_directories(r.out);
+      fs::remove(r.out / "report.json");
+      fs::remove(r.out / "bench_run.json");
+      const int status = spawn_and_wait(FLYCO_SIM_BINARY, r.args, r.out / "flyco-sim.log");
+      Run flown = r;  // read outside the lock, published under it: write_outputs reads every run
+      read_report(flown);
+      if (flown.ran) std::ofstream(r.out / "bench_run.json") << run_stamp(flown, fingerprint).dump(1) << "\n";
+      std::lock_guard<std::mutex> lock(print);
+      r = flown;
+      std::printf("  [%zu/%zu] %-14s %-16s seed %2d: %s, %.1f s, completeness %.1f %% (exit %d)\n", done.fetch_add(1) + 1, runs.size(),
+                  r.scene.c_str(), r.method.c_str(), r.seed, r.ran ? r.result.c_str() : "no report", r.flight_s, 100 * r.completeness,
+                  status);
+      std::fflush(stdout);
+      write_outputs(runs, scenes, opt, fingerprint);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < opt.jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+
+  write_outputs(runs, scenes, opt, fingerprint);
+  plot_runs(opt);
   std::ifstream table(opt.out / "table.md");
   std::printf("\n%s", std::string(std::istreambuf_iterator<char>(table), {}).c_str());
   return 0;
