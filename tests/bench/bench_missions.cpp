@@ -6,6 +6,7 @@
 //
 //   bench_missions [--setting quick|full] [--seeds N] [--scenes a,b] [--methods a,b] [--jobs N]
 //                  [--max-scan S] [--lidar-mount upright|inverted] [--out DIR] [--manifest FILE] [--resume]
+//                  [--flyco-sim BINARY]
 //
 // Methods: ours, upper-bound (the true closed mesh as the prediction), two-stage (the Plan3D
 // paradigm: lawnmower, ground-truth pick, one offline coverage plan), explore-z1 / explore-z2 (the
@@ -16,6 +17,8 @@
 // rewritten after each one, so a benchmark stopped part way leaves a table of whole seeds so far.
 // --resume keeps a run already in --out when it was flown by the same flyco-sim binary (a hash of
 // the file) with the same arguments: on a 2-core machine the quick setting takes several sittings.
+// --flyco-sim flies another binary than this build's (a kept copy: one table, one build, while
+// the tree moves on).
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -69,6 +72,7 @@ struct Options {
   fs::path out = "mission-benchmark";
   fs::path manifest = fs::path(FLYCO_SOURCE_DIR) / "tests/bench/missions/scenes.toml";
   bool resume = false;
+  std::string flyco_sim = FLYCO_SIM_BINARY;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -111,6 +115,9 @@ bool parse(int argc, char** argv, Options& o) {
       o.out = v;
     } else if (a == "--manifest") {
       o.manifest = v;
+    } else if (a == "--flyco-sim") {
+      if (!fs::is_regular_file(v)) return std::fprintf(stderr, "bench_missions: --flyco-sim: no such file '%s'\n", v.c_str()), false;
+      o.flyco_sim = v;
     } else {
       std::fprintf(stderr, "bench_missions: unknown option '%s'\n", a.c_str());
       return false;
@@ -348,7 +355,7 @@ int main(int argc, char** argv) {
     }
     scenes = chosen;
   }
-  const std::string fingerprint = file_fingerprint(FLYCO_SIM_BINARY);
+  const std::string fingerprint = file_fingerprint(opt.flyco_sim);
   std::vector<Run> runs;
   for (int seed = 1; seed <= opt.seeds; ++seed)
     for (const SceneEntry& s : scenes)
@@ -378,7 +385,7 @@ int main(int argc, char** argv) {
       fs::create_directories(r.out);
       fs::remove(r.out / "report.json");
       fs::remove(r.out / "bench_run.json");
-      const int status = spawn_and_wait(FLYCO_SIM_BINARY, r.args, r.out / "flyco-sim.log");
+      const int status = spawn_and_wait(opt.flyco_sim, r.args, r.out / "flyco-sim.log");
       Run flown = r;  // read outside the lock, published under it: write_outputs reads every run
       read_report(flown);
       if (flown.ran) std::ofstream(r.out / "bench_run.json") << run_stamp(flown, fingerprint).dump(1) << "\n";
