@@ -9,6 +9,29 @@
 namespace flyco::sim_app {
 namespace {
 constexpr std::size_t kMaxTruth = 20000;
+
+// One point per cell not recalled (the cell's first sample, whose normal says which way it
+// faces), every k-th of them so at most kMaxTruth.
+MissedSurface missed_cells(const hal::sim::CoverageEvaluator& evaluator) {
+  MissedSurface m;
+  const std::size_t cells = evaluator.cell_count();
+  if (cells == 0) return m;
+  std::vector<bool> counted(cells, false);
+  std::vector<Eigen::Vector3f> all;
+  std::size_t up = 0, side = 0, down = 0, once = 0;
+  for (const hal::sim::SurfaceSample& s : evaluator.samples()) {
+    if (s.cell >= cells || counted[s.cell] || evaluator.cell_recalled(s.cell)) continue;
+    counted[s.cell] = true;
+    (s.normal[2] > 0.5F ? up : s.normal[2] < -0.5F ? down : side) += 1;
+    once += evaluator.cell_views(s.cell) == 1 ? 1 : 0;
+    all.emplace_back(s.position[0], s.position[1], s.position[2]);
+  }
+  const double n = double(cells);
+  m.shares = {double(all.size()) / n, double(up) / n, double(side) / n, double(down) / n, double(once) / n};
+  const std::size_t stride = std::max<std::size_t>(1, (all.size() + kMaxTruth - 1) / kMaxTruth);
+  for (std::size_t i = 0; i < all.size(); i += stride) m.points.push_back(all[i]);
+  return m;
+}
 }  // namespace
 
 platform::Status load_placed_mesh(const std::string& path, const hal::sim::Placement& placement, hal::sim::TriangleMesh& out) {
@@ -48,10 +71,16 @@ DeliveryEvaluation evaluate_delivery(const TruthSurface& truth, const std::files
   config.min_views = 2;
   hal::sim::CoverageEvaluator evaluator = truth.evaluator(config);
   e.surface_cells = evaluator.cell_count();
-  if (recorded.empty()) return e;  // nothing kept (the target never in view): an empty delivery, not a broken one
+  if (recorded.empty()) {  // nothing kept (the target never in view): an empty delivery, not a broken one
+    e.missed = missed_cells(evaluator);
+    return e;
+  }
   delivery::ColmapModel model;
   e.model = read_colmap_model(dir, model);
-  if (!e.model.is_ok()) return e;
+  if (!e.model.is_ok()) {
+    e.missed = missed_cells(evaluator);
+    return e;
+  }
   std::unordered_map<std::uint32_t, double> time_of;
   for (const auto& r : recorded) time_of[r.colmap.id] = platform::to_seconds(r.t);
   std::sort(model.images.begin(), model.images.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
@@ -69,6 +98,7 @@ DeliveryEvaluation evaluate_delivery(const TruthSurface& truth, const std::files
   }
   e.images = model.images.size();
   e.completeness = evaluator.grid_completeness();
+  e.missed = missed_cells(evaluator);
   return e;
 }
 

@@ -26,12 +26,28 @@ struct TimedValue {
   double value = 0;
 };
 
+// Where the delivery fell short: the true surface's 0.05 m cells no two delivered images
+// recalled, as a share of all cells and split by which way the surface faces, with a point per
+// missed cell (thinned evenly to at most 20,000) for the report's plots.
+struct MissedShares {
+  double all = 0;            // of all cells
+  double facing_up = 0;      // of all cells: normal z > 0.5 (roofs)
+  double facing_side = 0;    // of all cells: walls and steep faces
+  double facing_down = 0;    // of all cells: normal z < -0.5 (eaves, overhangs)
+  double seen_once = 0;      // of all cells: in line of sight of exactly one image (one short)
+};
+struct MissedSurface {
+  MissedShares shares;
+  std::vector<Eigen::Vector3f> points;
+};
+
 struct DeliveryEvaluation {
   platform::Status model = platform::Status::ok();  // reading the delivered COLMAP model back
   std::size_t images = 0;
   double completeness = 0;               // the paper's measure, over the whole delivery
   std::size_t surface_cells = 0;         // 0.05 m cells of the true surface the camera can reach
   std::vector<TimedValue> curve;         // completeness after each delivered image
+  MissedSurface missed;
 };
 
 // Loads a mesh file with a scene placement (world frame); an error names the file.

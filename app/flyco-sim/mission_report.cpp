@@ -17,9 +17,15 @@ void write_series(const fs::path& path, const Rows& rows) {
   for (const auto& r : rows) out << r.first << " " << r.second << "\n";
 }
 
-// gnuplot script: one PNG per view. Timeline columns as in kTimelineHeader.
-std::string script(const std::string& timeline) {
+// gnuplot script: one PNG per view. Timeline columns as in kTimelineHeader. The missed cells
+// are drawn over the surface when there are any (gnuplot refuses an empty file).
+std::string script(const std::string& timeline, bool any_missed) {
   const std::string tl = "'" + timeline + "'";
+  const auto missed = [&](const char* columns) {
+    return any_missed ? std::string("'missed_points.csv' using ") + columns +
+                            " with points pt 7 ps 0.25 lc rgb '#202020' title 'not recalled (fewer than 2 images)', "
+                      : std::string();
+  };
   return "set datafile separator ','\n"
          "set terminal pngcairo size 900,700 font 'sans,10'\n"
          "set grid\n"
@@ -27,11 +33,11 @@ std::string script(const std::string& timeline) {
          // Trajectory from above and from the side, over the target's true surface.
          "set output 'trajectory_top.png'\n"
          "set title 'Trajectory over the target (top view)'\nset xlabel 'x east (m)'\nset ylabel 'y north (m)'\nset size ratio -1\n"
-         "plot 'target_points.csv' using 1:2 with dots lc rgb '#b04a2e' title 'target surface', " + tl +
+         "plot 'target_points.csv' using 1:2 with dots lc rgb '#b04a2e' title 'target surface', " + missed("1:2") + tl +
          " using 3:4 every ::1 with lines lw 2 lc rgb '#1f5fbf' title 'flight'\n"
          "set output 'trajectory_side.png'\n"
          "set title 'Trajectory over the target (side view, from the south)'\nset ylabel 'z up (m)'\n"
-         "plot 'target_points.csv' using 1:3 with dots lc rgb '#b04a2e' title 'target surface', " + tl +
+         "plot 'target_points.csv' using 1:3 with dots lc rgb '#b04a2e' title 'target surface', " + missed("1:3") + tl +
          " using 3:5 every ::1 with lines lw 2 lc rgb '#1f5fbf' title 'flight'\n"
          "set size noratio\nset size 1,1\nset terminal pngcairo size 900,500 font 'sans,10'\n"
          // Completeness over time: what the delivered images recall, and how much of the true
@@ -63,6 +69,8 @@ platform::Status write_plots(const fs::path& out, const PlotInputs& in) {
   {
     std::ofstream t(dir / "target_points.csv");
     for (const Eigen::Vector3f& p : in.target_points) t << p.x() << "," << p.y() << "," << p.z() << "\n";
+    std::ofstream m(dir / "missed_points.csv");
+    for (const Eigen::Vector3f& p : in.missed_points) m << p.x() << "," << p.y() << "," << p.z() << "\n";
   }
   const auto as_pairs = [](const std::vector<TimedValue>& v) {
     std::vector<std::pair<double, double>> r;
@@ -81,7 +89,7 @@ platform::Status write_plots(const fs::path& out, const PlotInputs& in) {
   write_series(dir / "predicted.dat", as_pairs(in.predicted));
   write_series(dir / "global_ms.dat", latency_pairs(in.global_ms));
   write_series(dir / "local_ms.dat", latency_pairs(in.local_ms));
-  std::ofstream(dir / "plots.gp") << script(fs::absolute(in.timeline_csv).string());
+  std::ofstream(dir / "plots.gp") << script(fs::absolute(in.timeline_csv).string(), !in.missed_points.empty());
   const std::string command = "cd '" + dir.string() + "' && gnuplot plots.gp > gnuplot.log 2>&1";
   const int status = std::system(command.c_str());
   if (status != 0)

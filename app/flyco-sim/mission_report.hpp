@@ -17,11 +17,12 @@
 namespace flyco::sim_app {
 
 // The timeline flyco-sim writes during the flight (timeline.csv), one row per 0.5 s.
-inline constexpr const char* kTimelineHeader = "t_s,state,x,y,z,speed_mps,camera_seen,onboard_estimate,predictions,viewpoints_left,images,route_cycle,next_viewpoint_x,next_viewpoint_y,next_viewpoint_z,prediction_change_m,local_plans,local_failures,local_held,local_brakes";
+inline constexpr const char* kTimelineHeader = "t_s,state,x,y,z,speed_mps,camera_seen,onboard_estimate,predictions,viewpoints_left,images,route_cycle,next_viewpoint_x,next_viewpoint_y,next_viewpoint_z,prediction_change_m,local_plans,local_failures,local_held,local_brakes,plan_speed_mps,plan_viewpoints,plan_time_ratio,plan_binding";
 
 struct PlotInputs {
   std::filesystem::path timeline_csv;
   std::vector<Eigen::Vector3f> target_points;  // the true surface, for the trajectory views
+  std::vector<Eigen::Vector3f> missed_points;  // the true surface's cells the delivery did not recall
   std::vector<TimedValue> observed;            // completeness from the delivered images
   std::vector<TimedValue> predicted;           // the predictions' shape completeness
   const std::vector<LatencyRecord::Sample>* global_ms = nullptr;

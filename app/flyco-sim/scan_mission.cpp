@@ -322,7 +322,11 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
           if (std::isfinite(f.prediction_change_m)) timeline << "," << f.prediction_change_m;
           else timeline << ",";
           // The local planner's running counts, to tell a slow leg's replans from its failures.
-          timeline << "," << local_stats.plans << "," << local_stats.failures << "," << local_stats.held << "," << local_stats.brakes << "\n";
+          timeline << "," << local_stats.plans << "," << local_stats.failures << "," << local_stats.held << "," << local_stats.brakes;
+          // The newest plan's average speed along its points, its viewpoints, and the limit that
+          // binds it (time ratio near 1) or none (well below 1): why a leg is slow.
+          timeline << "," << (local_stats.plan_seconds > 0 ? local_stats.plan_metres / local_stats.plan_seconds : 0.0) << ","
+                   << local_stats.plan_viewpoints << "," << local_stats.plan_time_ratio << "," << local_stats.plan_binding << "\n";
           next_view = now + 500ms;
         }
         if (now >= next_line) {
@@ -361,6 +365,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   PlotInputs plots;
   plots.timeline_csv = out / "timeline.csv";
   plots.target_points = scorer.truth();
+  plots.missed_points = delivered.missed.points;
   plots.observed = delivered.curve;
   if (!plots.observed.empty()) plots.observed.push_back({platform::to_seconds(end), delivered.completeness});  // flat to the end of the flight
   plots.predicted = predicted_curve;
@@ -388,6 +393,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   r.wall_s = wall_s;
   r.completeness = delivered.completeness;
   r.surface_cells = delivered.surface_cells;
+  r.missed = delivered.missed.shares;
   r.images = delivered.images;
   r.image_bytes = recorder.stats().bytes;
   r.camera_seen = coverage.completeness();

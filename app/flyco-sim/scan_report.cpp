@@ -60,6 +60,8 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
          << "  \"completeness\": " << r.completeness << ",\n"
          << "  \"completeness_definition\": \"0.05 m cells of the true surface seen by >= 2 delivered images, <= 70 deg incidence, within the camera range\",\n"
          << "  \"surface_cells\": " << r.surface_cells << ",\n"
+         << "  \"missed\": {\"share\": " << r.missed.all << ", \"facing_up\": " << r.missed.facing_up << ", \"facing_side\": " << r.missed.facing_side
+         << ", \"facing_down\": " << r.missed.facing_down << ", \"seen_once\": " << r.missed.seen_once << "},\n"
          << "  \"images\": " << r.images << ",\n  \"image_bytes\": " << r.image_bytes << ",\n"
          << "  \"camera_seen\": " << r.camera_seen << ",\n"
          << "  \"coverage_onboard_estimate\": " << r.onboard_estimate << ",\n"
@@ -101,6 +103,9 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
       {"Result", r.result + " (" + r.outcome + ")" + (r.success ? ", success" : ", not a success")},
       {"Flight time (take-off to landing)", fixed(r.flight_s, 1) + " s"},
       {"Information completeness", fixed(100 * r.completeness, 1) + " % of " + std::to_string(r.surface_cells) + " cells (0.05 m)"},
+      {"Not recalled, by facing", fixed(100 * r.missed.all, 1) + " % of the cells: " + fixed(100 * r.missed.facing_up, 1) + " facing up, " +
+                                      fixed(100 * r.missed.facing_side, 1) + " to the side, " + fixed(100 * r.missed.facing_down, 1) +
+                                      " facing down; " + fixed(100 * r.missed.seen_once, 1) + " seen by one image only (plots: black)"},
       {"Delivered images", std::to_string(r.images) + " (" + fixed(double(r.image_bytes) / 1e6, 1) + " MB)"},
       {"Last prediction's shape completeness", fixed(100 * r.final_prediction, 1) + " %"},
       {"Predicted surface movement, one prediction to the next", std::isnan(r.prediction_change_m) ? std::string("none") : fixed(r.prediction_change_m, 2) + " m (median mean distance between the two surfaces)"},

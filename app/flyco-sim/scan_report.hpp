@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "delivery_evaluation.hpp"
 #include "flyco/mission/mission_state_machine.hpp"
 #include "lockstep_stack.hpp"
 #include "route_record.hpp"
@@ -24,6 +25,7 @@ struct ScanReport {
   double flight_s = 0, simulated_s = 0, wall_s = 0;
   double completeness = 0;       // the paper's measure from the delivered images
   std::size_t surface_cells = 0;
+  MissedShares missed;           // the cells the delivery did not recall
   std::size_t images = 0;
   std::uint64_t image_bytes = 0;
   double camera_seen = 0;        // share of the surface the camera saw once (live evaluator)

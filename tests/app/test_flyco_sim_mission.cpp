@@ -49,6 +49,23 @@ TEST(FlycoSimMission, FliesTheSmallSceneLandsAndDelivers) {
   EXPECT_NE(report.find("\"success\": true"), std::string::npos) << report;
   EXPECT_GT(number_after(report, "completeness"), 0.6) << "two delivered images saw most of the shed: " << report;
   EXPECT_GE(number_after(report, "images"), 20) << report;
+  // What the delivery missed: the cells no two images recalled, split by which way they face,
+  // with a point per missed cell for the plots.
+  const double missed = number_after(report, "share");
+  EXPECT_NEAR(missed, 1.0 - number_after(report, "completeness"), 1e-4) << report;
+  EXPECT_NEAR(number_after(report, "facing_up") + number_after(report, "facing_side") + number_after(report, "facing_down"), missed, 1e-4)
+      << report;
+  EXPECT_GE(number_after(report, "seen_once"), 0.0) << report;
+  EXPECT_LE(number_after(report, "seen_once"), missed + 1e-6) << "seen once is a part of what was missed: " << report;
+  {
+    std::istringstream points(read(out / "plots/missed_points.csv"));
+    std::size_t rows = 0;
+    for (std::string line; std::getline(points, line);) ++rows;
+    if (missed > 0) {
+      EXPECT_GT(rows, 0U) << "a missed cell is drawn";
+    }
+    EXPECT_LE(double(rows), missed * number_after(report, "surface_cells") + 0.5) << "at most one point per missed cell";
+  }
   EXPECT_NE(report.find("\"delivery_problems\": []"), std::string::npos) << report;
   EXPECT_GE(number_after(report, "prediction_change_median_m"), 0.0) << report;
   EXPECT_EQ(report.find("\"prediction_change_median_m\": null"), std::string::npos) << "successive predictions were compared: " << report;

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "box_world.hpp"
 #include "flyco/planning/local_planning_stage.hpp"
@@ -127,6 +128,26 @@ TEST(LocalPlanningStage, FliesARouteLongerThanTheHorizonContinuouslyThroughEvery
   EXPECT_TRUE(end.finished);
   EXPECT_LT((end.position - Eigen::Vector3d(20, 0, 2)).norm(), 1e-6);
   EXPECT_EQ(end.velocity.norm(), 0.0);
+}
+
+TEST(LocalPlanningStage, EachPlanRecordsItsLengthDurationViewpointsAndBindingLimit) {
+  const BoxWorld world(test::wall_with_door(true));
+  LocalPlanningStage stage;
+  const GlobalPath path = door_route();
+  const TrajectoryLimits hard;
+  ASSERT_TRUE(stage.run_cycle(hovering(0, 0, 2), path, world, platform::Nanos{0}).is_ok()) << stage.last_error();
+  const LocalStageStats& st = stage.stats();
+  // From (0, 0, 2) the horizon holds the first viewpoints: at least the straight line to the
+  // first, at most the horizon with A* corners.
+  EXPECT_GE(st.plan_metres, std::hypot(3.0, 1.0));
+  EXPECT_LE(st.plan_metres, 1.5 * LocalPlannerConfig{}.horizon);
+  EXPECT_GT(st.plan_seconds, 0);
+  EXPECT_LE(st.plan_metres / st.plan_seconds, hard.max_speed) << "its average speed keeps the limit";
+  EXPECT_GE(st.plan_viewpoints, 1U);
+  EXPECT_GT(st.plan_time_ratio, 0);
+  EXPECT_LE(st.plan_time_ratio, 1);
+  const std::string binding = st.plan_binding;
+  EXPECT_TRUE(binding == "speed" || binding == "gimbal rate" || binding == "acceleration" || binding == "jerk") << binding;
 }
 
 TEST(LocalPlanningStage, AFailedReplanKeepsTheTrajectoryUntilTheObstacleIsWithinStoppingDistance) {

@@ -345,6 +345,7 @@ bool LocalPlanner::check(const LocalPlannerMap& map) {
           worst_.dynamic_at = p;
         }
     }
+  stats_.binding = worst_.dynamic_kind;
   return stats_.min_clearance >= stats_.required_clearance && stats_.time_ratio <= 1;
 }
 

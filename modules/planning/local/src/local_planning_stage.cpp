@@ -169,6 +169,22 @@ void LocalPlanningStage::forget_trajectory_in_use() {
   in_use_counted_ = 0;
 }
 
+void LocalPlanningStage::record_plan_shape(const LocalState& start) {
+  const LocalPlanStats& p = planner_.stats();
+  double metres = 0;
+  Eigen::Vector3d at = start.position;
+  for (const LocalPathPoint& point : planner_.points()) {
+    const Eigen::Vector3d q = point.q.head<3>().transpose();
+    metres += (q - at).norm();
+    at = q;
+  }
+  stats_.plan_metres = metres;
+  stats_.plan_seconds = planner_.trajectory().durations().sum();
+  stats_.plan_time_ratio = p.time_ratio;
+  stats_.plan_viewpoints = std::uint32_t(p.viewpoints);
+  stats_.plan_binding = p.binding;
+}
+
 platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const GlobalPath& path, const LocalPlannerMap& map,
                                                platform::Nanos now) {
   const platform::Nanos cpu0 = platform::cpu_stopwatch_now();
@@ -208,6 +224,7 @@ platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const
         status = platform::Status::error("local planner: the trajectory has more pieces than the message holds");
       } else {
         ++stats_.plans;
+        record_plan_shape(start);
         in_use_cycle_ = route_cycle_;
         forget_trajectory_in_use();
         double t = 0;

@@ -68,6 +68,10 @@ class CoverageEvaluator {
   double completeness() const { return total_area_ > 0 ? observed_area_ / total_area_ : 0.0; }
   double grid_completeness() const { return cell_views_.empty() ? 0.0 : double(cells_recalled_) / double(cell_views_.size()); }
   std::size_t cell_count() const { return cell_views_.size(); }
+  // Whether grid cell `cell` (SurfaceSample::cell) has been seen by min_views distinct views.
+  bool cell_recalled(std::uint32_t cell) const { return cell_views(cell) >= config_.min_views; }
+  // Distinct views that saw grid cell `cell`, counted up to min_views.
+  int cell_views(std::uint32_t cell) const { return cell < cell_views_.size() ? int(cell_views_[cell]) : 0; }
   double surface_area() const { return total_area_; }
   const std::vector<SurfaceSample>& samples() const { return samples_; }
 

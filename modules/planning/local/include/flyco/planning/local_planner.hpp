@@ -90,6 +90,9 @@ struct LocalPlanStats {
   double required_clearance = 0;  // the limit's clearance, or less where the drone starts closer than that
   std::int32_t blocked_point = -1;  // path point a failed plan could not fly towards (-1: none known)
   double time_ratio = 0;     // how much slower it must fly to keep every dynamic limit (<= 1: none broken)
+  // The limit time_ratio is closest to ("speed", "gimbal rate", "acceleration", "jerk"): what
+  // holds the trajectory back when time_ratio is near 1; well below 1, none does.
+  const char* binding = "";
   std::uint32_t reoptimised = 0;  // optimised again with tighter soft limits after a breach
   std::uint32_t stretches = 0;    // times the durations were stretched to keep them
   std::uint32_t escapes = 0;      // 1: it started inside the clearance and first moves out of it

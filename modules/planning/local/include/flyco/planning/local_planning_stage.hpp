@@ -61,6 +61,12 @@ struct LocalStageStats {
   std::uint64_t route_cycle = 0;   // the current route (GlobalPath::cycle)
   std::uint32_t next_point = 0;    // its first point not yet passed
   std::uint32_t viewpoints_passed = 0;  // flown through, over every route
+  // The newest trajectory planned: its length along its points (m), its duration (s), the
+  // viewpoints in it, and how close it comes to its binding limit (LocalPlanStats). A slow leg
+  // reads here as a low length / duration with the limit that causes it, or with none near 1.
+  double plan_metres = 0, plan_seconds = 0, plan_time_ratio = 0;
+  std::uint32_t plan_viewpoints = 0;
+  const char* plan_binding = "";
   bool braking = false;
   bool route_complete = false;
   UnreachablePoints unreachable;
@@ -100,6 +106,7 @@ class LocalPlanningStage {
   void publish(platform::Nanos now);
   void brake(const char* why);  // to the message; published at the cycle's end
   void forget_trajectory_in_use();  // its points, times and viewpoints
+  void record_plan_shape(const LocalState& start);  // the plan_* figures of stats_
   // Passes the route's next points that lie near a place already given up.
   void pass_unreachable(const GlobalPath& path);
   // After a failed replan: gives the next path point up once it has failed long enough.
