@@ -42,7 +42,7 @@ TEST(CameraCoverageRecord, MarksTheFaceInViewAndNotTheHiddenOrGrazingOnes) {
     const bool marked = record.observed(targets.points[i], targets.normals[i]);
     front += is_front;
     front_seen += is_front && marked;
-    // A mark reaches one cell (0.35 m) around, for surface facing within 70 degrees of it:
+    // A mark reaches one cell (0.35 m) around, for surface facing within 60 degrees of it:
     // none of the other faces (all at 90 degrees or more) counts.
     if (!is_front && marked) {
       ++other_seen;
@@ -54,6 +54,40 @@ TEST(CameraCoverageRecord, MarksTheFaceInViewAndNotTheHiddenOrGrazingOnes) {
   EXPECT_GT(seen, front / 2);
   const double share = record.covered_share(targets);
   EXPECT_NEAR(share, 1.0 / 6.0, 0.01);
+}
+
+// The same camera at `eye`, its optical axis on `target`.
+PinholeView looking_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+  PinholeView v = looking_along_x(eye);
+  const Eigen::Vector3d axis = (target - eye).normalized();
+  const Eigen::Vector3d right = axis.cross(Eigen::Vector3d::UnitZ()).normalized();
+  v.world_from_camera.linear().col(0) = right;
+  v.world_from_camera.linear().col(1) = axis.cross(right);
+  v.world_from_camera.linear().col(2) = axis;
+  return v;
+}
+
+TEST(CameraCoverageRecord, AViewBeyondThePlannedIncidenceIsNotCreditedOneWithinItIs) {
+  // The front face (x = -2, normal -x) seen 7 m from its centre, at 68 degrees and at 50: the
+  // planner's margin (kPlannedIncidenceDeg, 60) refuses the first, which the paper's 70 would
+  // have counted, and takes the second.
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  TriangleBvh bvh;
+  bvh.build(box);
+  const CoverageTargets targets = sample_surface(box, 0.5F);
+  const Eigen::Vector3d centre(-2, 0, 2);
+  std::size_t nearest = 0;
+  for (std::size_t i = 0; i < targets.points.size(); ++i)
+    if ((targets.points[i].cast<double>() - centre).norm() < (targets.points[nearest].cast<double>() - centre).norm()) nearest = i;
+  const auto seen_from = [&](double incidence_deg) {
+    const double a = incidence_deg * M_PI / 180.0;
+    CameraCoverageRecord record;
+    record.add_view(looking_at(centre + 7.0 * Eigen::Vector3d(-std::cos(a), std::sin(a), 0), centre), targets, bvh);
+    return record.observed(targets.points[nearest], targets.normals[nearest]);
+  };
+  EXPECT_LT(kPlannedIncidenceDeg, 70.0F);
+  EXPECT_FALSE(seen_from(68.0)) << "a grazing view of a predicted face counts for nothing";
+  EXPECT_TRUE(seen_from(50.0));
 }
 
 TEST(CameraCoverageRecord, OutOfRangeBehindAndNonFiniteViewsMarkNothing) {

@@ -3,8 +3,9 @@
 // What the camera has seen of the target so far, onboard: the planner's ObservedSurface (it
 // plans only for the rest) and the mission's completion measure (the share of the predicted
 // surface seen). Each camera view marks the coverage targets of the current predicted mesh it
-// sees as the paper's completeness counts them: in the image, within range, at an incidence of
-// at most max_incidence_deg, with no mesh triangle in between. Marks are kept per world cell
+// sees as the paper's completeness counts them (with the planner's incidence margin,
+// kPlannedIncidenceDeg): in the image, within range, at an incidence of at most
+// max_incidence_deg, with no mesh triangle in between. Marks are kept per world cell
 // and facing (the normal's nearest of six axis directions), so they outlive the prediction
 // that produced them: the next prediction's targets fall near, not on, the old ones, and a
 // target counts as seen when a cell next to it holds a mark facing within 70 degrees of its
@@ -13,6 +14,7 @@
 #include <cstdint>
 #include <unordered_set>
 
+#include "flyco/planning/camera_model.hpp"
 #include "flyco/planning/triangle_bvh.hpp"
 #include "flyco/planning/viewpoint_generation.hpp"
 
@@ -28,7 +30,7 @@ struct CameraCoverageConfig {
   float cell = 0.35F;               // m; a target counts as seen with a marked cell within one cell
   float min_range = 0.5F;           // m
   float max_range = 8.0F;           // m (the planner's camera range)
-  float max_incidence_deg = 70.0F;  // between the surface normal and the ray to the camera
+  float max_incidence_deg = kPlannedIncidenceDeg;  // between the surface normal and the ray to the camera
 };
 
 class CameraCoverageRecord final : public ObservedSurface {

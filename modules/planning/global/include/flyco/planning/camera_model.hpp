@@ -11,12 +11,18 @@
 
 namespace flyco::planning {
 
+// The incidence the planner plans viewpoints for and the coverage record credits: the paper's
+// 70 degree completeness measure less a margin for the error of the predicted surface's normals.
+// At 70, a roof predicted a few degrees flatter than it is counted views that graze the real one
+// at 70-77 degrees as seen, and the mission landed with that roof slope unrecalled.
+inline constexpr float kPlannedIncidenceDeg = 60.0F;
+
 struct CameraModel {
   float hfov = 75.0F * float(M_PI) / 180.0F;  // rad, full horizontal field of view
   float vfov = 55.0F * float(M_PI) / 180.0F;  // rad, full vertical
   float min_range = 0.5F;                     // m
   float max_range = 8.0F;                     // m
-  float max_incidence = 70.0F * float(M_PI) / 180.0F;  // rad, view ray to surface normal
+  float max_incidence = kPlannedIncidenceDeg * float(M_PI) / 180.0F;  // rad, view ray to surface normal
   float pitch_min = -90.0F * float(M_PI) / 180.0F;     // rad, down negative (the gimbal's range,
   float pitch_max = 30.0F * float(M_PI) / 180.0F;      // kept inside its mechanical stops)
 };
