@@ -249,6 +249,13 @@ int main(int argc, char** argv) {
   const flyco::planning::GlobalPath route = flyco::test::route_round_the_station();
   std::vector<double> orchard_ms, orchard_its, orchard_cost;
   int orchard_failed = 0, sampled = 0;
+  // The same states planned with long legs left whole (one piece per leg, the planner before
+  // max_piece_length): the cost of the extra pieces, measured in this run.
+  flyco::planning::LocalPlannerConfig unsplit_config;
+  unsplit_config.max_piece_length = 0;
+  LocalPlanner unsplit(unsplit_config);
+  std::vector<double> unsplit_ms;
+  int unsplit_failed = 0;
   std::uint32_t reoptimised = 0, stretched = 0;
   while (sampled < problems) {
     // A random point on a random leg (the take-off point to the first viewpoint included),
@@ -272,6 +279,9 @@ int main(int argc, char** argv) {
     orchard_cost.push_back(planner.stats().optimiser.cost);
     reoptimised += planner.stats().reoptimised;
     stretched += planner.stats().stretches;
+    const auto t1 = flyco::platform::cpu_stopwatch_now();
+    unsplit_failed += unsplit.plan(s, route, leg, orchard).is_ok() ? 0 : 1;
+    unsplit_ms.push_back(double((flyco::platform::cpu_stopwatch_now() - t1).count()) * 1e-6);
     if (!status.is_ok()) {
       if (orchard_failed < 6) std::printf("  refused: %s\n", status.message().c_str());
       ++orchard_failed;
@@ -283,5 +293,8 @@ int main(int argc, char** argv) {
               "time-stretched %u; refused: %d\n",
               percentile(orchard_ms, 0.5), percentile(orchard_ms, 0.99), percentile(orchard_its, 0.5), percentile(orchard_its, 0.99),
               percentile(orchard_cost, 0.5), reoptimised, stretched, orchard_failed);
+  std::printf("  the same states with long legs unsplit (max_piece_length 0): median %.2f ms, p99 %.2f ms, refused: %d; split / unsplit "
+              "median %.2fx\n",
+              percentile(unsplit_ms, 0.5), percentile(unsplit_ms, 0.99), unsplit_failed, percentile(orchard_ms, 0.5) / percentile(unsplit_ms, 0.5));
   return 0;
 }

@@ -140,11 +140,14 @@ FlightResult fly(hal::sim::VehicleConfig vehicle_config, bool use_observer, cons
 
 TEST(ClosedLoop, CalmAirPassesEveryViewpoint) {
   const FlightResult r = fly({}, true, test::BoxWorld{}, zigzag());
-  std::printf("calm: tracking error rms %.3f m, max %.3f m; worst viewpoint miss %.3f m\n", r.rms, r.max, r.worst_viewpoint_miss);
+  std::printf("calm: tracking error rms %.3f m, max %.3f m; worst viewpoint miss %.3f m; top speed %.2f m/s\n", r.rms, r.max,
+              r.worst_viewpoint_miss, r.top_speed);
   EXPECT_TRUE(r.complete);
   EXPECT_EQ(r.viewpoints_passed, 5U);
   EXPECT_EQ(r.brakes, 0U);
-  EXPECT_LT(r.rms, 0.05);
+  // 0.06 m since long legs are split into pieces (LocalPlannerConfig::max_piece_length) and the
+  // zigzag is flown near the speed limit; the bar was 0.05 when each leg's one piece kept it slower.
+  EXPECT_LT(r.rms, 0.07);
   EXPECT_LT(r.worst_viewpoint_miss, 0.1);
 }
 

@@ -8,9 +8,12 @@
 // passed in later routes too.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "box_world.hpp"
 #include "flyco/planning/local_planning_stage.hpp"
@@ -148,6 +151,36 @@ TEST(LocalPlanningStage, EachPlanRecordsItsLengthDurationViewpointsAndBindingLim
   EXPECT_LE(st.plan_time_ratio, 1);
   const std::string binding = st.plan_binding;
   EXPECT_TRUE(binding == "speed" || binding == "gimbal rate" || binding == "acceleration" || binding == "jerk") << binding;
+}
+
+// An open straight route with its points 8 m apart, flown by an ideal aircraft: the median
+// speed, and the time from the start to the route's end.
+std::pair<double, double> fly_open_route_with_long_legs(double max_piece_length) {
+  const BoxWorld world;
+  LocalStageConfig config;
+  config.planner.max_piece_length = max_piece_length;
+  LocalPlanningStage stage(config);
+  GlobalPath path;
+  for (int i = 1; i <= 5; ++i) path.points[path.count++] = {float(8 * i), 0, 3, 0, 0, i - 1};
+  path.cycle = 1;
+  std::vector<double> speeds;
+  const platform::Nanos end = fly_ideal(stage, path, world, hovering(0, 0, 3), 120s, [&](platform::Nanos now, const LocalTrajectory& out, const LocalTrajectory*) {
+    speeds.push_back(sample_trajectory(out, to_seconds(now - out.t_start)).velocity.norm());
+    return !stage.stats().route_complete;
+  });
+  std::sort(speeds.begin(), speeds.end());
+  return {speeds[speeds.size() / 2], to_seconds(end)};
+}
+
+TEST(LocalPlanningStage, LongLegsAreSplitSoTheDroneCruisesNearTheSpeedLimit) {
+  // One polynomial piece per 8 m leg cannot both cruise and slow to the rest the 10 m horizon
+  // ends in: every plan sags in the middle, and the drone flies well under the limit.
+  const auto [split_speed, split_time] = fly_open_route_with_long_legs(LocalPlannerConfig{}.max_piece_length);
+  const auto [whole_speed, whole_time] = fly_open_route_with_long_legs(0.0);
+  std::printf("40 m, points 8 m apart: split %.2f m/s median, %.1f s; unsplit %.2f m/s, %.1f s\n", split_speed, split_time, whole_speed,
+              whole_time);
+  EXPECT_GE(split_speed, 0.85) << "the limit is 1 m/s, the optimiser aims at 95 % of it";
+  EXPECT_LT(split_time, whole_time);
 }
 
 TEST(LocalPlanningStage, AFailedReplanKeepsTheTrajectoryUntilTheObstacleIsWithinStoppingDistance) {
@@ -320,3 +353,4 @@ TEST(LocalPlanningStage, WaypointsThatCannotBeReachedAreNotGivenUp) {
 
 }  // namespace
 }  // namespace flyco::planning
+

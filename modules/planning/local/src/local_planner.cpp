@@ -49,6 +49,7 @@ LocalPlannerConfig clamped(LocalPlannerConfig c) {
 LocalPlanner::LocalPlanner(LocalPlannerConfig config)
     : config_(clamped(config)), astar_(config_.astar), lbfgs_(6 * config_.max_points, config.lbfgs) {
   points_.reserve(config.max_points);
+  split_.reserve(config.max_points);
   durations_.reserve(config.max_points);
   detour_.reserve(config.max_points);
   hints_.reserve(config.max_points);
@@ -167,6 +168,7 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
     if (cut_short) break;
   }
   if (points_.empty()) return platform::Status::error("local planner: the drone is at the end of the path");
+  split_long_legs(s);
   stats_.points = points_.size();
   for (const auto& p : points_) stats_.viewpoints += p.fixed ? 1 : 0;
 
@@ -233,6 +235,28 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
     if (!dynamic_only || attempt == 2 || !cost_.stretch_time(1.02 * stats_.time_ratio)) return breach();
     ++stats_.stretches;
   }
+}
+
+void LocalPlanner::split_long_legs(const LocalState& s) {
+  if (!(config_.max_piece_length > 0)) return;
+  split_.clear();
+  MincoSnap::Row at;
+  at << s.position.x(), s.position.y(), s.position.z(), s.pitch, s.yaw;
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const LocalPathPoint& p = points_[i];
+    const double leg = (p.q.head(3) - at.head(3)).norm();
+    // Room left after every point still to come has its place.
+    const std::size_t room = config_.max_points - split_.size() - (points_.size() - i);
+    const auto pieces = std::size_t(std::min<double>(std::ceil(leg / config_.max_piece_length), double(room + 1)));
+    for (std::size_t k = 1; k < pieces; ++k) {
+      LocalPathPoint mid;
+      mid.q = at + (double(k) / double(pieces)) * (p.q - at);
+      split_.push_back(mid);  // free, standing for no global path point
+    }
+    split_.push_back(p);
+    at = p.q;
+  }
+  points_.swap(split_);
 }
 
 bool LocalPlanner::fly_out(const MincoSnap::BoundaryState& head, const LocalPlannerMap& map) {

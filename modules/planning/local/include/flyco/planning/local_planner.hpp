@@ -25,6 +25,10 @@ namespace flyco::planning {
 
 struct LocalPlannerConfig {
   double horizon = 10.0;           // m, H (paper, Implementation Details)
+  // m: a longer leg is split evenly into free pieces. A leg that is one polynomial piece cannot
+  // both cruise and slow to the rest the horizon ends in: with 8 m between the points an open
+  // straight route flew at a median 0.69 m/s, with 2-4 m at 0.93 (the limit's 95 % aim).
+  double max_piece_length = 3.0;
   std::size_t max_points = 48;     // path points in one horizon, A* corners included (at most 48)
   TrajectoryLimits limits;         // the hard limits the result is checked against
   double optimise_to = 0.95;       // share of each limit the soft penalties aim for
@@ -135,12 +139,14 @@ class LocalPlanner {
   static constexpr double kMaxEscape = 0.5;   // m, the longest escape move
   platform::Status breach() const;
   void apply_arrival_hints();
+  // Splits every leg of points_ (from `s`) longer than max_piece_length, while max_points allows.
+  void split_long_legs(const LocalState& s);
 
   LocalPlannerConfig config_;
   GridAstar astar_;
   Lbfgs lbfgs_;
   TrajectoryCost cost_;
-  std::vector<LocalPathPoint> points_;
+  std::vector<LocalPathPoint> points_, split_;
   std::vector<double> durations_;
   std::vector<std::pair<std::int32_t, double>> hints_;
   std::vector<Eigen::Vector3f> detour_;
