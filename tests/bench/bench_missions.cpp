@@ -21,12 +21,10 @@
 // the tree moves on).
 #include <algorithm>
 #include <atomic>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -36,13 +34,10 @@
 #include <thread>
 #include <vector>
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
+
+#include "child_process.hpp"
 
 namespace {
 
@@ -175,30 +170,15 @@ std::vector<std::string> sim_arguments(const Run& r, const SceneEntry& scene, co
 }
 
 // Runs `binary args...` in `cwd` (empty: ours) with stdout and stderr into `log`; returns its exit
-// status, or -1 when it could not be started. posix_spawn, not std::system: no shell ever parses a path.
+// status, or -1 when it could not be started or died of a signal. A process with an argument
+// vector, not std::system: no shell ever parses a path.
 int spawn_and_wait(const std::string& binary, const std::vector<std::string>& args, const fs::path& log, const fs::path& cwd = {}) {
-  std::vector<char*> argv;
-  std::string bin = binary;
-  argv.push_back(bin.data());
-  std::vector<std::string> copy = args;
-  for (std::string& a : copy) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
-  pid_t pid = 0;
-  const int err = posix_spawnp(&pid, bin.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (err != 0) {
-    std::fprintf(stderr, "bench_missions: cannot start %s: %s\n", bin.c_str(), std::strerror(err));
+  flyco::test::Child child(binary, args, log.string(), cwd.string());
+  if (!child.spawned()) {
+    std::fprintf(stderr, "bench_missions: cannot start %s\n", binary.c_str());
     return -1;
   }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return child.wait(std::chrono::hours(6));  // longer than any mission's 1500 s of lockstep flight
 }
 
 // FNV-1a over the binary's bytes: names the build a run was flown with, so --resume never mixes
