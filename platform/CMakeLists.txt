@@ -11,6 +11,7 @@ flyco_library(platform
     src/params.cpp
     src/param_file.cpp
     src/log.cpp
+    src/child_process.cpp
   DEPS Threads::Threads
   PRIVATE_DEPS flyco_tomlpp)
 add_subdirectory(dds)

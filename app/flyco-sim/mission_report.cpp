@@ -2,9 +2,12 @@
 #include "mission_report.hpp"
 
 #include <algorithm>
-#include <cstdlib>
+#include <chrono>
+#include <cstring>
 #include <fstream>
 #include <system_error>
+
+#include "flyco/platform/child_process.hpp"
 
 namespace flyco::sim_app {
 namespace {
@@ -90,10 +93,12 @@ platform::Status write_plots(const fs::path& out, const PlotInputs& in) {
   write_series(dir / "global_ms.dat", latency_pairs(in.global_ms));
   write_series(dir / "local_ms.dat", latency_pairs(in.local_ms));
   std::ofstream(dir / "plots.gp") << script(fs::absolute(in.timeline_csv).string(), !in.missed_points.empty());
-  const std::string command = "cd '" + dir.string() + "' && gnuplot plots.gp > gnuplot.log 2>&1";
-  const int status = std::system(command.c_str());
-  if (status != 0)
-    return platform::Status::error("report: gnuplot failed (exit status " + std::to_string(status) + "; is gnuplot-nox installed? see " +
+  platform::ChildProcess gnuplot("gnuplot", {"plots.gp"}, {(dir / "gnuplot.log").string(), {}}, dir.string());
+  if (!gnuplot.spawned())
+    return platform::Status::error("report: could not start gnuplot (" + std::string(std::strerror(gnuplot.spawn_error())) +
+                                   "; is gnuplot-nox installed?)");
+  if (const int status = gnuplot.wait(std::chrono::seconds(120)); status != 0)
+    return platform::Status::error("report: gnuplot failed (exit status " + std::to_string(status) + ", -1: killed after 120 s; see " +
                                    (dir / "gnuplot.log").string() + ")");
   for (const std::string& png : kPlotFiles)
     if (!fs::exists(dir / png)) return platform::Status::error("report: gnuplot did not write " + (dir / png).string());

@@ -18,3 +18,10 @@ flyco_test(platform_unit_tests
   DEPS flyco::platform
   LABELS cross platform threads
   TIMEOUT 120)
+
+# Host only: starts host tools (sh, pwd, sleep), which a cross-built test under qemu cannot count on.
+flyco_test(platform_process_tests
+  SOURCES test_child_process.cpp
+  DEPS flyco::platform
+  LABELS platform
+  TIMEOUT 60)
