@@ -22,8 +22,15 @@ void write_series(const fs::path& path, const Rows& rows) {
 
 // gnuplot script: one PNG per view. Timeline columns as in kTimelineHeader. The missed cells
 // are drawn over the surface when there are any (gnuplot refuses an empty file).
+// A gnuplot single-quoted string: a quote inside is written twice.
+std::string gnuplot_quoted(const std::string& text) {
+  std::string q = "'";
+  for (const char c : text) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
 std::string script(const std::string& timeline, bool any_missed) {
-  const std::string tl = "'" + timeline + "'";
+  const std::string tl = gnuplot_quoted(timeline);
   const auto missed = [&](const char* columns) {
     return any_missed ? std::string("'missed_points.csv' using ") + columns +
                             " with points pt 7 ps 0.25 lc rgb '#202020' title 'not recalled (fewer than 2 images)', "

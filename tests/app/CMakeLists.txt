@@ -22,8 +22,9 @@ if(TARGET flyco-sim)
   # debug build flies it 4x slower than real time). CI runs it from the host-release preset
   # (`ctest --preset host-release -L flight`).
   if(NOT FLYCO_SANITIZE AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
-    flyco_test(sim_mission_tests SOURCES test_flyco_sim_mission.cpp LABELS flight TIMEOUT 900)
+    flyco_test(sim_mission_tests SOURCES test_flyco_sim_mission.cpp DEPS flyco::platform LABELS flight TIMEOUT 900)
     target_compile_definitions(sim_mission_tests PRIVATE FLYCO_SIM_BINARY="$<TARGET_FILE:flyco-sim>" FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_include_directories(sim_mission_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
     add_dependencies(sim_mission_tests flyco-sim)
   endif()
 endif()

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "child_process.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -32,15 +34,16 @@ double number_after(const std::string& json, const std::string& key) {
 }
 
 TEST(FlycoSimMission, FliesTheSmallSceneLandsAndDelivers) {
-  const fs::path out = fs::temp_directory_path() / ("flyco-sim-mission-" + std::to_string(::getpid()));
+  // A quote and a space in the delivery path: the report's gnuplot script must still find the
+  // timeline (all the plots are checked below).
+  const fs::path out = fs::temp_directory_path() / ("flyco-sim mission's-" + std::to_string(::getpid()));
   const fs::path log = out.string() + ".log";
   const std::string scene = std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/small/scene.toml";
-  const int status = std::system((std::string(FLYCO_SIM_BINARY) + " --scene " + scene + " --max-scan 150 --max-time 400 --out " + out.string() +
-                                  " > " + log.string() + " 2>&1")
-                                     .c_str());
+  flyco::test::Child sim(FLYCO_SIM_BINARY, {"--scene", scene, "--max-scan", "150", "--max-time", "400", "--out", out.string()}, log.string());
+  ASSERT_TRUE(sim.spawned());
+  const int status = sim.wait(std::chrono::minutes(14));
   const std::string output = read(log);
-  ASSERT_TRUE(WIFEXITED(status)) << output;
-  EXPECT_EQ(WEXITSTATUS(status), 0) << output;
+  EXPECT_EQ(status, 0) << output;
   const std::string report = read(out / "report.json");
   std::printf("%s\n", report.substr(0, report.find("\"events\"")).c_str());
   EXPECT_NE(report.find("\"result\": \"landed\""), std::string::npos) << report;
