@@ -35,10 +35,12 @@ TEST(MissionStateMachine, FliesEveryPhaseInOrderAndEndsWhenCoveredAndSettled) {
   EXPECT_EQ(h.sm.action(), FlightAction::kFollowRoute);
   h.in.viewpoints_left = 12;
   predict(h, 0.5, std::nan(""));  // the first has nothing to compare with
-  predict(h, 0.96, 0.1);
-  predict(h, 0.97, 0.1);
+  predict(h, 0.985, 0.1);
+  predict(h, 0.985, 0.1);
   EXPECT_EQ(h.sm.state(), MissionState::kScanning) << "two unchanged predictions are not yet settled";
   predict(h, 0.97, 0.1);
+  EXPECT_EQ(h.sm.state(), MissionState::kScanning) << "settled, but 97 % is under the 98 % threshold";
+  predict(h, 0.985, 0.1);
   // Settled and covered: return, arrive, land, deliver.
   EXPECT_EQ(h.sm.outcome(), Reason::kScanComplete);
   h.run_for(1s);

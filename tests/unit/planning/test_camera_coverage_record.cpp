@@ -34,7 +34,9 @@ TEST(CameraCoverageRecord, MarksTheFaceInViewAndNotTheHiddenOrGrazingOnes) {
   TriangleBvh bvh;
   bvh.build(box);
   const CoverageTargets targets = sample_surface(box, 0.5F);
-  CameraCoverageRecord record;
+  CameraCoverageConfig one_view;  // the share of what one view saw (the default wants two)
+  one_view.completion_views = 1;
+  CameraCoverageRecord record(one_view);
   const std::size_t seen = record.add_view(looking_along_x({-7.0, 0.0, 2.0}), targets, bvh);
   std::size_t front = 0, front_seen = 0, other_seen = 0;
   for (std::size_t i = 0; i < targets.points.size(); ++i) {
@@ -141,6 +143,35 @@ TEST(CameraCoverageRecord, MarksCountForTheNextPredictionsTargetsNearby) {
     front_seen += record.observed(next.points[i], next.normals[i]);
   }
   EXPECT_EQ(front_seen, front);
+}
+
+TEST(CameraCoverageRecord, CompletionCountsATargetOnlyOnceTwoViewsHaveSeenIt) {
+  // The paper's completeness counts a cell seen by two images; the planner plans for what no
+  // image has seen. One view of the front face satisfies the planner, not the completion measure.
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  TriangleBvh bvh;
+  bvh.build(box);
+  const CoverageTargets all = sample_surface(box, 0.5F);
+  CoverageTargets front;
+  for (std::size_t i = 0; i < all.points.size(); ++i) {
+    if (all.normals[i].x() > -0.9F) continue;
+    front.points.push_back(all.points[i]);
+    front.normals.push_back(all.normals[i]);
+    front.areas.push_back(all.areas[i]);
+  }
+  ASSERT_FALSE(front.points.empty());
+  CameraCoverageRecord record;
+  record.add_view(looking_along_x({-7.0, 0.0, 2.0}), front, bvh);
+  for (std::size_t i = 0; i < front.points.size(); ++i) {
+    EXPECT_TRUE(record.observed(front.points[i], front.normals[i]));
+    EXPECT_EQ(record.views_of(front.points[i], front.normals[i]), 1);
+  }
+  EXPECT_DOUBLE_EQ(record.covered_share(front), 0.0) << "one view, the measure wants two";
+  // A second view from a little aside: two images of the face. (Each view marked many targets
+  // in each cell, and counts once for it.)
+  record.add_view(looking_along_x({-6.5, 0.2, 2.1}), front, bvh);
+  EXPECT_DOUBLE_EQ(record.covered_share(front), 1.0);
+  for (std::size_t i = 0; i < front.points.size(); ++i) EXPECT_EQ(record.views_of(front.points[i], front.normals[i]), 2);
 }
 
 }  // namespace

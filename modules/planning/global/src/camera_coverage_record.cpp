@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "flyco/planning/camera_coverage_record.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace flyco::planning {
@@ -33,6 +34,7 @@ std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const Covera
   const Eigen::Isometry3d camera_from_world = view.world_from_camera.inverse(Eigen::Isometry);
   const Eigen::Vector3f eye = view.world_from_camera.translation().cast<float>();
   const float cos_max = std::cos(c_.max_incidence_deg * float(M_PI) / 180.0F);
+  const std::uint64_t this_view = ++views_added_;
   std::size_t seen = 0;
   for (std::size_t i = 0; i < targets.points.size(); ++i) {
     const Eigen::Vector3f& p = targets.points[i];
@@ -47,30 +49,53 @@ std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const Covera
     // Occlusion: from just off the surface (the target's own triangle is not in the way).
     const Eigen::Vector3f start = p + 0.05F * targets.normals[i];
     if (bvh.first_crossing(start, eye) <= 1.0F) continue;
-    cells_.insert(key(cell_of(p), facing_of(targets.normals[i])));
+    Mark& mark = cells_[key(cell_of(p), facing_of(targets.normals[i]))];
+    if (mark.last_view != this_view) {
+      mark.last_view = this_view;
+      ++mark.views;
+    }
     ++seen;
   }
   return seen;
 }
 
-bool CameraCoverageRecord::observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {
+// Calls visit(mark) for each mark next to `p` whose facing is within the incidence of `normal`,
+// until it returns true.
+template <typename Visit>
+void CameraCoverageRecord::visit_marks_near(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, Visit&& visit) const {
   const float cos_max = std::cos(c_.max_incidence_deg * float(M_PI) / 180.0F);
   const Eigen::Vector3i c = cell_of(p);
   for (int f = 0; f < 6; ++f) {
     if (facing_direction(f).dot(normal) < cos_max) continue;
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-          if (cells_.count(key(c + Eigen::Vector3i(dx, dy, dz), f)) != 0) return true;
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz), f));
+          if (it != cells_.end() && visit(it->second)) return;
+        }
   }
-  return false;
+}
+
+int CameraCoverageRecord::views_of(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {
+  std::uint32_t most = 0;
+  visit_marks_near(p, normal, [&](const Mark& m) {
+    most = std::max(most, m.views);
+    return false;
+  });
+  return int(std::min<std::uint32_t>(most, 1U << 30));
+}
+
+bool CameraCoverageRecord::observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {
+  bool any = false;
+  visit_marks_near(p, normal, [&](const Mark&) { return any = true; });
+  return any;
 }
 
 double CameraCoverageRecord::covered_share(const CoverageTargets& targets) const {
   double total = 0, seen = 0;
   for (std::size_t i = 0; i < targets.points.size(); ++i) {
     total += targets.areas[i];
-    if (observed(targets.points[i], targets.normals[i])) seen += targets.areas[i];
+    if (views_of(targets.points[i], targets.normals[i]) >= c_.completion_views) seen += targets.areas[i];
   }
   return total > 0 ? seen / total : 0.0;
 }

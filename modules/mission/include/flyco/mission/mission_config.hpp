@@ -11,7 +11,12 @@ namespace flyco::mission {
 struct MissionConfig {
   // Completion (issue: "the predicted surface is covered to a threshold and the prediction has
   // stopped changing, or nothing reachable is left to see").
-  double coverage_threshold = 0.95;   // share of the predicted surface seen
+  // Share of the predicted surface seen (by two images, as the paper's completeness counts).
+  // Above the 95 % the evaluation asks for: the onboard measure reads a few percent over the
+  // truth (marks reach a cell around; the prediction is not the true surface). On the shed
+  // (seed 1) 0.95 ended the scan at 96.3 % onboard with a corner unseen, 94.2 % evaluated;
+  // 0.98 flew on to it, 99.7 % evaluated, 6 s longer.
+  double coverage_threshold = 0.98;
   // Change between successive predictions counted as none: planning::surface_change, the mean
   // distance between the two surfaces (an unchanged one reads 0). Below the camera record's
   // 0.35 m cell, so that a settled prediction keeps the marks of what was seen; on the default

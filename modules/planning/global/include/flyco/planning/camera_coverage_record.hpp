@@ -10,9 +10,13 @@
 // that produced them: the next prediction's targets fall near, not on, the old ones, and a
 // target counts as seen when a cell next to it holds a mark facing within 70 degrees of its
 // normal. The facing keeps the far side of a thin predicted wall from counting as seen.
+// Each mark counts the views that made it: the planner plans for what no view has seen yet,
+// the completion measure counts what completion_views views have seen, as the paper's
+// completeness does (two images); with one, the mission ended with a corner of the shed seen
+// by no image and the estimate at 95%.
 #include <Eigen/Geometry>
 #include <cstdint>
-#include <unordered_set>
+#include <unordered_map>
 
 #include "flyco/planning/camera_model.hpp"
 #include "flyco/planning/triangle_bvh.hpp"
@@ -31,6 +35,7 @@ struct CameraCoverageConfig {
   float min_range = 0.5F;           // m
   float max_range = 8.0F;           // m (the planner's camera range)
   float max_incidence_deg = kPlannedIncidenceDeg;  // between the surface normal and the ray to the camera
+  int completion_views = 2;         // views a target needs to count in covered_share
 };
 
 class CameraCoverageRecord final : public ObservedSurface {
@@ -41,18 +46,28 @@ class CameraCoverageRecord final : public ObservedSurface {
   // mesh). Returns how many targets it saw. A view that is not finite is ignored.
   std::size_t add_view(const PinholeView& view, const CoverageTargets& targets, const TriangleBvh& bvh);
 
+  // Seen by at least one view (what the planner no longer plans for).
   bool observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const override;
-  // Area-weighted share of `targets` observed (0 for none).
+  // The most views any mark next to `p` facing within the incidence of `normal` holds.
+  int views_of(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const;
+  // Area-weighted share of `targets` seen by completion_views views (0 for none).
   double covered_share(const CoverageTargets& targets) const;
   std::size_t marked_cells() const { return cells_.size(); }
   void clear() { cells_.clear(); }
 
  private:
+  struct Mark {
+    std::uint32_t views = 0;      // distinct views that marked the cell
+    std::uint64_t last_view = 0;  // the latest of them (a view marks a cell once however many targets fall in it)
+  };
   std::uint64_t key(const Eigen::Vector3i& c, int facing) const;
   Eigen::Vector3i cell_of(const Eigen::Vector3f& p) const;
+  template <typename Visit>
+  void visit_marks_near(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, Visit&& visit) const;
 
   CameraCoverageConfig c_;
-  std::unordered_set<std::uint64_t> cells_;
+  std::unordered_map<std::uint64_t, Mark> cells_;
+  std::uint64_t views_added_ = 0;
 };
 
 }  // namespace flyco::planning
