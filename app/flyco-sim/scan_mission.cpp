@@ -35,6 +35,11 @@ namespace {
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
+// The ground station's time per prediction, the middle of the paper's 562-689 ms.
+constexpr platform::Nanos kGroundPredictionTime = 600ms;
+// Longer than any kick-bounded search takes: the bound that never ends one.
+constexpr std::chrono::nanoseconds kUnboundedAtspTime = std::chrono::seconds(10);
+
 platform::Nanos seconds(double s) { return std::chrono::duration_cast<platform::Nanos>(std::chrono::duration<double>(s)); }
 
 // Installs a logger on the stack's clock for its lifetime and drains it into a file.
@@ -157,7 +162,10 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
     }
   }
   prediction::Predictor& ground_predictor = truth ? static_cast<prediction::Predictor&>(*truth) : geometric;
-  SimGroundLink link(stack.clock(), ground_predictor);
+  // Lockstep charges every compute step a fixed time; the ground's prediction gets the paper's
+  // (562-689 ms, prediction plus densification, in its latency table) rather than this host's
+  // load-dependent one, so that a seed flies the same run on any machine.
+  SimGroundLink link(stack.clock(), ground_predictor, 300ms, kGroundPredictionTime);
   for (const auto& [from, to] : opt.link_outages) link.add_outage(seconds(from), seconds(to));
   if (opt.onboard_only) link.add_outage(0ns, seconds(1e9));
   ScanLoopConfig scan_config;
@@ -165,6 +173,12 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   scan_config.onboard_predictor = predictor_config;
   scan_config.planner.camera = planner_camera(scene.camera, scan_config.planner.camera);
   scan_config.planner.consistency = opt.consistency;
+  // The route's ATSP searches end on their kick bounds, not on the solver's 20 ms wall-clock
+  // guard: how far a search got in 20 ms of this host's time would make the route depend on
+  // the host's load (lockstep charges the planner a fixed time whatever it took).
+  for (planning::AtspOptions* atsp : {&scan_config.planner.route.group_order, &scan_config.planner.route.within_group,
+                                      &scan_config.planner.route.refine})
+    atsp->time_limit = kUnboundedAtspTime;
   // The baselines' areas come from the target's true extent (standing in for the user's).
   Eigen::AlignedBox3f target_extent;
   for (const auto& o : world.objects())

@@ -2,8 +2,9 @@
 #pragma once
 // The ground station in lockstep: the ground service's own RequestResponder (decode, stale
 // check, predictor, encode) behind an in-process link whose delays are simulated time: each
-// answer arrives the link's round trip plus the predictor's measured compute time after its
-// request. DDS and the link emulator are left out because they run on wall time; the process
+// answer arrives the link's round trip plus the predictor's compute time after its request.
+// That compute time is either a fixed model (flyco-sim: a run is then the same on any host
+// under any load) or, with none, what this host measured. DDS and the link emulator are left out because they run on wall time; the process
 // test (tests/app/test_prediction_link.cpp) covers them. Outage windows drop every message
 // sent or due inside them, as a dead 4G link would. Called from the prediction thread only.
 #include <chrono>
@@ -19,9 +20,10 @@ namespace flyco::sim_app {
 
 class SimGroundLink final : public prediction::PredictionLink {
  public:
+  // compute_model: the ground predictor's time per answer; zero: as measured here.
   SimGroundLink(const platform::Clock& clock, prediction::Predictor& ground_predictor,
-                platform::Nanos round_trip = std::chrono::milliseconds(300))
-      : clock_(clock), responder_(ground_predictor), round_trip_(round_trip) {}
+                platform::Nanos round_trip = std::chrono::milliseconds(300), platform::Nanos compute_model = platform::Nanos{0})
+      : clock_(clock), responder_(ground_predictor), round_trip_(round_trip), compute_model_(compute_model) {}
 
   // Before the run: the link is down from `from` to `to` (stack clock).
   void add_outage(platform::Nanos from, platform::Nanos to) { outages_.emplace_back(from, to); }
@@ -34,8 +36,10 @@ class SimGroundLink final : public prediction::PredictionLink {
     }
     Answer a;
     if (!responder_.answer(message, ++packets_, a.bytes)) return platform::Status::ok();
-    const auto compute = std::chrono::duration_cast<platform::Nanos>(
-        std::chrono::duration<double, std::milli>(responder_.stats().last_compute_ms));
+    const auto compute = compute_model_ > platform::Nanos{0}
+                             ? compute_model_
+                             : std::chrono::duration_cast<platform::Nanos>(
+                                   std::chrono::duration<double, std::milli>(responder_.stats().last_compute_ms));
     a.due = now + round_trip_ + compute;
     answers_.push_back(std::move(a));
     return platform::Status::ok();
@@ -74,6 +78,7 @@ class SimGroundLink final : public prediction::PredictionLink {
   const platform::Clock& clock_;
   ground::RequestResponder responder_;
   platform::Nanos round_trip_;
+  platform::Nanos compute_model_;
   std::vector<std::pair<platform::Nanos, platform::Nanos>> outages_;
   std::deque<Answer> answers_;
   std::uint64_t packets_ = 0, lost_ = 0;

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -124,6 +125,37 @@ TEST(FlycoSimMission, ATargetThatIsNeverFoundEndsInAReturnAndALanding) {
   EXPECT_LT(number_after(report, "flight_time_s"), 120) << report;
   fs::remove_all(out);
   fs::remove(log);
+}
+
+TEST(FlycoSimMission, ASeedFliesTheSameMissionEveryTimeWhateverTheLoad) {
+  // Lockstep charges compute a fixed simulated time, the ground's prediction a modelled one and
+  // the route's searches end on their kick bounds: two runs of one seed, side by side (each
+  // loading the host for the other), fly, map and plan the same. Without that a benchmark's
+  // difference between two builds could be the host's load.
+  const std::string scene = std::string(FLYCO_SOURCE_DIR) + "/hal/sim/scenes/small/scene.toml";
+  std::vector<fs::path> outs;
+  for (const char* name : {"a", "b"})
+    outs.push_back(fs::temp_directory_path() / ("flyco-sim-repeat-" + std::string(name) + "-" + std::to_string(::getpid())));
+  {
+    std::vector<std::unique_ptr<flyco::test::Child>> runs;
+    for (const fs::path& out : outs)
+      runs.push_back(std::make_unique<flyco::test::Child>(
+          FLYCO_SIM_BINARY, std::vector<std::string>{"--scene", scene, "--seed", "3", "--max-scan", "30", "--max-time", "120", "--out", out.string()},
+          out.string() + ".log"));
+    for (auto& run : runs) {
+      ASSERT_TRUE(run->spawned());
+      EXPECT_EQ(run->wait(std::chrono::minutes(10)), 0);
+    }
+  }
+  for (const char* file : {"timeline.csv", "routes.csv", "target.ply", "images.txt"}) {
+    const std::string a = read(outs[0] / file), b = read(outs[1] / file);
+    EXPECT_FALSE(a.empty()) << file;
+    EXPECT_TRUE(a == b) << file << " differs between two runs of one seed";
+  }
+  for (const fs::path& out : outs) {
+    fs::remove_all(out);
+    fs::remove(out.string() + ".log");
+  }
 }
 
 }  // namespace
