@@ -93,11 +93,13 @@ void MissionRunner::step(Nanos now) {
   in.last_frame = last_frame_;
   in.target_in_map = f.target_voxels > 0;
   in.link_up = !f.on_fallback;
-  // Braking on a route it was given is a planner failure; before the first route there is
-  // nothing to plan.
+  // Braking on a route it was given is a planner failure. Before the first route there is
+  // nothing to plan; an empty route is the global planner's "nothing left to see", which the
+  // hover answers and the mission's nothing-reachable rule ends (the house row's upper bound,
+  // seed 1, once returned as a planner failure from it).
   if (flight_ != nullptr) {
     const planning::LocalStageStats ls = flight_->planner().published_stats().latest();
-    in.trajectory_ok = !(ls.braking && route_cycle_ > 0);
+    in.trajectory_ok = !(ls.braking && route_cycle_ > 0 && !ls.route_empty);
     in.viewpoints_given_up = ls.unreachable.total;
   }
   in.predicted_coverage = f.predicted_coverage;

@@ -235,6 +235,7 @@ TEST(LocalPlanningStage, WhatCannotBeFlownBrakesWithTheReason) {
     ASSERT_TRUE(stage.output().read(out));
     EXPECT_EQ(out.mode, TrajectoryMode::kBrake);
     EXPECT_TRUE(stage.stats().braking);
+    EXPECT_EQ(stage.stats().route_empty, path.count == 0) << "an empty route is told apart from a failed plan";
   };
   const BoxWorld closed(test::wall_with_door(false)), open(test::wall_with_door(true));
   first_cycle(door_route(), closed, hovering(0, 0, 2), "no free path");

@@ -197,6 +197,7 @@ platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const
   }
   advance_progress(path, now);
   pass_unreachable(path);
+  stats_.route_empty = path.count == 0;
 
   platform::Status status = platform::Status::ok();
   if (!finite(measured)) {

@@ -69,6 +69,9 @@ struct LocalStageStats {
   const char* plan_binding = "";
   bool braking = false;
   bool route_complete = false;
+  // The newest route has no points: the global planner sees nothing left to fly to. The stage
+  // brakes into a hover then, which is what it was asked, not a failure to plan.
+  bool route_empty = false;
   UnreachablePoints unreachable;
 };
 
