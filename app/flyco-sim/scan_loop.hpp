@@ -74,6 +74,9 @@ struct ScanLoopConfig {
   // m: no viewpoint this close to a place the local planner gave up on. Beyond the local
   // planner's own radius (1 m), so a new viewpoint is not left out there as well.
   float given_up_clearance = 1.5F;
+  // Where the mission flies after the scan (above the take-off point at the return height):
+  // each route is ordered to end near it. None: routes end anywhere.
+  std::optional<Eigen::Vector3f> route_end;
   std::string text;          // the user's prompt, sent with each request
   std::optional<TwoStageConfig> two_stage;  // set: the two-stage baseline instead of the closed loop
   std::optional<ExplorationConfig> exploration;  // set: the exploration baseline instead

@@ -35,6 +35,8 @@ namespace {
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
+// m above the take-off point: the return climbs to it, then flies home (MissionRunner).
+constexpr double kReturnHeight = 6.0;
 // The ground station's time per prediction, the middle of the paper's 562-689 ms.
 constexpr platform::Nanos kGroundPredictionTime = 600ms;
 // Longer than any kick-bounded search takes: the bound that never ends one.
@@ -173,6 +175,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   scan_config.onboard_predictor = predictor_config;
   scan_config.planner.camera = planner_camera(scene.camera, scan_config.planner.camera);
   scan_config.planner.consistency = opt.consistency;
+  scan_config.route_end = Eigen::Vector3f(0.0F, 0.0F, float(kReturnHeight));  // the runner's way home ends there
   // The route's ATSP searches end on their kick bounds, not on the solver's 20 ms wall-clock
   // guard: how far a search got in 20 ms of this host's time would make the route depend on
   // the host's load (lockstep charges the planner a fixed time whatever it took).
@@ -202,7 +205,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
     scan_config.exploration = e;
   }
   ScanLoop scan(scan_config, link, frames);
-  MissionRunner runner(opt.mission, stack.fc(), scan);
+  MissionRunner runner(opt.mission, stack.fc(), scan, kReturnHeight);
   // Among the scene's trees and walls the trajectory keeps the drone radius plus what tracking
   // and gusts take (control error up to 0.3 m in the HIL flights): 0.55 m alone let a wall
   // flight touch.

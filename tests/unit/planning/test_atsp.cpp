@@ -21,7 +21,8 @@ AtspProblem random_problem(std::size_t n, std::uint32_t seed) {
   return p;
 }
 
-// The optimum by trying every order (node 0 first for tours; `start` first for paths).
+// The optimum by trying every order (node 0 first for tours; `start` first for paths, and
+// `end` last when there is one).
 double brute_force(const AtspProblem& p) {
   std::vector<std::size_t> rest;
   const std::size_t first = p.start < 0 ? 0 : std::size_t(p.start);
@@ -29,6 +30,7 @@ double brute_force(const AtspProblem& p) {
     if (i != first) rest.push_back(i);
   double best = std::numeric_limits<double>::infinity();
   do {
+    if (p.end >= 0 && rest.back() != std::size_t(p.end)) continue;
     std::vector<std::size_t> order{first};
     order.insert(order.end(), rest.begin(), rest.end());
     best = std::min(best, route_cost(p, order));
@@ -77,6 +79,49 @@ TEST(Atsp, LocalSearchMatchesTheOptimumOnSmallInstances) {
     EXPECT_EQ(r.order.front(), 0U);
     EXPECT_DOUBLE_EQ(r.cost, brute_force(p)) << "open path, seed " << seed;
   }
+}
+
+TEST(Atsp, AnOpenPathWithAnEndFinishesThereAtTheOptimum) {
+  // The global route's way home: a path from the drone that must end at the return's node.
+  AtspOptions search;
+  search.exact_up_to = 0;
+  search.max_kicks = 2000;
+  search.time_limit = std::chrono::seconds(60);
+  for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+    AtspProblem p = random_problem(9, seed);
+    p.start = 2;
+    p.end = 7;
+    AtspResult exact, local;
+    ASSERT_TRUE(solve_atsp(p, {}, exact).is_ok());
+    ASSERT_TRUE(solve_atsp(p, search, local).is_ok());
+    for (const AtspResult* r : {&exact, &local}) {
+      EXPECT_TRUE(is_permutation_of_all(r->order, p.n));
+      EXPECT_EQ(r->order.front(), 2U);
+      EXPECT_EQ(r->order.back(), 7U) << "seed " << seed;
+      EXPECT_DOUBLE_EQ(r->cost, brute_force(p)) << "seed " << seed << (r == &exact ? " exact" : " local search");
+    }
+  }
+  // From an initial route that ends elsewhere, and on a larger instance.
+  AtspProblem p = random_problem(60, 4);
+  p.start = 0;
+  p.end = 1;
+  p.initial.resize(60);
+  std::iota(p.initial.begin(), p.initial.end(), 0);
+  AtspOptions o;
+  o.max_kicks = 100;
+  AtspResult r;
+  ASSERT_TRUE(solve_atsp(p, o, r).is_ok());
+  EXPECT_EQ(r.order.front(), 0U);
+  EXPECT_EQ(r.order.back(), 1U);
+  // An end without a start, out of range, or the start itself is refused.
+  AtspProblem bad = random_problem(5, 1);
+  bad.end = 2;
+  EXPECT_NE(solve_atsp(bad, {}, r).message().find("end node 2"), std::string::npos);
+  bad.start = 0;
+  bad.end = 5;
+  EXPECT_FALSE(solve_atsp(bad, {}, r).is_ok());
+  bad.end = 0;
+  EXPECT_FALSE(solve_atsp(bad, {}, r).is_ok());
 }
 
 TEST(Atsp, LargerInstancesGiveValidToursBetterThanNearestNeighbour) {

@@ -31,8 +31,9 @@ Instance closed_instance(const AtspProblem& p) {
     inst.c = p.cost;
     return inst;
   }
-  // Open path from `start`: node n is a dummy reached from anywhere for free that leads only
-  // to the start, so a tour ... last -> dummy -> start ... is the path start ... last.
+  // Open path from `start`: node n is a dummy reached from anywhere for free (from `end` only,
+  // when there is one) that leads only to the start, so a tour ... last -> dummy -> start ...
+  // is the path start ... last.
   double total = 0;
   for (std::size_t i = 0; i < p.n; ++i)
     for (std::size_t j = 0; j < p.n; ++j)
@@ -43,6 +44,8 @@ Instance closed_instance(const AtspProblem& p) {
   for (std::size_t i = 0; i < p.n; ++i)
     for (std::size_t j = 0; j < p.n; ++j) inst.c[i * inst.m + j] = p.cost[i * p.n + j];
   for (std::size_t j = 0; j < p.n; ++j) inst.c[p.n * inst.m + j] = std::size_t(p.start) == j ? 0.0 : forbidden;
+  if (p.end >= 0)
+    for (std::size_t i = 0; i < p.n; ++i) inst.c[i * inst.m + p.n] = std::size_t(p.end) == i ? 0.0 : forbidden;
   return inst;
 }
 
@@ -310,6 +313,8 @@ platform::Status solve_atsp(const AtspProblem& p, const AtspOptions& options, At
     return platform::Status::error("atsp: cost matrix has " + std::to_string(p.cost.size()) + " entries, expected " +
                                    std::to_string(p.n * p.n));
   if (p.start >= long(p.n)) return platform::Status::error("atsp: start node " + std::to_string(p.start) + " out of range");
+  if (p.end >= 0 && (p.start < 0 || p.end >= long(p.n) || (p.end == p.start && p.n > 1)))
+    return platform::Status::error("atsp: end node " + std::to_string(p.end) + " needs a start, in range and not the start");
   for (std::size_t i = 0; i < p.n; ++i)
     for (std::size_t j = 0; j < p.n; ++j)
       if (i != j && !(std::isfinite(p.cost[i * p.n + j]) && p.cost[i * p.n + j] >= 0))

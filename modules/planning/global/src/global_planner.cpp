@@ -117,8 +117,8 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
   out.stats.matched = prefix.size();
   out.stats.lead = reached_lead ? LeadOutcome::kReached : set.lead;
   const long lead = set.lead == LeadOutcome::kKept ? 0 : -1;  // a kept lead is viewpoints[0]
-  if (auto status = plan_route(input.drone, set.viewpoints, std::move(groups), prefix, lead, bvh, config_.route, pool_.get(),
-                               out.route);
+  if (auto status = plan_route(input.drone, set.viewpoints, std::move(groups), prefix, lead, bvh, config_.route, input.route_end,
+                               pool_.get(), out.route);
       !status.is_ok())
     return status;
   out.stats.route_ms = elapsed_ms(t);

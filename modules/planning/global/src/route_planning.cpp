@@ -125,27 +125,35 @@ class Roadmap {
 }  // namespace
 
 platform::Status refine_order(const Viewpoint& drone, const std::vector<Viewpoint>& viewpoints, std::size_t keep,
-                              const TriangleBvh& bvh, const RouteOptions& options, std::vector<std::uint32_t>& order) {
+                              const TriangleBvh& bvh, const RouteOptions& options, const Eigen::Vector3f* end,
+                              std::vector<std::uint32_t>& order) {
   if (options.refine.max_kicks == 0 || order.size() < keep + 3) return platform::Status::ok();
-  // Node 0 is where the free part starts (the drone, or the end of the kept prefix).
+  // Node 0 is where the free part starts (the drone, or the end of the kept prefix); with an
+  // end, the last node stands for it.
   std::vector<const Viewpoint*> nodes{keep == 0 ? &drone : &viewpoints[order[keep - 1]]};
   for (std::size_t k = keep; k < order.size(); ++k) nodes.push_back(&viewpoints[order[k]]);
+  const std::size_t stops = nodes.size();
   AtspProblem problem;
-  problem.n = nodes.size();
+  problem.n = stops + (end != nullptr ? 1 : 0);
   problem.start = 0;
   problem.cost.assign(problem.n * problem.n, 0.0);
-  for (std::size_t i = 0; i < problem.n; ++i)
-    for (std::size_t j = 0; j < problem.n; ++j)
+  for (std::size_t i = 0; i < stops; ++i)
+    for (std::size_t j = 0; j < stops; ++j)
       if (i != j) problem.cost[i * problem.n + j] = flight_time(*nodes[i], *nodes[j], options);
+  if (end != nullptr) {
+    problem.end = long(stops);
+    for (std::size_t i = 0; i < stops; ++i) problem.cost[i * problem.n + stops] = time_to(*nodes[i], *end, options);
+  }
   // Legs the search is likely to use (each node's cheapest few, and the current route's) are
   // checked against the mesh; a blocked one costs three times its straight time, as between
   // groups. The rest are left straight: a route that takes one gets the roadmap detour anyway.
-  const std::size_t k = std::min(options.refine.candidates, problem.n - 1);
-  std::vector<std::size_t> by_cost(problem.n);
+  // (The legs to the end are not: the return flies above the structure.)
+  const std::size_t k = std::min(options.refine.candidates, stops - 1);
+  std::vector<std::size_t> by_cost(stops);
   auto penalise = [&](std::size_t i, std::size_t j) {
     if (bvh.segment_blocked(nodes[i]->position, nodes[j]->position)) problem.cost[i * problem.n + j] *= 3.0;
   };
-  for (std::size_t i = 0; i < problem.n; ++i) {
+  for (std::size_t i = 0; i < stops; ++i) {
     std::iota(by_cost.begin(), by_cost.end(), 0);
     std::partial_sort(by_cost.begin(), by_cost.begin() + std::ptrdiff_t(k + 1), by_cost.end(), [&](std::size_t a, std::size_t b) {
       return (a == i ? kInf : problem.cost[i * problem.n + a]) < (b == i ? kInf : problem.cost[i * problem.n + b]);
@@ -154,13 +162,18 @@ platform::Status refine_order(const Viewpoint& drone, const std::vector<Viewpoin
   }
   problem.initial.resize(problem.n);
   std::iota(problem.initial.begin(), problem.initial.end(), 0);
-  for (std::size_t i = 0; i + 1 < problem.n; ++i) penalise(i, i + 1);
+  for (std::size_t i = 0; i + 1 < stops; ++i) penalise(i, i + 1);
   AtspResult result;
   if (auto status = solve_atsp(problem, options.refine, result); !status.is_ok()) return status;
   std::vector<std::uint32_t> refined(order.begin(), order.begin() + std::ptrdiff_t(keep));
-  for (std::size_t r = 1; r < result.order.size(); ++r) refined.push_back(order[keep + result.order[r] - 1]);
+  for (std::size_t r = 1; r < result.order.size(); ++r)
+    if (result.order[r] < stops) refined.push_back(order[keep + result.order[r] - 1]);
   order = std::move(refined);
   return platform::Status::ok();
+}
+
+double time_to(const Viewpoint& a, const Eigen::Vector3f& end, const RouteOptions& options) {
+  return double((a.position - end).norm()) / options.max_speed;
 }
 
 double flight_time(const Viewpoint& a, const Viewpoint& b, const RouteOptions& options) {
@@ -283,8 +296,8 @@ std::vector<ViewpointGroup> group_viewpoints(const std::vector<Viewpoint>& viewp
 
 platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>& viewpoints,
                             std::vector<ViewpointGroup> groups, const std::vector<std::uint32_t>& matched_prefix,
-                            long lead, const TriangleBvh& bvh, const RouteOptions& options, platform::WorkerPool* pool,
-                            GlobalRoute& out) {
+                            long lead, const TriangleBvh& bvh, const RouteOptions& options, const Eigen::Vector3f* end,
+                            platform::WorkerPool* pool, GlobalRoute& out) {
   out = {};
   out.groups = std::move(groups);
   const std::size_t n = viewpoints.size(), ng = out.groups.size();
@@ -330,18 +343,24 @@ platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>
   out.group_sequence = fixed_prefix;
   if (!free_groups.empty()) {
     const std::uint32_t from = fixed_prefix.empty() ? drone_node : medoid[fixed_prefix.back()];
+    const std::size_t stops = free_groups.size() + 1;  // the start, then the groups; then the end, if any
     AtspProblem level1;
-    level1.n = free_groups.size() + 1;
+    level1.n = stops + (end != nullptr ? 1 : 0);
     level1.start = 0;
     level1.cost.assign(level1.n * level1.n, 0.0);
     auto node_of = [&](std::size_t i) { return i == 0 ? from : medoid[free_groups[i - 1]]; };
-    for (std::size_t i = 0; i < level1.n; ++i)
-      for (std::size_t j = 1; j < level1.n; ++j)
+    for (std::size_t i = 0; i < stops; ++i)
+      for (std::size_t j = 1; j < stops; ++j)
         if (i != j) level1.cost[i * level1.n + j] = leg_time(node_of(i), node_of(j));
+    if (end != nullptr) {
+      level1.end = long(stops);
+      for (std::size_t i = 0; i < stops; ++i) level1.cost[i * level1.n + stops] = time_to(nodes[node_of(i)], *end, options);
+    }
     AtspResult r;
     auto status = solve_atsp(level1, options.group_order, r);
     if (!status.is_ok()) return status;
-    for (std::size_t k = 1; k < r.order.size(); ++k) out.group_sequence.push_back(free_groups[r.order[k] - 1]);
+    for (std::size_t k = 1; k < r.order.size(); ++k)
+      if (r.order[k] < stops) out.group_sequence.push_back(free_groups[r.order[k] - 1]);
   }
 
   // Second level: each group entered at its member nearest the previous group's medoid (the
@@ -362,16 +381,25 @@ platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>
       inside[g] = members;
       return;
     }
+    // The last group's path heads for the route's end; the others' end anywhere (the next
+    // group is entered at its member nearest this group's medoid).
+    const bool to_end = end != nullptr && k + 1 == out.group_sequence.size();
+    const std::size_t stops = members.size();
     AtspProblem level2;
-    level2.n = members.size();
+    level2.n = stops + (to_end ? 1 : 0);
     level2.start = long(entry);
     level2.cost.assign(level2.n * level2.n, 0.0);
-    for (std::size_t i = 0; i < level2.n; ++i)
-      for (std::size_t j = 0; j < level2.n; ++j)
+    for (std::size_t i = 0; i < stops; ++i)
+      for (std::size_t j = 0; j < stops; ++j)
         if (i != j) level2.cost[i * level2.n + j] = flight_time(viewpoints[members[i]], viewpoints[members[j]], options);
+    if (to_end) {
+      level2.end = long(stops);
+      for (std::size_t i = 0; i < stops; ++i) level2.cost[i * level2.n + stops] = time_to(viewpoints[members[i]], *end, options);
+    }
     AtspResult r;
     results[g] = solve_atsp(level2, options.within_group, r);
-    for (std::size_t i : r.order) inside[g].push_back(members[i]);
+    for (std::size_t i : r.order)
+      if (i < stops) inside[g].push_back(members[i]);
   };
   if (pool != nullptr) {
     pool->run(out.group_sequence.size(), solve_group);
@@ -384,7 +412,7 @@ platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>
     for (std::uint32_t v : inside[g]) out.order.push_back(v);
   std::size_t fixed_count = 0;
   for (std::uint32_t g : fixed_prefix) fixed_count += out.groups[g].members.size();
-  if (auto status = refine_order(drone, viewpoints, fixed_count, bvh, options, out.order); !status.is_ok()) return status;
+  if (auto status = refine_order(drone, viewpoints, fixed_count, bvh, options, end, out.order); !status.is_ok()) return status;
 
   // The path: straight legs, or the roadmap's detour where the straight leg crosses the mesh.
   std::uint32_t at = drone_node;

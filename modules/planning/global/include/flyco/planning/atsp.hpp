@@ -26,6 +26,8 @@ struct AtspProblem {
   std::vector<double> cost;  // n x n, row-major: cost[i * n + j] from i to j; the diagonal is ignored
   // -1: a closed tour. Otherwise an open path that starts at this node and ends anywhere.
   long start = -1;
+  // With a start: -1, the path ends anywhere; otherwise it ends at this node (not the start).
+  long end = -1;
   // Optional: a route to start the local search from (every node once; an open path beginning
   // at `start`) instead of the nearest-neighbour one, so a good route can only get better.
   std::vector<std::size_t> initial;

@@ -46,6 +46,9 @@ struct PlannerInput {
   const ObservedSurface* observed = nullptr;  // may be null
   const ObstacleField* obstacles = nullptr;   // may be null
   Viewpoint drone;                            // where the aircraft and gimbal are now
+  // Where the drone goes once the route is flown (the way home), or null: the route is ordered
+  // to end where that leg is short (see plan_route).
+  const Eigen::Vector3f* route_end = nullptr;
 };
 
 struct CycleStats {

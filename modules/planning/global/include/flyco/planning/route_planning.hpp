@@ -85,20 +85,27 @@ std::vector<ViewpointGroup> group_viewpoints(const std::vector<Viewpoint>& viewp
 
 // Cost in seconds from a to b flown straight.
 double flight_time(const Viewpoint& a, const Viewpoint& b, const RouteOptions& options);
+// Seconds from a to the point `end` flown straight (no view to turn to there).
+double time_to(const Viewpoint& a, const Eigen::Vector3f& end, const RouteOptions& options);
 
 // The local search over a joined route: order[0, keep) stays, the rest is reordered as an open
-// path from order[keep - 1] (or the drone), starting from its current order.
+// path from order[keep - 1] (or the drone), starting from its current order, ending where it
+// is cheapest to go on to `end` (null: anywhere).
 platform::Status refine_order(const Viewpoint& drone, const std::vector<Viewpoint>& viewpoints, std::size_t keep,
-                              const TriangleBvh& bvh, const RouteOptions& options, std::vector<std::uint32_t>& order);
+                              const TriangleBvh& bvh, const RouteOptions& options, const Eigen::Vector3f* end,
+                              std::vector<std::uint32_t>& order);
 
 // `fixed_prefix` are groups that must come first, in that order (the sequence matching of
 // Algorithm 2); the rest are ordered by the first-level ATSP from the last of them (or from the
 // drone). `lead` (a viewpoint index, or -1): the viewpoint the drone is flying to, which the
-// route starts with; its group goes first, ahead of the fixed prefix. `pool` may be null
-// (everything on the calling thread).
+// route starts with; its group goes first, ahead of the fixed prefix. `end` (may be null): where
+// the drone goes after the last viewpoint (the mission's way home); the route is ordered for
+// its time plus the leg from its last viewpoint to there (not in the paper, whose path ends
+// anywhere: a mission's flight time includes the return, and a viewpoint on the way home is
+// best left for last). `pool` may be null (everything on the calling thread).
 platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>& viewpoints,
                             std::vector<ViewpointGroup> groups, const std::vector<std::uint32_t>& fixed_prefix, long lead,
-                            const TriangleBvh& bvh, const RouteOptions& options, platform::WorkerPool* pool,
-                            GlobalRoute& out);
+                            const TriangleBvh& bvh, const RouteOptions& options, const Eigen::Vector3f* end,
+                            platform::WorkerPool* pool, GlobalRoute& out);
 
 }  // namespace flyco::planning

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: Apache-2.0
+// The route's way home: with an end given, the route is ordered for its own time plus the leg
+// from its last viewpoint to that end, so a viewpoint on the way home is left for last.
+#include <gtest/gtest.h>
+
+#include "flyco/planning/route_planning.hpp"
+
+namespace flyco::planning {
+namespace {
+
+Viewpoint at(float x) {
+  Viewpoint v;
+  v.position = Eigen::Vector3f(x, 0.0F, 3.0F);
+  return v;  // all facing the same way: the legs cost their travel only
+}
+
+// Three viewpoints east of the drone and one just west of it, one group each. Home lies 10 m
+// west. Ending anywhere, the west one is cheapest first (2 + 4 + 2 + 2 = 10 s, then 16 s home);
+// with the way home counted it is cheapest last (2 + 2 + 2 + 8 = 14 s, then 8 s home).
+struct SpurOnTheWayHome {
+  Viewpoint drone = at(0.0F);
+  std::vector<Viewpoint> viewpoints{at(2.0F), at(4.0F), at(6.0F), at(-2.0F)};
+  Eigen::Vector3f home{-10.0F, 0.0F, 3.0F};
+  SurfaceMesh empty;
+  TriangleBvh bvh;
+  std::vector<ViewpointGroup> groups() const {
+    std::vector<ViewpointGroup> g(viewpoints.size());
+    for (std::uint32_t i = 0; i < viewpoints.size(); ++i) g[i] = {{i}, viewpoints[i].position};
+    return g;
+  }
+  SpurOnTheWayHome() { bvh.build(empty); }
+};
+
+TEST(RoutePlanning, AViewpointOnTheWayHomeIsLeftForLastWhenTheRouteHasAnEnd) {
+  SpurOnTheWayHome s;
+  const RouteOptions options;
+  GlobalRoute anywhere, home;
+  ASSERT_TRUE(plan_route(s.drone, s.viewpoints, s.groups(), {}, -1, s.bvh, options, nullptr, nullptr, anywhere).is_ok());
+  ASSERT_TRUE(plan_route(s.drone, s.viewpoints, s.groups(), {}, -1, s.bvh, options, &s.home, nullptr, home).is_ok());
+  ASSERT_EQ(anywhere.order.size(), 4U);
+  ASSERT_EQ(home.order.size(), 4U);
+  EXPECT_EQ(anywhere.order.front(), 3U) << "ending anywhere: the west viewpoint first";
+  EXPECT_EQ(home.order.back(), 3U) << "with the way home: the west viewpoint last";
+  const std::vector<std::uint32_t> east_then_west{0, 1, 2, 3};
+  EXPECT_EQ(home.order, east_then_west);
+  // Its time is the route's alone (the return is the mission's): longer, but 4 s less in all.
+  EXPECT_NEAR(anywhere.flight_time, 10.0, 1e-3);
+  EXPECT_NEAR(home.flight_time, 14.0, 1e-3);
+}
+
+TEST(RoutePlanning, TheRefinedOrderHeadsForTheEndToo) {
+  SpurOnTheWayHome s;
+  const RouteOptions options;
+  std::vector<std::uint32_t> order{3, 0, 1, 2};  // west first: 2 + 4 + 2 + 2 s, then 16 s home
+  ASSERT_TRUE(refine_order(s.drone, s.viewpoints, 0, s.bvh, options, &s.home, order).is_ok());
+  ASSERT_EQ(order.size(), 4U);
+  EXPECT_EQ(order.back(), 3U) << "the west viewpoint last";
+  // East and back (0 1 2 3, or 2 1 0 3: the same 14 s), then 8 s home.
+  double total = 0;
+  Viewpoint previous = s.drone;
+  for (std::uint32_t v : order) {
+    total += flight_time(previous, s.viewpoints[v], options);
+    previous = s.viewpoints[v];
+  }
+  EXPECT_NEAR(total + time_to(previous, s.home, options), 22.0, 1e-3);
+  std::vector<std::uint32_t> free_end{0, 1, 2, 3};
+  ASSERT_TRUE(refine_order(s.drone, s.viewpoints, 0, s.bvh, options, nullptr, free_end).is_ok());
+  EXPECT_EQ(free_end.front(), 3U);
+}
+
+}  // namespace
+}  // namespace flyco::planning
