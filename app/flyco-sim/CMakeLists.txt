@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 # flyco-sim: the onboard drivers against a simulated scene in lockstep (hal/sim).
-flyco_library(sim_stack SOURCES check_flight.cpp scan_loop.cpp mission_runner.cpp survey_route.cpp height_field_model.cpp frontier_explorer.cpp planner_camera.cpp INCLUDE .
+flyco_library(sim_stack SOURCES check_flight.cpp scan_loop.cpp mission_runner.cpp return_height.cpp survey_route.cpp height_field_model.cpp frontier_explorer.cpp planner_camera.cpp INCLUDE .
   DEPS flyco::hal_sim flyco::hal_socketcan flyco::mapping flyco::perception_sim flyco::planning_local flyco::control
        flyco::prediction flyco::mission flyco::ground_responder)
 flyco_executable(flyco-sim SOURCES main.cpp scan_mission.cpp scene_setup.cpp scan_report.cpp mission_report.cpp delivery_evaluation.cpp scene_seed.cpp truth_predictor.cpp route_record.cpp

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "flyco/platform/log.hpp"
+#include "return_height.hpp"
 
 namespace flyco::sim_app {
 
@@ -26,9 +27,12 @@ void MissionRunner::publish_hold(const hal::FcTelemetry& t) {
   publish(route_);
 }
 
-// Up to the return height where it is, then across to above the take-off point.
+// Up to the return height where it is (higher over a taller structure), then across to above
+// the take-off point.
 void MissionRunner::publish_home(const hal::FcTelemetry& t) {
-  const float z = float(std::max(t.position.z, return_height_));
+  const auto predicted = scan_.prediction();
+  const double over = predicted != nullptr ? return_height(return_height_, predicted->surface.points, kReturnClearance) : return_height_;
+  const float z = float(std::max(t.position.z, over));
   const float heading = float(std::atan2(-t.position.y, -t.position.x));
   route_.count = 2;
   route_.truncated = false;

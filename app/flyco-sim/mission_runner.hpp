@@ -57,6 +57,9 @@ class MissionRunner {
   ScanLoop& scan_;
   LocalFlight* flight_ = nullptr;
   double return_height_;
+  // m the way home keeps above the predicted structure's top: the local planner's 0.85 m
+  // clearance and the drone's 0.55 m radius, with room for a top the prediction has low.
+  static constexpr double kReturnClearance = 2.0;
   platform::LatestValue<planning::GlobalPath> routes_;
   planning::GlobalPath route_, planned_;
   std::function<std::uint64_t()> lidar_packets_, camera_frames_;
