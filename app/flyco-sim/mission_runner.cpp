@@ -106,6 +106,11 @@ void MissionRunner::step(Nanos now) {
     in.trajectory_ok = !(ls.braking && route_cycle_ > 0 && !ls.route_empty);
     in.viewpoints_given_up = ls.unreachable.total;
   }
+  // Only the way home asks (a landing instead of it would need somewhere to come down).
+  if (machine_.state() == MissionState::kReturning) {
+    const auto predicted = scan_.prediction();
+    in.over_structure = predicted != nullptr && over_structure(in.position, predicted->surface.points, kLandingClearance);
+  }
   in.predicted_coverage = f.predicted_coverage;
   in.predictions = f.predictions;
   in.prediction_change_m = f.prediction_change_m;

@@ -60,6 +60,9 @@ class MissionRunner {
   // m the way home keeps above the predicted structure's top: the local planner's 0.85 m
   // clearance and the drone's 0.55 m radius, with room for a top the prediction has low.
   static constexpr double kReturnClearance = 2.0;
+  // m around the aircraft (horizontally) that must be free of the structure for a landing
+  // where it is: its 0.55 m radius plus a metre for the descent's drift.
+  static constexpr double kLandingClearance = 1.5;
   platform::LatestValue<planning::GlobalPath> routes_;
   planning::GlobalPath route_, planned_;
   std::function<std::uint64_t()> lidar_packets_, camera_frames_;

@@ -21,5 +21,14 @@ TEST(ReturnHeight, ClimbsAboveAStructureTallerThanTheReturnHeight) {
   EXPECT_DOUBLE_EQ(return_height(6.0, {}, 2.0), 6.0) << "no prediction: the floor";
 }
 
+TEST(ReturnHeight, ALandingHereWouldComeDownOnTheStructureWhenSomeOfItIsBelow) {
+  const std::vector<Eigen::Vector3f> roof{{30, 0, 7.7F}, {31, 0, 6.0F}, {0, 0, std::numeric_limits<float>::quiet_NaN()}};
+  EXPECT_TRUE(over_structure({30.5, 0.8, 9.0}, roof, 1.5)) << "the ridge 0.9 m aside, below";
+  EXPECT_FALSE(over_structure({33.0, 0.0, 9.0}, roof, 1.5)) << "2 m past the eave: open ground";
+  EXPECT_FALSE(over_structure({30.0, 0.0, 5.0}, roof, 1.5)) << "a point above the drone is not below it";
+  EXPECT_FALSE(over_structure({0.0, 0.0, 9.0}, roof, 1.5)) << "a NaN point is skipped";
+  EXPECT_FALSE(over_structure({30.0, 0.0, std::numeric_limits<double>::quiet_NaN()}, roof, 1.5));
+}
+
 }  // namespace
 }  // namespace flyco::sim_app

@@ -203,14 +203,19 @@ void MissionStateMachine::returning(const MissionInputs& in) {
   } else if (trajectory_recovered(now)) {
     way_home_failing_since_ = Nanos{-1};
   }
-  if (way_home_failing_since_.count() >= 0 && now - way_home_failing_since_ > seconds(c_.planner_hover_s))
+  // The way home failing (no trajectory, or no progress) lands where the aircraft is, unless
+  // that is on the structure: there it keeps trying, and the battery's critical level (a
+  // failsafe above) or the ground's abort lands it. On the house row a stuck return over the
+  // roof landed on it.
+  if (way_home_failing_since_.count() >= 0 && now - way_home_failing_since_ > seconds(c_.planner_hover_s) && !in.over_structure)
     return end_scan(MissionState::kLanding, Reason::kPlannerFailed, now);
   if (to_home <= c_.home_radius_m) return go(MissionState::kLanding, Reason::kArrivedHome, now);
   if (std::isfinite(to_home) && to_home < closest_to_home_ - c_.return_progress_m) {
     closest_to_home_ = to_home;
     closer_since_ = now;
   }
-  if (now - closer_since_ > seconds(c_.return_progress_s)) return end_scan(MissionState::kLanding, Reason::kNoProgressHome, now);
+  if (now - closer_since_ > seconds(c_.return_progress_s) && !in.over_structure)
+    return end_scan(MissionState::kLanding, Reason::kNoProgressHome, now);
   if (in.command == GroundCommand::kPause) {
     paused_from_ = MissionState::kReturning;
     return go(MissionState::kPaused, Reason::kPausedFromGround, now);

@@ -221,6 +221,39 @@ TEST(MissionFailsafe, AReturnThatGetsNoCloserToHomeLandsWhereItIs) {
   EXPECT_EQ(h.sm.outcome(), Reason::kAbortedFromGround) << "the outcome is why scanning ended";
 }
 
+TEST(MissionFailsafe, AStuckReturnOverTheStructureDoesNotLandOnItUntilTheBatteryIsCritical) {
+  MissionHarness h;
+  h.fly_to_scanning();
+  h.command(GroundCommand::kAbort);
+  ASSERT_EQ(h.sm.state(), MissionState::kReturning);
+  // No progress and no trajectory, over the roof: neither the 60 s rule nor the planner hover
+  // lands it there.
+  h.run_for(90s, [](MissionInputs& in) {
+    in.over_structure = true;
+    in.trajectory_ok = false;
+  });
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning);
+  EXPECT_FALSE(h.saw(Reason::kNoProgressHome));
+  EXPECT_FALSE(h.saw(Reason::kPlannerFailed));
+  // Off the structure the rules apply again at once (their clocks kept running).
+  h.run_for(200ms, [](MissionInputs& in) {
+    in.over_structure = false;
+    in.trajectory_ok = false;
+  });
+  EXPECT_EQ(h.sm.state(), MissionState::kLanding);
+  // And over it, a critical battery still lands it: nothing else is left.
+  MissionHarness low;
+  low.fly_to_scanning();
+  low.command(GroundCommand::kAbort);
+  low.run_for(200ms, [](MissionInputs& in) {
+    in.over_structure = true;
+    in.trajectory_ok = false;
+    in.battery_fraction = 0.05;
+  });
+  EXPECT_EQ(low.sm.state(), MissionState::kLanding);
+  EXPECT_TRUE(low.saw(Reason::kBatteryCritical));
+}
+
 TEST(MissionFailsafe, ASlowReturnThatKeepsGettingCloserIsNotCutShort) {
   MissionHarness h;
   h.fly_to_scanning();

@@ -47,6 +47,9 @@ struct MissionInputs {
   bool target_in_map = false;  // perception has labeled target voxels
   bool link_up = true;         // the ground link answers (prediction client's view)
   bool trajectory_ok = true;   // the local planner flies a checked trajectory (false: braking)
+  // Above the structure being scanned (within its predicted footprint): landing here would put
+  // the aircraft on it.
+  bool over_structure = false;
   std::uint64_t viewpoints_given_up = 0;  // by the local planner so far (it grows: it is working through the route)
   // Prediction and route.
   double predicted_coverage = 0;  // share of the newest predicted surface seen
