@@ -27,6 +27,12 @@ MissionParams::MissionParams() {
                "Mean distance between successive predicted surfaces below which the prediction counts as unchanged.");
   b.add_int("settled_predictions", config.settled_predictions, d.settled_predictions, 1, 100, "predictions",
                "Successive unchanged predictions after which the prediction counts as settled.");
+  b.add_double("saturated_coverage", config.saturated_coverage, d.saturated_coverage, 0.05, 1.0, "",
+               "Share of the predicted surface seen above which scanning ends once the coverage stops rising.");
+  b.add_double("saturation_gain", config.saturation_gain, d.saturation_gain, 0.0, 0.5, "",
+               "Rise in coverage that counts as progress for the saturation rule.");
+  b.add_double("saturation_window_s", config.saturation_window_s, d.saturation_window_s, 1.0, 3600.0, "s",
+               "How long the coverage may go without saturation_gain more before scanning ends as saturated.");
   b.add_double("nothing_reachable_s", config.nothing_reachable_s, d.nothing_reachable_s, 0.0, 600.0, "s",
                "How long the route must hold no viewpoint before scanning ends as nothing reachable is left.");
   b.add_double("target_search_s", config.target_search_s, d.target_search_s, 1.0, 3600.0, "s",

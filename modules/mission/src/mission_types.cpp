@@ -59,6 +59,7 @@ const char* to_string(Reason r) {
     case Reason::kLanded: return "landed";
     case Reason::kDelivered: return "delivery written";
     case Reason::kDeliveryFailed: return "delivery failed";
+    case Reason::kCoverageSaturated: return "coverage saturated";
   }
   return "?";
 }

@@ -93,6 +93,32 @@ TEST(MissionStateMachine, EndsWhenNoViewpointIsLeftForItsDelayButNotBeforeAnyRou
   EXPECT_EQ(h.sm.outcome(), Reason::kNothingReachable);
 }
 
+TEST(MissionStateMachine, EndsWhenTheCoverageSaturatesShortOfTheThreshold) {
+  // 96-97 % with viewpoints left that add nothing (the house row's eaves): after 60 s without
+  // half a percent more, the scan ends as saturated. Below 95 %, or while it still rises, or
+  // after a fall (new surface), it goes on.
+  MissionHarness h;
+  h.in.target_in_map = true;
+  h.fly_to_scanning();
+  h.in.viewpoints_left = 4;
+  h.in.predicted_coverage = 0.90;
+  h.run_for(70s);
+  EXPECT_EQ(h.sm.state(), MissionState::kScanning) << "stalled, but under 95 %";
+  double c = 0.90;
+  h.run_for(60s, [&c](MissionInputs& in) { in.predicted_coverage = c += 0.0001; });  // 0.6 % a minute, still rising
+  EXPECT_EQ(h.sm.state(), MissionState::kScanning);
+  h.in.predicted_coverage = 0.965;
+  h.run_for(40s);
+  h.in.predicted_coverage = 0.93;  // a new prediction with more surface: the clock starts again
+  h.run_for(1s);
+  h.in.predicted_coverage = 0.962;
+  h.run_for(50s);
+  EXPECT_EQ(h.sm.state(), MissionState::kScanning) << "51 s since the fall";
+  h.run_for(11s);
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning);
+  EXPECT_EQ(h.sm.outcome(), Reason::kCoverageSaturated);
+}
+
 TEST(MissionStateMachine, PauseHoversAndResumeGoesBackToWhatItWasDoing) {
   MissionHarness h;
   h.in.target_in_map = true;

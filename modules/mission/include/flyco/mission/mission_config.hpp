@@ -23,6 +23,13 @@ struct MissionConfig {
   // scene ours reads 0.05 / 0.12 / 0.23 m (p10 / median / p90) mid-scan.
   double settled_change_m = 0.2;
   std::int64_t settled_predictions = 3;  // that many successive unchanged predictions: settled
+  // Or saturated (the paper's "coverage saturated under its own stopping rule"): at least
+  // saturated_coverage seen, and no saturation_gain more in saturation_window_s. The last
+  // percent or two can be out of reach (eaves seen only from below): on the house row ours
+  // hovered at 96-97 % with a few viewpoints left, each given up and planned again, past 500 s.
+  double saturated_coverage = 0.95;
+  double saturation_gain = 0.005;
+  double saturation_window_s = 60;
   double nothing_reachable_s = 5;     // no viewpoint left for this long (rides out a replan)
   double target_search_s = 60;        // scanning without the target in the map for this long: return
   double takeoff_timeout_s = 30;      // prompt accepted to airborne

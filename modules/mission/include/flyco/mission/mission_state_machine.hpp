@@ -135,6 +135,8 @@ class MissionStateMachine {
   int hold_give_ups_ = 0;
   std::uint64_t predictions_seen_ = 0;
   std::int64_t settled_run_ = 0;       // successive predictions that changed less than settled_change_m
+  double coverage_mark_ = 0;           // the coverage when it last rose saturation_gain, and when
+  platform::Nanos coverage_rose_at_{-1};
   bool target_found_ = false;
   std::array<MissionEvent, kEventCapacity> events_{};
   std::uint64_t events_total_ = 0;

@@ -60,6 +60,7 @@ enum class Reason : std::uint8_t {
   kLanded,
   kDelivered,
   kDeliveryFailed,
+  kCoverageSaturated,  // the predicted surface mostly covered and the coverage no longer rising
 };
 
 const char* to_string(MissionState s);
