@@ -2,9 +2,9 @@
 #pragma once
 // The way home and the structure: how high it flies (the mission's return height, or higher
 // where the structure is taller), and whether a landing where the aircraft is would put it
-// on the structure. The return climbs where it is, then flies straight across; at a fixed 6 m it once
-// met the house row's 7.7 m ridge, made no progress home for a minute, and the failsafe landed
-// the drone where it hovered: on the roof.
+// on the structure. The return climbs where it is, then flies straight across; at a fixed
+// 6 m it once met the house row's 7.7 m ridge, made no progress home for a minute, and the
+// failsafe landed the drone where it hovered: on the roof.
 #include <Eigen/Core>
 #include <span>
 

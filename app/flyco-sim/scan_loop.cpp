@@ -154,7 +154,7 @@ void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::Un
   in.observed = &coverage_;
   in.obstacles = &obstacles_;
   in.drone = drone;
-  in.route_end = config_.route_end ? &*config_.route_end : nullptr;
+  in.route_end = route_end();
   if (platform::Status s = stage_.run_cycle(in, now); !s.is_ok()) {
     FLYCO_LOG_WARN("scan", "global planning cycle failed: %s", s.message().c_str());
     return;
@@ -194,7 +194,7 @@ void ScanLoop::two_stage_cycle(const planning::Viewpoint& drone, const planning:
       in.mesh = &mesh_;
       in.obstacles = &obstacles_;
       in.drone = drone;
-      in.route_end = config_.route_end ? &*config_.route_end : nullptr;
+      in.route_end = route_end();
       if (platform::Status s = stage_.run_cycle(in, now); !s.is_ok()) {
         FLYCO_LOG_WARN("scan", "two-stage: the offline plan failed: %s", s.message().c_str());
       } else {

@@ -110,6 +110,8 @@ class ScanLoop {
   const std::vector<double>& coverage_history() const { return coverage_history_; }  // per global cycle
 
  private:
+  // The planner's route end (ScanLoopConfig::route_end), or null.
+  const Eigen::Vector3f* route_end() const { return config_.route_end ? &*config_.route_end : nullptr; }
   struct TargetSnapshot {
     std::vector<Eigen::Vector3f> points;     // m, world: target voxel centres
     std::vector<Eigen::Vector3f> observers;  // m, world: where the LiDAR was when it saw new target

@@ -4,8 +4,9 @@
 // check, predictor, encode) behind an in-process link whose delays are simulated time: each
 // answer arrives the link's round trip plus the predictor's compute time after its request.
 // That compute time is either a fixed model (flyco-sim: a run is then the same on any host
-// under any load) or, with none, what this host measured. DDS and the link emulator are left out because they run on wall time; the process
-// test (tests/app/test_prediction_link.cpp) covers them. Outage windows drop every message
+// under any load) or, with none, what this host measured. DDS and the link emulator are left
+// out because they run on wall time; the process test (tests/app/test_prediction_link.cpp)
+// covers them. Outage windows drop every message
 // sent or due inside them, as a dead 4G link would. Called from the prediction thread only.
 #include <chrono>
 #include <deque>

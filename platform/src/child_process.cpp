@@ -35,24 +35,23 @@ ChildProcess::ChildProcess(const std::string& binary, std::vector<std::string> a
   posix_spawnattr_setsigmask(&attr, &empty);
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
   spawn_error_ = posix_spawnp(&pid_, argv[0], &actions, &attr, argv.data(), environ);
-  spawned_ = spawn_error_ == 0;
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
 }
 
 ChildProcess::~ChildProcess() {
-  if (spawned_ && !reaped_) {
+  if (spawned() && !reaped_) {
     kill(pid_, SIGKILL);
     waitpid(pid_, nullptr, 0);
   }
 }
 
 void ChildProcess::signal(int sig) const {
-  if (spawned_ && !reaped_) kill(pid_, sig);
+  if (spawned() && !reaped_) kill(pid_, sig);
 }
 
 int ChildProcess::wait(std::chrono::milliseconds timeout) {
-  if (!spawned_ || reaped_) return -1;
+  if (!spawned() || reaped_) return -1;
   const auto end = std::chrono::steady_clock::now() + timeout;
   int status = 0;
   while (waitpid(pid_, &status, WNOHANG) == 0) {

@@ -156,11 +156,11 @@ void MissionStateMachine::scanning(const MissionInputs& in) {
   if (unreachable_since_.count() >= 0 && now - unreachable_since_ >= seconds(c_.nothing_reachable_s))
     return end_scan(MissionState::kReturning, Reason::kNothingReachable, now);
   // A rise restarts the saturation clock; so does a fall (a new prediction with more surface).
-  if (coverage_rose_at_.count() < 0 || std::abs(in.predicted_coverage - coverage_mark_) >= c_.saturation_gain) {
+  if (coverage_moved_at_.count() < 0 || std::abs(in.predicted_coverage - coverage_mark_) >= c_.saturation_gain) {
     coverage_mark_ = in.predicted_coverage;
-    coverage_rose_at_ = now;
+    coverage_moved_at_ = now;
   }
-  if (target_found_ && in.predicted_coverage >= c_.saturated_coverage && now - coverage_rose_at_ > seconds(c_.saturation_window_s))
+  if (target_found_ && in.predicted_coverage >= c_.saturated_coverage && now - coverage_moved_at_ > seconds(c_.saturation_window_s))
     return end_scan(MissionState::kReturning, Reason::kCoverageSaturated, now);
   if (in.command == GroundCommand::kPause) {
     paused_from_ = MissionState::kScanning;

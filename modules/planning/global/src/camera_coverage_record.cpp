@@ -82,7 +82,7 @@ int CameraCoverageRecord::views_of(const Eigen::Vector3f& p, const Eigen::Vector
     most = std::max(most, m.views);
     return false;
   });
-  return int(std::min<std::uint32_t>(most, 1U << 30));
+  return static_cast<int>(most);  // at most the number of views added
 }
 
 bool CameraCoverageRecord::observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {

@@ -122,6 +122,22 @@ class Roadmap {
   std::vector<std::vector<std::pair<std::uint32_t, double>>> adjacency_;
 };
 
+// An open path over `stops` nodes from `start`, costs still to fill between the stops. With an
+// `end`, one more node stands for it: the path must finish there, and the column into it is
+// each stop's time_to_end(i). Callers drop that node (index `stops`) from the result.
+template <typename TimeToEnd>
+AtspProblem open_path(std::size_t stops, long start, const Eigen::Vector3f* end, TimeToEnd&& time_to_end) {
+  AtspProblem p;
+  p.n = stops + (end != nullptr ? 1 : 0);
+  p.start = start;
+  p.cost.assign(p.n * p.n, 0.0);
+  if (end != nullptr) {
+    p.end = long(stops);
+    for (std::size_t i = 0; i < stops; ++i) p.cost[i * p.n + stops] = time_to_end(i);
+  }
+  return p;
+}
+
 }  // namespace
 
 platform::Status refine_order(const Viewpoint& drone, const std::vector<Viewpoint>& viewpoints, std::size_t keep,
@@ -133,17 +149,10 @@ platform::Status refine_order(const Viewpoint& drone, const std::vector<Viewpoin
   std::vector<const Viewpoint*> nodes{keep == 0 ? &drone : &viewpoints[order[keep - 1]]};
   for (std::size_t k = keep; k < order.size(); ++k) nodes.push_back(&viewpoints[order[k]]);
   const std::size_t stops = nodes.size();
-  AtspProblem problem;
-  problem.n = stops + (end != nullptr ? 1 : 0);
-  problem.start = 0;
-  problem.cost.assign(problem.n * problem.n, 0.0);
+  AtspProblem problem = open_path(stops, 0, end, [&](std::size_t i) { return time_to(*nodes[i], *end, options); });
   for (std::size_t i = 0; i < stops; ++i)
     for (std::size_t j = 0; j < stops; ++j)
       if (i != j) problem.cost[i * problem.n + j] = flight_time(*nodes[i], *nodes[j], options);
-  if (end != nullptr) {
-    problem.end = long(stops);
-    for (std::size_t i = 0; i < stops; ++i) problem.cost[i * problem.n + stops] = time_to(*nodes[i], *end, options);
-  }
   // Legs the search is likely to use (each node's cheapest few, and the current route's) are
   // checked against the mesh; a blocked one costs three times its straight time, as between
   // groups. The rest are left straight: a route that takes one gets the roadmap detour anyway.
@@ -344,18 +353,11 @@ platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>
   if (!free_groups.empty()) {
     const std::uint32_t from = fixed_prefix.empty() ? drone_node : medoid[fixed_prefix.back()];
     const std::size_t stops = free_groups.size() + 1;  // the start, then the groups; then the end, if any
-    AtspProblem level1;
-    level1.n = stops + (end != nullptr ? 1 : 0);
-    level1.start = 0;
-    level1.cost.assign(level1.n * level1.n, 0.0);
     auto node_of = [&](std::size_t i) { return i == 0 ? from : medoid[free_groups[i - 1]]; };
+    AtspProblem level1 = open_path(stops, 0, end, [&](std::size_t i) { return time_to(nodes[node_of(i)], *end, options); });
     for (std::size_t i = 0; i < stops; ++i)
       for (std::size_t j = 1; j < stops; ++j)
         if (i != j) level1.cost[i * level1.n + j] = leg_time(node_of(i), node_of(j));
-    if (end != nullptr) {
-      level1.end = long(stops);
-      for (std::size_t i = 0; i < stops; ++i) level1.cost[i * level1.n + stops] = time_to(nodes[node_of(i)], *end, options);
-    }
     AtspResult r;
     auto status = solve_atsp(level1, options.group_order, r);
     if (!status.is_ok()) return status;
@@ -385,17 +387,11 @@ platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>
     // group is entered at its member nearest this group's medoid).
     const bool to_end = end != nullptr && k + 1 == out.group_sequence.size();
     const std::size_t stops = members.size();
-    AtspProblem level2;
-    level2.n = stops + (to_end ? 1 : 0);
-    level2.start = long(entry);
-    level2.cost.assign(level2.n * level2.n, 0.0);
+    AtspProblem level2 = open_path(stops, long(entry), to_end ? end : nullptr,
+                                   [&](std::size_t i) { return time_to(viewpoints[members[i]], *end, options); });
     for (std::size_t i = 0; i < stops; ++i)
       for (std::size_t j = 0; j < stops; ++j)
         if (i != j) level2.cost[i * level2.n + j] = flight_time(viewpoints[members[i]], viewpoints[members[j]], options);
-    if (to_end) {
-      level2.end = long(stops);
-      for (std::size_t i = 0; i < stops; ++i) level2.cost[i * level2.n + stops] = time_to(viewpoints[members[i]], *end, options);
-    }
     AtspResult r;
     results[g] = solve_atsp(level2, options.within_group, r);
     for (std::size_t i : r.order)

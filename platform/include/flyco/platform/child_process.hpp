@@ -26,7 +26,7 @@ class ChildProcess {
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
 
-  bool spawned() const { return spawned_; }
+  bool spawned() const { return spawn_error_ == 0; }
   int spawn_error() const { return spawn_error_; }  // errno of a failed start, 0 otherwise
   pid_t pid() const { return pid_; }
   void signal(int sig) const;
@@ -36,7 +36,6 @@ class ChildProcess {
 
  private:
   pid_t pid_ = 0;
-  bool spawned_ = false;
   int spawn_error_ = 0;
   bool reaped_ = false;
 };

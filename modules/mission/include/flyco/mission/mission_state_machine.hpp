@@ -47,8 +47,8 @@ struct MissionInputs {
   bool target_in_map = false;  // perception has labeled target voxels
   bool link_up = true;         // the ground link answers (prediction client's view)
   bool trajectory_ok = true;   // the local planner flies a checked trajectory (false: braking)
-  // Above the structure being scanned (within its predicted footprint): landing here would put
-  // the aircraft on it.
+  // Some of the structure being scanned lies below the aircraft (close beside it, horizontally):
+  // a landing here would put the aircraft on it. Read while returning.
   bool over_structure = false;
   std::uint64_t viewpoints_given_up = 0;  // by the local planner so far (it grows: it is working through the route)
   // Prediction and route.
@@ -135,8 +135,8 @@ class MissionStateMachine {
   int hold_give_ups_ = 0;
   std::uint64_t predictions_seen_ = 0;
   std::int64_t settled_run_ = 0;       // successive predictions that changed less than settled_change_m
-  double coverage_mark_ = 0;           // the coverage when it last rose saturation_gain, and when
-  platform::Nanos coverage_rose_at_{-1};
+  double coverage_mark_ = 0;           // the coverage when it last moved saturation_gain, and when
+  platform::Nanos coverage_moved_at_{-1};
   bool target_found_ = false;
   std::array<MissionEvent, kEventCapacity> events_{};
   std::uint64_t events_total_ = 0;
