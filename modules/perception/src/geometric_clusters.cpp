@@ -32,6 +32,8 @@ constexpr int kZBufferScale = 4;  // the occlusion test's depth buffer is a quar
 GeometricClusters::GeometricClusters(ClusterConfig config)
     : config_(config),
       cells_by_key_(config.capacity),
+      // A 3 m block holds hundreds of 0.2 m surface cells: a sixteenth is ample.
+      target_blocks_(std::max<std::size_t>(config.capacity / 16, 1024)),
       margin_kernel_(cv::getStructuringElement(
           cv::MORPH_ELLIPSE, cv::Size(2 * labelling_.margin_px + 1, 2 * labelling_.margin_px + 1))) {
   // Per-cell scratch at full capacity: a frame never grows it.
@@ -46,6 +48,24 @@ bool GeometricClusters::key_of(const Eigen::Vector3f& p, std::uint64_t& key) con
 }
 
 Eigen::Vector3f GeometricClusters::centre_of(std::uint64_t key) const { return VoxelKey::centre(key, config_.cell); }
+
+void GeometricClusters::mark_target(std::uint64_t key) {
+  std::uint64_t block = 0;
+  bool inserted = false;
+  if (VoxelKey::pack(centre_of(key), config_.target_reach, block)) target_blocks_.insert(block, inserted);
+}
+
+bool GeometricClusters::near_target(std::uint64_t key) const {
+  std::uint64_t block = 0;
+  if (!VoxelKey::pack(centre_of(key), config_.target_reach, block)) return false;
+  if (target_blocks_.find(block) != nullptr) return true;
+  bool near = false;
+  for_each_offset(1, [&](const Eigen::Vector3i& d) {
+    std::uint64_t nk = 0;
+    near = near || (neighbour_key(block, d, nk) && target_blocks_.find(nk) != nullptr);
+  });
+  return near;
+}
 
 void GeometricClusters::prepare_mask(const cv::Mat1b& mask) {
   if (mask.empty() || cv::countNonZero(mask) == 0) {
@@ -188,6 +208,7 @@ void GeometricClusters::initialise(std::span<const Eigen::Vector3f> points, cons
   for (std::size_t i = 0; i < cells_.size(); ++i) {
     Cell& c = *cells_by_key_.find(cells_[i]);
     if (c.cluster >= 0 && c.label == CellLabel::kUnknown) c.label = nearest_label(cells_[i]);
+    if (c.label == CellLabel::kTarget) mark_target(cells_[i]);
   }
 }
 
@@ -223,10 +244,13 @@ void GeometricClusters::add(std::span<const Eigen::Vector3f> points, const Camer
     float depth = 0;
     const CellLabel seen = seeing && projector.project(centre_of(key), px, depth) ? mask_label(px) : CellLabel::kUnknown;
     if (joined == CellLabel::kUnknown) {
-      c->label = seen;
+      // Far from the target, the mask's word is not enough (ClusterConfig::target_reach): the
+      // cell stays undecided until the target grows up to it.
+      if (seen != CellLabel::kTarget || near_target(key)) c->label = seen;
     } else if (seen == CellLabel::kUnknown || seen == joined) {
       c->label = joined;
     }
+    if (c->label == CellLabel::kTarget) mark_target(key);
     if (c->cluster < 0) c->cluster = next_cluster_++;
   }
 }
@@ -240,7 +264,12 @@ void GeometricClusters::relabel_visible(const CameraView& view, const cv::Mat1b&
     Cell& c = *cells_by_key_.find(cells_[i]);
     if (c.label == CellLabel::kGround) continue;
     const CellLabel l = mask_label(pixel_[i]);
-    if (l != CellLabel::kUnknown) c.label = l;
+    if (l == CellLabel::kUnknown || l == c.label) continue;
+    if (l == CellLabel::kTarget) {
+      if (!near_target(cells_[i])) continue;  // as in add(): a corrected mask may leak too
+      mark_target(cells_[i]);
+    }
+    c.label = l;
   }
 }
 

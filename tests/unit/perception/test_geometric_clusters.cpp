@@ -88,5 +88,29 @@ TEST(GeometricClusters, HiddenCellsAreNotRelabeled) {
   EXPECT_EQ(clusters.label_at({5, 0.0F, 2}), CellLabel::kOther) << "the pillar itself";
 }
 
+TEST(GeometricClusters, AMaskLeakingIntoALookAlikeBehindDoesNotMakeItTarget) {
+  // The target wall at x = 10; a same-looking wall 12 m behind it, at x = 22, right behind it
+  // in the image. The first mask is the target's; a later mask leaks over the whole image.
+  std::vector<Eigen::Vector3f> pts;
+  wall(-2.0F, 2.0F, pts);
+  const CameraView view = looking_east();
+  GeometricClusters clusters;
+  clusters.initialise(pts, view, mask_of(view, -2.0F, 2.0F));
+  const cv::Mat1b leaked(240, 320, std::uint8_t{255});
+  std::vector<Eigen::Vector3f> behind, beside;
+  for (float y = -4.0F; y <= 4.0F; y += 0.1F)
+    for (float z = 0.0F; z <= 6.0F; z += 0.1F) behind.emplace_back(22.0F, y, z);
+  clusters.add(behind, view, leaked);
+  EXPECT_NE(clusters.label_at({22, 0, 3}), CellLabel::kTarget) << "a new cell 12 m from the target";
+  // The re-initialisation's corrected mask may leak as well: it relabels nothing that far.
+  clusters.relabel_visible(view, leaked);
+  EXPECT_NE(clusters.label_at({22, 3.5F, 5}), CellLabel::kTarget);
+  // A part of the target first seen 2 m off its known cells (beyond join_cells) still comes in
+  // by the mask.
+  for (float y = -2.0F; y <= 2.0F; y += 0.1F) beside.emplace_back(10.0F, y, 6.0F);
+  clusters.add(beside, view, leaked);
+  EXPECT_EQ(clusters.label_at({10, 0, 6}), CellLabel::kTarget);
+}
+
 }  // namespace
 }  // namespace flyco::perception

@@ -9,7 +9,8 @@
 // its 26-neighbourhood holds at least `min_points` points, clusters are the connected core
 // cells plus their border cells. Labels live on cells, so a cluster that the first mask covers
 // only in part (a target that touches a neighbour is one connected cluster) is split along the
-// mask. Points near the ground plane are ground, never target, so the label cannot creep along
+// mask. A mask makes a cell target only near the target cells so far (ClusterConfig::
+// target_reach). Points near the ground plane are ground, never target, so the label cannot creep along
 // the ground from the target's base. The ground plane is the take-off plane (z = ground_z);
 // a fitted plane comes with the LiDAR-inertial odometry.
 //
@@ -28,6 +29,11 @@ struct ClusterConfig {
   float cell = 0.2F;             // m
   int min_points = 4;            // DBSCAN: points in a cell's neighbourhood to make it core
   int join_cells = 3;            // a new cell joins the nearest labeled cell within this many cells
+  // m: a mask alone makes a cell target only within about this of a target cell (at least this,
+  // at most twice). A same-looking building behind the target touches it in the image, and a
+  // mask that leaks into it there would otherwise take it in as soon as the LiDAR reaches it;
+  // one structure is one connected piece, so its new cells lie near its old ones.
+  float target_reach = 3.0F;
   float ground_z = 0.0F;         // m, world; the take-off plane
   float ground_margin = 0.3F;    // m; points below ground_z + this are ground
   std::size_t capacity = 1 << 19;  // cells (~20,000 m^2 of surface at 0.2 m)
@@ -87,6 +93,10 @@ class GeometricClusters {
   Cell* bin(const Eigen::Vector3f& p, std::uint64_t& key, bool& inserted);
   Eigen::Vector3f centre_of(std::uint64_t key) const;
   bool is_ground(const Eigen::Vector3f& p) const { return p.z() < config_.ground_z + config_.ground_margin; }
+  // The target's coarse footprint: blocks of target_reach that hold a target cell.
+  void mark_target(std::uint64_t key);
+  // Whether a block within one of the cell's own holds a target cell.
+  bool near_target(std::uint64_t key) const;
   // Label of the nearest labeled (target or other) cell within join_cells, or kUnknown.
   CellLabel nearest_label(std::uint64_t key) const;
   // Which cells this view sees unoccluded, and where (fills visible_, pixel_).
@@ -98,6 +108,7 @@ class GeometricClusters {
   ClusterConfig config_;
   MaskLabelling labelling_;
   platform::FixedHashMap<Cell> cells_by_key_;
+  platform::FixedHashMap<std::uint8_t> target_blocks_;  // see mark_target
   std::vector<std::uint64_t> cells_;  // keys in insertion order
   std::int32_t next_cluster_ = 0;
   std::uint32_t full_drops_ = 0;
