@@ -2,6 +2,7 @@
 #include "flyco/prediction/geometric_predictor.hpp"
 
 #include "flyco/prediction/point_surface.hpp"
+#include "masked_top.hpp"
 #include "point_buckets.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -18,6 +19,8 @@ using platform::Status;
 namespace {
 
 constexpr float kBoxLimit = 3.0F;  // normalised; the response codec's range is +-4
+// Between the levels masked_top looks at (normalised: a fortieth of the target's radius).
+constexpr float kMaskedTopStep = 0.025F;
 
 // Entry parameter of the segment a + t (b - a), t in [0, 1], into the box; false if it misses.
 bool clip_to_box(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
@@ -79,24 +82,28 @@ cv::Mat1f local_thickness(const cv::Mat1b& mask) {
 
 GeometricPredictor::GeometricPredictor(GeometricPredictorConfig config) : config_(config) {}
 
-void GeometricPredictor::build_prior(const PredictionRequest& r) {
-  std::vector<cv::Point2f> xy, hull;
-  float zmin = 1e9F, zmax = -1e9F;
+GeometricPredictor::Footprint GeometricPredictor::footprint(const PredictionRequest& r) {
+  Footprint f;
+  std::vector<cv::Point2f> xy;
   for (const auto& p : r.points) {
     xy.emplace_back(p.x(), p.y());
-    zmin = std::min(zmin, p.z());
-    zmax = std::max(zmax, p.z());
+    f.bottom = std::min(f.bottom, p.z());
+    f.top = std::max(f.top, p.z());
   }
-  if (std::isfinite(r.ground_z)) zmin = std::min(zmin, r.ground_z);
-  cv::convexHull(xy, hull);
+  if (std::isfinite(r.ground_z)) f.bottom = std::min(f.bottom, r.ground_z);
+  cv::convexHull(xy, f.hull);
+  return f;
+}
+
+void GeometricPredictor::build_prior(const Footprint& f) {
   const float slack = 0.75F * solid_.cell;  // a cell whose centre is this close to the hull counts
   for (int j = 0; j < solid_.ny; ++j) {
     for (int i = 0; i < solid_.nx; ++i) {
       const Eigen::Vector3f c = solid_.centre(i, j, 0);
-      if (cv::pointPolygonTest(hull, cv::Point2f(c.x(), c.y()), true) < -slack) continue;
+      if (cv::pointPolygonTest(f.hull, cv::Point2f(c.x(), c.y()), true) < -slack) continue;
       for (int k = 0; k < solid_.nz; ++k) {
         const float z = solid_.centre(i, j, k).z();
-        if (z >= zmin - 0.5F * solid_.cell && z <= zmax + 0.5F * solid_.cell) {
+        if (z >= f.bottom - 0.5F * solid_.cell && z <= f.top + 0.5F * solid_.cell) {
           solid_.at(i, j, k) = 1;
           ++stats_.prior_cells;
         }
@@ -416,6 +423,21 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
+  // The prior's footprint, up to where the frames' masks show the target above the observed
+  // top (masked_top.hpp: an inverted LiDAR does not see a water tower's tank from its legs).
+  Footprint prior = footprint(r);
+  if (config_.rise_to_masks) {
+    std::vector<MaskedFrame> frames{{&r.camera, &r.mask}};
+    for (const auto& v : r.silhouettes) frames.push_back({&v.camera, &v.mask});
+    MaskedTopOptions o;
+    o.observed_top = prior.top;
+    o.limit = kBoxLimit - config_.box_margin;
+    o.step = kMaskedTopStep;
+    o.margin_px = config_.silhouette_margin_px;
+    prior.top = masked_top(frames, prior.hull, o);
+    stats_.masked_rise = prior.top - hi.z();
+    hi.z() = std::max(hi.z(), prior.top);
+  }
   lo.array() -= config_.box_margin;
   hi.array() += config_.box_margin;
   if (std::isfinite(r.ground_z)) lo.z() = std::max(r.ground_z, -kBoxLimit);  // nothing below ground
@@ -451,7 +473,7 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
     t = now;
     return ms;
   };
-  build_prior(r);
+  build_prior(prior);
   stats_.ms_prior = lap();
   carve_free_space(r, spacing);
   stats_.ms_free_space = lap();

@@ -3,8 +3,9 @@
 // Surface completion from what a request holds, without a learned model: volumetric carving.
 //
 //  1. Prior volume: the observed points' footprint (2D convex hull) extruded from the ground
-//     (or their lowest point) to their top. Structures stand on the ground and rarely
-//     overhang their footprint.
+//     (or their lowest point) to their top, or above it as far as the frames' masks show the
+//     target there from level or below (masked_top.hpp: a tank the LiDAR never saw). Structures
+//     stand on the ground and rarely overhang their footprint.
 //  2. LiDAR free space: a ray from an observer to a point that no other observed surface
 //     blocks crossed empty space; its cells are carved. The observed surface is dilated by
 //     the point spacing first, so rays cannot slip between sparse samples of a wall.
@@ -58,6 +59,9 @@ struct GeometricPredictorConfig {
   double planning_min_opening = 2.0;
   std::uint32_t seed = 1;           // mesh sampling
   int carving_rounds = 2;           // of carving surface an observer saw through
+  // The prior rises above the observed top as far as the frames' masks show the target there
+  // from level or below (masked_top.hpp); false: the prior stops at the observed top.
+  bool rise_to_masks = true;
   float snap_radius_spacings = 5;   // plane fits for snapping span this many observed spacings
   // Where an observer could see (Livox Mid-360: 360 degrees around, -7 to +52 degrees up).
   double observer_range = 40.0;             // m
@@ -71,6 +75,7 @@ struct GeometricPredictionStats {
   std::size_t prior_cells = 0, free_carved = 0, map_free_carved = 0, silhouette_carved = 0, depth_carved = 0, observed_cells = 0;
   std::size_t rays = 0, rays_blocked = 0, floaters_removed = 0, cavity_filled = 0, opening_filled = 0, solid_cells = 0, seen_but_empty = 0, visibility_carved = 0;
   int mesh_pooling = 1;
+  float masked_rise = 0;         // normalised: how far the masks raised the prior over the observed top
   float ms_prior = 0, ms_free_space = 0, ms_silhouettes = 0, ms_cleanup = 0, ms_mesh_and_visibility = 0, ms_densify = 0;
 };
 
@@ -82,7 +87,13 @@ class GeometricPredictor final : public Predictor {
   const GeometricPredictionStats& last_stats() const { return stats_; }
 
  private:
-  void build_prior(const PredictionRequest& r);
+  // The prior volume: the observed points' convex hull in x, y, from `bottom` to `top`.
+  struct Footprint {
+    std::vector<cv::Point2f> hull;
+    float bottom = 1e9F, top = -1e9F;  // normalised heights
+  };
+  static Footprint footprint(const PredictionRequest& r);
+  void build_prior(const Footprint& f);
   void carve_free_space(const PredictionRequest& r, float spacing);
   void carve_silhouette(const PredictionRequest& r, const RequestCamera& camera, const cv::Mat1b& mask, float spacing);
   void carve_mapped_free_space(const FreeSpaceGrid& free_space);

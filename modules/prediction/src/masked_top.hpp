@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// How high the target stands above the highest point the LiDAR saw, by the frames' masks.
+//
+// A Mid-360 hung under the body is blind above +7 degrees: flying round the legs of a water
+// tower it never sees the tank, yet the camera does. The predictor's prior volume stops at the
+// observed top, so without this the planner never goes up to the tank. Over the footprint, a
+// sample above the observed top counts as target when some frame shows it inside its mask from
+// level or below (the line of sight beyond it rises away from everything observed, so the mask
+// there is the target's own) and no frame that sees it shows it away from the mask (the visual
+// hull). A frame looking down cannot vouch for a sample: behind it lies the observed roof.
+// Space the LiDAR has seen empty is carved afterwards as elsewhere.
+#include <span>
+#include <vector>
+
+#include <opencv2/core/types.hpp>
+
+#include "flyco/prediction/prediction_request.hpp"
+
+namespace flyco::prediction {
+
+struct MaskedFrame {
+  const RequestCamera* camera = nullptr;
+  const cv::Mat1b* mask = nullptr;  // 255 = target
+};
+
+struct MaskedTopOptions {
+  float observed_top = 0;    // normalised height of the highest observed point
+  float limit = 0;           // highest height to look at
+  float step = 0;            // between the levels looked at (normalised)
+  double margin_px = 1;      // mask slack for segmentation error, px of a 252 px wide mask
+  std::size_t min_samples = 2;  // a level counts with this many target samples (one is noise)
+};
+
+// The highest level (normalised z, at most options.limit) with target samples over the
+// footprint polygon (x, y of the observed points' convex hull); options.observed_top when none.
+float masked_top(std::span<const MaskedFrame> frames, const std::vector<cv::Point2f>& footprint, const MaskedTopOptions& options);
+
+}  // namespace flyco::prediction
