@@ -19,6 +19,8 @@ using platform::Status;
 namespace {
 
 constexpr float kBoxLimit = 3.0F;  // normalised; the response codec's range is +-4
+// m: the closure memory's cells (a quarter of the 2 m opening: finer than any grid's cells).
+constexpr double kClosureMemoryCell = 0.25;
 // Between the levels masked_top looks at (normalised: a fortieth of the target's radius).
 constexpr float kMaskedTopStep = 0.025F;
 
@@ -80,7 +82,8 @@ cv::Mat1f local_thickness(const cv::Mat1b& mask) {
 
 }  // namespace
 
-GeometricPredictor::GeometricPredictor(GeometricPredictorConfig config) : config_(config) {}
+GeometricPredictor::GeometricPredictor(GeometricPredictorConfig config)
+    : config_(config), closure_memory_(kClosureMemoryCell, config.closure_hold) {}
 
 GeometricPredictor::Footprint GeometricPredictor::footprint(const PredictionRequest& r) {
   Footprint f;
@@ -532,10 +535,20 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
   // triangle budget.
   const double opening_cells = config_.planning_min_opening / (double(cell) * r.normalisation.scale);
   const int reach = std::isfinite(opening_cells) && opening_cells > 1 ? int(std::lround((opening_cells - 1.0) / 2.0)) : 0;
-  if (reach > 0 && (stats_.opening_filled = close_narrow_openings(solid_, reach, reached_, near_, stack_)) > 0) {
-    fill_diagonal_squares(solid_);
-    mesh_solid(solid_, mesh_, {}, &mesher_);
-    snap_mesh_to_observed(r, snap_points, mesh_, cell);
+  if (reach > 0) {
+    before_closure_ = solid_.value;
+    stats_.opening_filled = close_narrow_openings(solid_, reach, reached_, near_, stack_);
+    // Openings closed in the last few predictions stay closed (closure_memory.hpp); only what
+    // this closure filled is remembered, or a held cell would hold itself for ever.
+    std::vector<std::uint8_t>& closed = before_closure_;
+    for (std::size_t i = 0; i < solid_.value.size(); ++i) closed[i] = solid_.value[i] != 0 && closed[i] == 0;
+    stats_.opening_held = closure_memory_.apply(solid_, r.normalisation);
+    closure_memory_.remember(solid_, closed, r.normalisation);
+    if (stats_.opening_filled + stats_.opening_held > 0) {
+      fill_diagonal_squares(solid_);
+      mesh_solid(solid_, mesh_, {}, &mesher_);
+      snap_mesh_to_observed(r, snap_points, mesh_, cell);
+    }
   }
   VoxelGrid coarse;
   for (int factor = 2; mesh_.triangles.size() > config_.max_mesh_triangles && factor <= 6; ++factor) {

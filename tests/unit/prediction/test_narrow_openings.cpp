@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <functional>
 
+#include "flyco/prediction/closure_memory.hpp"
 #include "flyco/prediction/solid_mesher.hpp"
 
 namespace flyco::prediction {
@@ -72,6 +73,57 @@ TEST(NarrowOpenings, NoReachOrNoGridChangesNothing) {
   EXPECT_EQ(solid_cells(window), before);
   VoxelGrid empty;
   EXPECT_EQ(close_narrow_openings(empty, 2, outside, near, stack), 0U);
+}
+
+// One prediction's closure with the memory, as the predictor runs it: what the closure filled
+// is remembered, then what recent ones filled is filled too. Returns the cells held.
+std::size_t close_with_memory(VoxelGrid& g, ClosureMemory& memory, const Normalisation& n) {
+  std::vector<std::uint8_t> outside, near, filled = g.value;
+  std::vector<std::size_t> stack;
+  close_narrow_openings(g, 2, outside, near, stack);
+  for (std::size_t i = 0; i < g.value.size(); ++i) filled[i] = g.value[i] != 0 && filled[i] == 0;
+  const std::size_t held = memory.apply(g, n);
+  memory.remember(g, filled, n);
+  return held;
+}
+
+TEST(ClosureMemory, AWindowThatWidensForOnePredictionStaysClosedForTheNextFew) {
+  const int m = 3;
+  auto narrow = [&] { return room(m, [&](int i, int j, int k) { return i == m && j >= 8 + m && j < 11 + m && k >= 4 && k < 7; }); };
+  // The same window two cells wider each way: wider than the 5-cell cube.
+  auto wide = [&] { return room(m, [&](int i, int j, int k) { return i == m && j >= 6 + m && j < 13 + m && k >= 2 && k < 9; }); };
+  const Normalisation n{Eigen::Vector3d(4, -2, 1), 2.0};  // grid units are 2 m: the memory works in metres
+  ClosureMemory memory(0.25, 3);
+  VoxelGrid g = narrow();
+  EXPECT_EQ(close_with_memory(g, memory, n), 0U);
+  EXPECT_FALSE(free_at(g, m + 10, m + 10, 6)) << "the room behind the narrow window is filled";
+  // Three predictions see the window wide: the closure leaves the room open, the memory fills it.
+  for (int prediction = 0; prediction < 3; ++prediction) {
+    g = wide();
+    EXPECT_GT(close_with_memory(g, memory, n), 1000U) << "prediction " << prediction;
+    EXPECT_FALSE(free_at(g, m + 10, m + 10, 6)) << "prediction " << prediction;
+  }
+  // Open for longer than the hold: the planner may go in.
+  g = wide();
+  EXPECT_EQ(close_with_memory(g, memory, n), 0U);
+  EXPECT_TRUE(free_at(g, m + 10, m + 10, 6));
+  EXPECT_EQ(memory.size(), 0U);
+}
+
+TEST(ClosureMemory, HoldsInTheWorldWhateverTheNextGrid) {
+  // The next request's grid is offset by 3 cells and twice as coarse (its own normalisation):
+  // the memory fills the cells whose centres lie in the room it remembers.
+  const int m = 3;
+  VoxelGrid g = room(m, [&](int i, int j, int k) { return i == m && j >= 8 + m && j < 11 + m && k >= 4 && k < 7; });
+  ClosureMemory memory(0.25, 3);
+  const Normalisation n{Eigen::Vector3d::Zero(), 1.0};
+  close_with_memory(g, memory, n);
+  VoxelGrid coarse;
+  coarse.reset(Eigen::Vector3f(-0.75F, -0.75F, 0.0F), 0.5F, 16, 16, 8);
+  EXPECT_GT(memory.apply(coarse, n), 100U);
+  // The room's middle, (m + 10) * 0.25 m = 3.25 m: coarse cell (8, 8, 3) holds it.
+  EXPECT_NE(coarse.at(8, 8, 3), 0);
+  EXPECT_EQ(coarse.at(0, 0, 7), 0) << "outside the room: nothing held";
 }
 
 }  // namespace

@@ -26,14 +26,17 @@
 //     snapped onto them, and the dense output is every observed point plus mesh samples
 //     at spacing rho_min where nothing was observed, snapped the same way, none on
 //     seen-through surface or on the face the structure stands on (the paper's
-//     inference-time densification targets rho_min = 0.5 m). The planner's mesh comes from a coarser copy of the solid when the
-//     fine one has too many triangles.
+//     inference-time densification targets rho_min = 0.5 m).
+//  7. The planner's mesh: the solid closed over openings no viewpoint fits through, and over
+//     those the last few predictions closed (closure_memory.hpp), from a coarser copy of the
+//     solid when the fine one has too many triangles.
 //
 // Hidden-point removal (Katz) is not applied: it removes points inside a cloud, and this
 // predictor's output is the boundary of a solid, which has none; floaters are step 4.
 #include <span>
 #include <vector>
 
+#include "flyco/prediction/closure_memory.hpp"
 #include "flyco/prediction/predictor.hpp"
 #include "flyco/prediction/solid_mesher.hpp"
 #include "flyco/prediction/voxel_grid.hpp"
@@ -57,6 +60,10 @@ struct GeometricPredictorConfig {
   // viewpoint keeps the global planner's 1 m safe distance from the surface, so it fits through
   // no narrower. The dense output points keep the rooms. 0: off.
   double planning_min_opening = 2.0;
+  // Predictions an opening the closure filled stays filled after the closure stops filling it
+  // (closure_memory.hpp: one prediction's wider window does not send the planner into the
+  // rooms). 0: no memory.
+  int closure_hold = 3;
   std::uint32_t seed = 1;           // mesh sampling
   int carving_rounds = 2;           // of carving surface an observer saw through
   // The prior rises above the observed top as far as the frames' masks show the target there
@@ -73,7 +80,7 @@ struct GeometricPredictionStats {
   int cells[3] = {0, 0, 0};
   float cell = 0;                // normalised
   std::size_t prior_cells = 0, free_carved = 0, map_free_carved = 0, silhouette_carved = 0, depth_carved = 0, observed_cells = 0;
-  std::size_t rays = 0, rays_blocked = 0, floaters_removed = 0, cavity_filled = 0, opening_filled = 0, solid_cells = 0, seen_but_empty = 0, visibility_carved = 0;
+  std::size_t rays = 0, rays_blocked = 0, floaters_removed = 0, cavity_filled = 0, opening_filled = 0, opening_held = 0, solid_cells = 0, seen_but_empty = 0, visibility_carved = 0;
   int mesh_pooling = 1;
   float masked_rise = 0;         // normalised: how far the masks raised the prior over the observed top
   float ms_prior = 0, ms_free_space = 0, ms_silhouettes = 0, ms_cleanup = 0, ms_mesh_and_visibility = 0, ms_densify = 0;
@@ -119,7 +126,8 @@ class GeometricPredictor final : public Predictor {
   SolidMesh mesh_;
   SolidMesherScratch mesher_;
   std::vector<std::int32_t> label_;
-  std::vector<std::uint8_t> reached_, near_;
+  std::vector<std::uint8_t> reached_, near_, before_closure_;
+  ClosureMemory closure_memory_;
   std::vector<std::size_t> stack_;
 };
 
