@@ -155,12 +155,16 @@ void MissionStateMachine::scanning(const MissionInputs& in) {
     return end_scan(MissionState::kReturning, Reason::kScanComplete, now);
   if (unreachable_since_.count() >= 0 && now - unreachable_since_ >= seconds(c_.nothing_reachable_s))
     return end_scan(MissionState::kReturning, Reason::kNothingReachable, now);
-  // A rise restarts the saturation clock; so does a fall (a new prediction with more surface).
-  if (coverage_moved_at_.count() < 0 || std::abs(in.predicted_coverage - coverage_mark_) >= c_.saturation_gain) {
-    coverage_mark_ = in.predicted_coverage;
-    coverage_moved_at_ = now;
+  // A new best, saturation_gain over the last, restarts the saturation clock. A fall does not:
+  // predictions that flicker with surface they drop again a second later (rooms seen through
+  // a window) pulled the house row's coverage from 96 % to 45-60 % every minute or two, and a
+  // clock restarted by each fall never ran out. New surface that is real keeps the coverage
+  // under saturated_coverage until it is seen.
+  if (coverage_rose_at_.count() < 0 || in.predicted_coverage >= coverage_best_ + c_.saturation_gain) {
+    coverage_best_ = std::max(coverage_best_, in.predicted_coverage);
+    coverage_rose_at_ = now;
   }
-  if (target_found_ && in.predicted_coverage >= c_.saturated_coverage && now - coverage_moved_at_ > seconds(c_.saturation_window_s))
+  if (target_found_ && in.predicted_coverage >= c_.saturated_coverage && now - coverage_rose_at_ > seconds(c_.saturation_window_s))
     return end_scan(MissionState::kReturning, Reason::kCoverageSaturated, now);
   if (in.command == GroundCommand::kPause) {
     paused_from_ = MissionState::kScanning;

@@ -95,8 +95,9 @@ TEST(MissionStateMachine, EndsWhenNoViewpointIsLeftForItsDelayButNotBeforeAnyRou
 
 TEST(MissionStateMachine, EndsWhenTheCoverageSaturatesShortOfTheThreshold) {
   // 96-97 % with viewpoints left that add nothing (the house row's eaves): after 60 s without
-  // half a percent more, the scan ends as saturated. Below 95 %, or while it still rises, or
-  // after a fall (new surface), it goes on.
+  // a new best half a percent over the last, the scan ends as saturated. Below 95 %, or while
+  // it still rises, it goes on; a prediction that drops it for a moment does not restart the
+  // clock, and one whose new surface keeps it under 95 % holds the scan until it is seen.
   MissionHarness h;
   h.in.target_in_map = true;
   h.fly_to_scanning();
@@ -107,16 +108,27 @@ TEST(MissionStateMachine, EndsWhenTheCoverageSaturatesShortOfTheThreshold) {
   double c = 0.90;
   h.run_for(60s, [&c](MissionInputs& in) { in.predicted_coverage = c += 0.0001; });  // 0.6 % a minute, still rising
   EXPECT_EQ(h.sm.state(), MissionState::kScanning);
-  h.in.predicted_coverage = 0.965;
+  h.in.predicted_coverage = 0.965;  // a new best
   h.run_for(40s);
-  h.in.predicted_coverage = 0.93;  // a new prediction with more surface: the clock starts again
+  h.in.predicted_coverage = 0.45;  // one prediction full of surface gone a second later
   h.run_for(1s);
   h.in.predicted_coverage = 0.962;
-  h.run_for(50s);
-  EXPECT_EQ(h.sm.state(), MissionState::kScanning) << "51 s since the fall";
-  h.run_for(11s);
-  EXPECT_EQ(h.sm.state(), MissionState::kReturning);
+  h.run_for(15s);
+  EXPECT_EQ(h.sm.state(), MissionState::kScanning) << "56 s since the best";
+  h.run_for(6s);
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning) << "the dip did not restart the clock";
   EXPECT_EQ(h.sm.outcome(), Reason::kCoverageSaturated);
+
+  // New surface that stays: under 95 % the scan goes on however long since the best.
+  MissionHarness g;
+  g.in.target_in_map = true;
+  g.fly_to_scanning();
+  g.in.viewpoints_left = 4;
+  g.in.predicted_coverage = 0.965;
+  g.run_for(30s);
+  g.in.predicted_coverage = 0.80;
+  g.run_for(120s);
+  EXPECT_EQ(g.sm.state(), MissionState::kScanning);
 }
 
 TEST(MissionStateMachine, PauseHoversAndResumeGoesBackToWhatItWasDoing) {

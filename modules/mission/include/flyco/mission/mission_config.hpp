@@ -24,7 +24,8 @@ struct MissionConfig {
   double settled_change_m = 0.2;
   std::int64_t settled_predictions = 3;  // that many successive unchanged predictions: settled
   // Or saturated (the paper's "coverage saturated under its own stopping rule"): at least
-  // saturated_coverage seen, and no saturation_gain more in saturation_window_s. The last
+  // saturated_coverage seen, and no new best saturation_gain over the last in
+  // saturation_window_s (falls do not count: see MissionStateMachine::scanning). The last
   // percent or two can be out of reach (eaves seen only from below): on the house row ours
   // hovered at 96-97 % with a few viewpoints left, each given up and planned again, past 500 s.
   double saturated_coverage = 0.95;

@@ -135,8 +135,8 @@ class MissionStateMachine {
   int hold_give_ups_ = 0;
   std::uint64_t predictions_seen_ = 0;
   std::int64_t settled_run_ = 0;       // successive predictions that changed less than settled_change_m
-  double coverage_mark_ = 0;           // the coverage when it last moved saturation_gain, and when
-  platform::Nanos coverage_moved_at_{-1};
+  double coverage_best_ = 0;            // the best coverage so far, and when it last rose
+  platform::Nanos coverage_rose_at_{-1};  // saturation_gain over the best before (saturation)
   bool target_found_ = false;
   std::array<MissionEvent, kEventCapacity> events_{};
   std::uint64_t events_total_ = 0;
