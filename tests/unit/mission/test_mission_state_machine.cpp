@@ -95,16 +95,16 @@ TEST(MissionStateMachine, EndsWhenNoViewpointIsLeftForItsDelayButNotBeforeAnyRou
 
 TEST(MissionStateMachine, EndsWhenTheCoverageSaturatesShortOfTheThreshold) {
   // 96-97 % with viewpoints left that add nothing (the house row's eaves): after 60 s without
-  // a new best half a percent over the last, the scan ends as saturated. Below 95 %, or while
+  // a new best half a percent over the last, the scan ends as saturated. Below 96 %, or while
   // it still rises, it goes on; a prediction that drops it for a moment does not restart the
-  // clock, and one whose new surface keeps it under 95 % holds the scan until it is seen.
+  // clock, and one whose new surface keeps it under 96 % holds the scan until it is seen.
   MissionHarness h;
   h.in.target_in_map = true;
   h.fly_to_scanning();
   h.in.viewpoints_left = 4;
   h.in.predicted_coverage = 0.90;
   h.run_for(70s);
-  EXPECT_EQ(h.sm.state(), MissionState::kScanning) << "stalled, but under 95 %";
+  EXPECT_EQ(h.sm.state(), MissionState::kScanning) << "stalled, but under 96 %";
   double c = 0.90;
   h.run_for(60s, [&c](MissionInputs& in) { in.predicted_coverage = c += 0.0001; });  // 0.6 % a minute, still rising
   EXPECT_EQ(h.sm.state(), MissionState::kScanning);
@@ -119,7 +119,7 @@ TEST(MissionStateMachine, EndsWhenTheCoverageSaturatesShortOfTheThreshold) {
   EXPECT_EQ(h.sm.state(), MissionState::kReturning) << "the dip did not restart the clock";
   EXPECT_EQ(h.sm.outcome(), Reason::kCoverageSaturated);
 
-  // New surface that stays: under 95 % the scan goes on however long since the best.
+  // New surface that stays: under 96 % the scan goes on however long since the best.
   MissionHarness g;
   g.in.target_in_map = true;
   g.fly_to_scanning();

@@ -28,7 +28,9 @@ struct MissionConfig {
   // saturation_window_s (falls do not count: see MissionStateMachine::scanning). The last
   // percent or two can be out of reach (eaves seen only from below): on the house row ours
   // hovered at 96-97 % with a few viewpoints left, each given up and planned again, past 500 s.
-  double saturated_coverage = 0.95;
+  // 0.96: at 0.95 (with the best-only clock) the house row ended at 95.3 % onboard, 89.4 %
+  // evaluated; the onboard measure reads 3-6 points over the evaluation there.
+  double saturated_coverage = 0.96;
   double saturation_gain = 0.005;
   double saturation_window_s = 60;
   double nothing_reachable_s = 5;     // no viewpoint left for this long (rides out a replan)
