@@ -62,8 +62,9 @@ struct GeometricPredictorConfig {
   double planning_min_opening = 2.0;
   // Predictions an opening the closure filled stays filled after the closure stops filling it
   // (closure_memory.hpp: one prediction's wider window does not send the planner into the
-  // rooms). 0: no memory.
-  int closure_hold = 3;
+  // rooms). 0: no memory. Off for now: on the fire station (seed 1) 3 cut the route churn of
+  // the first 300 s by two thirds, yet the whole mission took 718.7 s against 653.5 s without.
+  int closure_hold = 0;
   std::uint32_t seed = 1;           // mesh sampling
   int carving_rounds = 2;           // of carving surface an observer saw through
   // The prior rises above the observed top as far as the frames' masks show the target there
