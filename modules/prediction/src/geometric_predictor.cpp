@@ -536,14 +536,17 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
   const double opening_cells = config_.planning_min_opening / (double(cell) * r.normalisation.scale);
   const int reach = std::isfinite(opening_cells) && opening_cells > 1 ? int(std::lround((opening_cells - 1.0) / 2.0)) : 0;
   if (reach > 0) {
-    before_closure_ = solid_.value;
+    const bool memory = config_.closure_hold > 0;
+    if (memory) before_closure_ = solid_.value;
     stats_.opening_filled = close_narrow_openings(solid_, reach, reached_, near_, stack_);
-    // Openings closed in the last few predictions stay closed (closure_memory.hpp); only what
-    // this closure filled is remembered, or a held cell would hold itself for ever.
-    std::vector<std::uint8_t>& closed = before_closure_;
-    for (std::size_t i = 0; i < solid_.value.size(); ++i) closed[i] = solid_.value[i] != 0 && closed[i] == 0;
-    stats_.opening_held = closure_memory_.apply(solid_, r.normalisation);
-    closure_memory_.remember(solid_, closed, r.normalisation);
+    if (memory) {
+      // Openings closed in the last few predictions stay closed (closure_memory.hpp); only what
+      // this closure filled is remembered, or a held cell would hold itself for ever.
+      std::vector<std::uint8_t>& closed = before_closure_;
+      for (std::size_t i = 0; i < solid_.value.size(); ++i) closed[i] = solid_.value[i] != 0 && closed[i] == 0;
+      stats_.opening_held = closure_memory_.apply(solid_, r.normalisation);
+      closure_memory_.remember(solid_, closed, r.normalisation);
+    }
     if (stats_.opening_filled + stats_.opening_held > 0) {
       fill_diagonal_squares(solid_);
       mesh_solid(solid_, mesh_, {}, &mesher_);
