@@ -8,6 +8,16 @@ namespace flyco::mapping {
 namespace {
 constexpr std::size_t kMaxSeeds = std::size_t(1) << 17;  // a prediction's dense points and a floor under the drone
 constexpr float kBodyBelow = 0.6F;  // m: in the drone's own column the floor starts no higher than this below it (it is there)
+
+// A cell's coordinates in one word, 21 bits each (grids are a few hundred cells a side).
+constexpr int kPackBits = 21;
+constexpr std::uint64_t kPackMask = (std::uint64_t(1) << kPackBits) - 1;
+std::uint64_t pack_cell(int x, int y, int z) {
+  return std::uint64_t(x) | (std::uint64_t(y) << kPackBits) | (std::uint64_t(z) << (2 * kPackBits));
+}
+Eigen::Vector3i unpack_cell(std::uint64_t packed) {
+  return {int(packed & kPackMask), int((packed >> kPackBits) & kPackMask), int(packed >> (2 * kPackBits))};
+}
 }  // namespace
 
 void UnseenObstacles::begin(const topics::ClearanceGrid& grid) {
@@ -31,8 +41,8 @@ bool UnseenObstacles::seed(const Eigen::Vector3i& c, const Eigen::Vector3f& at) 
   if (nearest_[i] >= 0 || seeds_.size() == kMaxSeeds) return false;  // one seed per cell is enough at the grid's resolution
   nearest_[i] = std::int32_t(seeds_.size());
   seeds_.push_back(at);
-  queue_.push_back(i);
-  touched_.push_back(i);
+  queue_.push_back(pack_cell(c.x(), c.y(), c.z()));
+  touched_.push_back(queue_.back());
   return true;
 }
 
@@ -84,37 +94,32 @@ std::size_t UnseenObstacles::add_blind_floor(const Eigen::Vector3f& drone, const
 
 void UnseenObstacles::lower(topics::ClearanceGrid& grid) {
   const Eigen::Vector3i n = size_;
-  const auto index = [&](int x, int y, int z) { return std::uint32_t(x + n.x() * (y + n.y() * z)); };
+  const auto index = [&](int x, int y, int z) { return std::size_t(x) + std::size_t(n.x()) * (std::size_t(y) + std::size_t(n.y()) * std::size_t(z)); };
   const float r2 = config_.radius * config_.radius;
-  const auto coords = [&](std::uint32_t cell) {
-    return Eigen::Vector3i(int(cell % std::uint32_t(n.x())), int((cell / std::uint32_t(n.x())) % std::uint32_t(n.y())),
-                           int(cell / (std::uint32_t(n.x()) * std::uint32_t(n.y()))));
+  const auto distance2 = [&](int x, int y, int z, std::int32_t seed) {
+    return (grid.cell_centre(x, y, z) - seeds_[std::size_t(seed)]).squaredNorm();
   };
-  const auto distance2 = [&](std::uint32_t cell, std::int32_t seed) {
-    const Eigen::Vector3i c = coords(cell);
-    return (grid.cell_centre(c.x(), c.y(), c.z()) - seeds_[std::size_t(seed)]).squaredNorm();
-  };
+  constexpr int kStep[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   for (std::size_t head = 0; head < queue_.size(); ++head) {
-    const std::uint32_t c = queue_[head];
-    const std::int32_t seed = nearest_[c];
-    const Eigen::Vector3i at = coords(c);
-    const int step[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-    for (const auto& s : step) {
+    const Eigen::Vector3i at = unpack_cell(queue_[head]);
+    const std::int32_t seed = nearest_[index(at.x(), at.y(), at.z())];
+    for (const auto& s : kStep) {
       const int a = at.x() + s[0], b = at.y() + s[1], d = at.z() + s[2];
       if (a < 0 || b < 0 || d < 0 || a >= n.x() || b >= n.y() || d >= n.z()) continue;
-      const std::uint32_t m = index(a, b, d);
-      const float to_seed = distance2(m, seed);
+      const std::size_t m = index(a, b, d);
+      const float to_seed = distance2(a, b, d, seed);
       if (to_seed > r2) continue;
-      if (nearest_[m] >= 0 && distance2(m, nearest_[m]) <= to_seed) continue;
-      if (nearest_[m] < 0) touched_.push_back(m);
+      if (nearest_[m] >= 0 && distance2(a, b, d, nearest_[m]) <= to_seed) continue;
+      if (nearest_[m] < 0) touched_.push_back(pack_cell(a, b, d));
       nearest_[m] = seed;
-      if (queue_.size() < queue_.capacity()) queue_.push_back(m);
+      if (queue_.size() < queue_.capacity()) queue_.push_back(pack_cell(a, b, d));
     }
   }
-  for (const std::uint32_t c : touched_) {
-    const Eigen::Vector3i at = coords(c);
-    grid.lower(at.x(), at.y(), at.z(), std::sqrt(distance2(c, nearest_[c])));
-    nearest_[c] = -1;
+  for (const std::uint64_t packed : touched_) {
+    const Eigen::Vector3i at = unpack_cell(packed);
+    std::int32_t& nearest = nearest_[index(at.x(), at.y(), at.z())];
+    grid.lower(at.x(), at.y(), at.z(), std::sqrt(distance2(at.x(), at.y(), at.z(), nearest)));
+    nearest = -1;
   }
   stats_.lowered_cells = touched_.size();
   seeds_.clear();

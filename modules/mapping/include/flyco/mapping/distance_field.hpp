@@ -50,6 +50,10 @@ class DistanceField {
   // The same for the centre of voxel `v` (global voxel coordinates), without the float-to-voxel
   // conversion: for sweeps over many voxels.
   float voxel_distance(const Eigen::Vector3i& v) const;
+  // Asks the cache for voxel v's entry ahead of voxel_distance(v) (a sweep's next brick).
+  void prefetch(const Eigen::Vector3i& v) const {
+    if (map_.contains(v)) __builtin_prefetch(&offsets_[map_.slot(v)]);
+  }
 
   float max_distance() const { return config_.max_distance; }
 

@@ -105,6 +105,10 @@ class OccupancyMap {
     return lo != kNeverSeen && lo > threshold_;
   }
   std::size_t slot_count() const { return log_odds_.size(); }
+  // Asks the cache for voxel v's occupancy ahead of reading it (a sweep's next brick).
+  void prefetch(const Eigen::Vector3i& v) const {
+    if (contains(v)) __builtin_prefetch(&log_odds_[slot(v)]);
+  }
   // Target evidence share of an occupied voxel (0 = only non-target labels, 1 = only target);
   // negative when it never had a label.
   float target_share(const Eigen::Vector3f& p) const;
@@ -130,8 +134,14 @@ class OccupancyMap {
   Eigen::Vector3i window_origin() const { return origin_; }  // global voxel of the window's corner
   const OccupancyMapConfig& config() const { return config_; }
 
+  // Voxels are stored in cubic bricks of this many a side (global voxel coordinates c with the
+  // same floor(c / kBrickSide) along every axis share one brick): a sweep that visits a brick's
+  // voxels before the next brick's reads memory in order.
+  static constexpr int kBrickSide = 8;
+
  private:
   static constexpr int kBrickBits = 3;  // 8 voxels a side
+  static_assert(kBrickSide == 1 << kBrickBits);
   static constexpr unsigned kBrickMask = (1U << kBrickBits) - 1;
   static constexpr std::int8_t kNeverSeen = -128;
   static constexpr float kScale = 20.0F;  // log-odds are stored in twentieths

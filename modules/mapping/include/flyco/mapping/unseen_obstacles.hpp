@@ -69,7 +69,9 @@ class UnseenObstacles {
   UnseenObstaclesConfig config_;
   Eigen::Vector3i size_ = Eigen::Vector3i::Zero();
   std::vector<std::int32_t> nearest_;     // per grid cell: index into seeds_, -1 when none
-  std::vector<std::uint32_t> queue_, touched_;
+  // Cells by their packed coordinates (pack_cell): the brushfire works on coordinates, and
+  // recovering them from a flat index took three divisions per neighbour visited.
+  std::vector<std::uint64_t> queue_, touched_;
   std::vector<Eigen::Vector3f> seeds_;
   UnseenObstaclesStats stats_;
 };
