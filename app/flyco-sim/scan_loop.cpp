@@ -32,6 +32,7 @@ ScanLoop::ScanLoop(ScanLoopConfig config, prediction::PredictionLink& link, perc
               [this](std::uint64_t id, prediction::PredictionRequest& out) {
                 if (snapshot_ == nullptr || snapshot_->points.empty()) return platform::Status::error("no target in the map yet");
                 frames_.snapshot(request_frames_);
+                spread_frames_.merge_into(request_frames_);
                 // No free-space grid yet: the occupancy map is the mapping thread's, and a copy of
                 // its window for the request is still to be built.
                 const prediction::RequestInputs in{snapshot_->points, request_frames_, snapshot_->observers, 0.0, &config_.text, {},

@@ -38,6 +38,7 @@
 #include "flyco/prediction/geometric_predictor.hpp"
 #include "flyco/prediction/prediction_client.hpp"
 #include "flyco/prediction/request_builder.hpp"
+#include "flyco/prediction/view_spread_frames.hpp"
 #include "frontier_explorer.hpp"
 #include "survey_route.hpp"
 
@@ -153,6 +154,7 @@ class ScanLoop {
   prediction::RequestBuilder builder_;
   prediction::PredictionClient client_;
   std::vector<perception::SegmentedFrame> request_frames_;
+  prediction::ViewSpreadFrames spread_frames_;  // the request's views from round the target, besides the newest
   const TargetSnapshot* snapshot_ = nullptr;
   platform::Nanos prediction_now_{0};
   // Global thread.

@@ -177,8 +177,10 @@ Status RequestBuilder::build(const RequestInputs& in, PredictionRequest& out, Re
   }
   for (const auto& o : observers) req.observers.push_back(req.normalisation.to_local(o.cast<double>()));
 
-  // The frame with the largest fraction of target points in its mask goes as the image; the
-  // next ones, as silhouettes.
+  // The frame with the largest fraction of target points in its mask goes as the image; of the
+  // others that see the target, the silhouettes, spread over the views: each next one the
+  // frame whose camera stands farthest from those already taken (a visual hull from one place
+  // carves nothing behind what that place sees).
   std::vector<std::pair<double, std::size_t>> ranked;
   for (std::size_t i = 0; i < in.frames.size(); ++i) {
     const double f = mask_fraction(in.frames[i], sampled_);
@@ -191,8 +193,18 @@ Status RequestBuilder::build(const RequestInputs& in, PredictionRequest& out, Re
     best.frame_index = int(ranked[0].second);
     best.mask_fraction = ranked[0].first;
     crop_frame(in.frames[ranked[0].second], config_, req, req.normalisation);
-    for (std::size_t next = 1; next < ranked.size() && req.silhouettes.size() < config_.silhouettes; ++next) {
+    const auto camera = [&](std::size_t k) { return in.frames[ranked[k].second].view.world_from_camera.translation(); };
+    std::vector<double> to_taken(ranked.size());  // from each candidate's camera to the nearest taken one
+    for (std::size_t k = 1; k < ranked.size(); ++k) to_taken[k] = (camera(k) - camera(0)).norm();
+    std::vector<bool> taken(ranked.size(), false);
+    while (req.silhouettes.size() < config_.silhouettes) {
+      std::size_t next = 0;
+      for (std::size_t k = 1; k < ranked.size(); ++k)
+        if (!taken[k] && (next == 0 || to_taken[k] > to_taken[next])) next = k;  // ties: the larger mask share
+      if (next == 0) break;
+      taken[next] = true;
       req.silhouettes.push_back(silhouette(in.frames[ranked[next].second], config_.silhouette_side, req.normalisation));
+      for (std::size_t k = 1; k < ranked.size(); ++k) to_taken[k] = std::min(to_taken[k], (camera(k) - camera(next)).norm());
     }
   }
   if (in.is_free) free_space_grid(in, config_, req.points, req.normalisation, req.free_space);

@@ -3,6 +3,7 @@
 // with its intrinsics, and the Eq. 5 normalisation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -96,6 +97,42 @@ TEST(RequestBuilder, PicksTheFrameShowingTheMostTargetAndNormalises) {
   EXPECT_EQ(req.image(1, 1), cv::Vec3b(0, 0, 0));
   EXPECT_EQ(req.mask(1, 1), 0);
   EXPECT_EQ(req.mask(req.mask.rows / 2, req.mask.cols / 2), 255);
+}
+
+// Silhouettes carve a visual hull: frames from one place add nothing to each other, so after
+// the image's frame the builder takes the views that stand farthest apart, not the next best
+// mask shares.
+TEST(RequestBuilder, SilhouettesComeFromViewsSpreadApartBeforeTheirNeighbours) {
+  const auto points = cube_points(3000);
+  // The best frame and ten more from within half a metre of it, each showing a bit less of the
+  // cube; then two from 6 m to either side, showing the least.
+  std::vector<perception::SegmentedFrame> frames = {frame_with_mask({215, 75, 210, 210}, 1)};
+  for (int i = 0; i < 10; ++i) {
+    perception::SegmentedFrame f = frame_with_mask({215, 75, 200 - 5 * i, 200}, std::uint64_t(2 + i));
+    f.view.world_from_camera.translation().y() += 0.05 * (i + 1);
+    frames.push_back(f);
+  }
+  for (const double side : {-6.0, 6.0}) {
+    // The cube's centre shows 90 px off the image centre, to the right from the left side.
+    perception::SegmentedFrame f = frame_with_mask({side > 0 ? 360 : 180, 130, 100, 100}, frames.size() + 1);
+    f.view.world_from_camera.translation().y() = side;
+    frames.push_back(f);
+  }
+  RequestInputs in{points, frames, {}, 0.0, nullptr, {}, 1, 0};
+  RequestBuilderConfig config;
+  config.silhouettes = 3;
+  RequestBuilder builder(config);
+  PredictionRequest req;
+  RequestChoice choice;
+  ASSERT_TRUE(builder.build(in, req, &choice).is_ok());
+  ASSERT_EQ(choice.frame_index, 0);
+  ASSERT_EQ(req.silhouettes.size(), 3U);
+  std::vector<double> sides;
+  for (const auto& s : req.silhouettes) sides.push_back(req.normalisation.to_world(s.camera.local_from_camera).translation().y());
+  std::sort(sides.begin(), sides.end());
+  EXPECT_NEAR(sides.front(), -6.0, 1e-6) << "the view from one side";
+  EXPECT_NEAR(sides.back(), 6.0, 1e-6) << "and from the other";
+  EXPECT_NEAR(sides[1], 0.5, 1e-6) << "then the neighbour farthest from the image's view";
 }
 
 TEST(RequestBuilder, WithoutAFrameOnTheTargetTheRequestGoesWithoutAnImage) {
