@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "flyco/delivery/colmap_model.hpp"
+#include "flyco/planning/triangle_bvh.hpp"
 
 namespace flyco::sim_app {
 namespace {
@@ -115,12 +116,12 @@ PredictionScorer::PredictionScorer(const TruthSurface& truth, double tolerance_m
   }
 }
 
-double PredictionScorer::score(const std::vector<Eigen::Vector3f>& predicted) const {
-  if (truth_.empty() || predicted.empty()) return 0.0;
-  planning::PointKdTree tree;
-  tree.build(predicted);
+double PredictionScorer::score(const planning::SurfaceMesh& predicted) const {
+  if (truth_.empty() || predicted.triangles.empty()) return 0.0;
+  planning::TriangleBvh bvh;
+  bvh.build(predicted);
   std::size_t reached = 0;
-  for (const Eigen::Vector3f& p : truth_) reached += (tree.point(tree.nearest(p)) - p).norm() <= tolerance_;
+  for (const Eigen::Vector3f& p : truth_) reached += bvh.any_within(p, tolerance_) ? 1 : 0;
   return double(reached) / double(truth_.size());
 }
 

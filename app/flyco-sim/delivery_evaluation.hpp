@@ -18,6 +18,7 @@
 #include "flyco/hal/sim/coverage_evaluator.hpp"
 #include "flyco/hal/sim/scene.hpp"
 #include "flyco/planning/point_kd_tree.hpp"
+#include "flyco/planning/surface_mesh.hpp"
 
 namespace flyco::sim_app {
 
@@ -71,11 +72,14 @@ DeliveryEvaluation evaluate_delivery(const TruthSurface& truth, const std::files
                                      const std::vector<delivery::RecordedImage>& recorded, double camera_range_m);
 
 // Shape completeness of predictions: the share of the true surface (up to 20,000 points
-// spread evenly over it) that has a predicted point within `tolerance_m`.
+// spread evenly over it) within `tolerance_m` of the predicted surface, its triangles. (It
+// was measured to the predicted points: they are rho_min = 0.5 m apart, so a true point midway
+// between them, or a prediction standing 0.2 m off the wall, read as missed, and the score sat
+// at 30-45 % where the camera saw 95 % of the truth.)
 class PredictionScorer {
  public:
   explicit PredictionScorer(const TruthSurface& truth, double tolerance_m = 0.3);
-  double score(const std::vector<Eigen::Vector3f>& predicted) const;
+  double score(const planning::SurfaceMesh& predicted) const;
   const std::vector<Eigen::Vector3f>& truth() const { return truth_; }
 
  private:

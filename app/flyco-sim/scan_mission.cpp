@@ -325,7 +325,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
           if (const auto p = scan.prediction(); p != nullptr && p->request_id != scored_prediction && now >= next_score) {
             scored_prediction = p->request_id;
             next_score = now + 5s;
-            predicted_curve.push_back({platform::to_seconds(now), scorer.score(p->surface.points)});
+            predicted_curve.push_back({platform::to_seconds(now), scorer.score({p->surface.vertices, p->surface.triangles})});
           }
           timeline << platform::to_seconds(now) << "," << mission::to_string(runner.state()) << "," << v.position.x << "," << v.position.y << ","
                    << v.position.z << "," << std::hypot(v.velocity.x, v.velocity.y, v.velocity.z) << "," << coverage.completeness()
