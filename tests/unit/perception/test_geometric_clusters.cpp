@@ -112,5 +112,26 @@ TEST(GeometricClusters, AMaskLeakingIntoALookAlikeBehindDoesNotMakeItTarget) {
   EXPECT_EQ(clusters.label_at({10, 0, 6}), CellLabel::kTarget);
 }
 
+// The water tower's oak: its canopy came within 3-6 m of a leg, the drifting mask covered it,
+// and at a 3 m reach a third of the target map was the tree. At the default 2 m (2 to 4 m)
+// a canopy 3.2 m off the target's edge stays out.
+TEST(GeometricClusters, ATreeAFewMetresOffTheTargetStaysOutUnderALeakingMask) {
+  const auto leaked_tree = [](float reach) {
+    std::vector<Eigen::Vector3f> pts, tree;
+    wall(-2.0F, 0.9F, pts);  // the target's edge in the cell ending at y = 1.0
+    const CameraView view = looking_east();
+    ClusterConfig config;
+    if (reach > 0) config.target_reach = reach;
+    GeometricClusters clusters(config);
+    clusters.initialise(pts, view, mask_of(view, -2.0F, 0.9F));
+    for (float y = 4.1F; y <= 5.9F; y += 0.1F)
+      for (float z = 1.0F; z <= 4.0F; z += 0.1F) tree.emplace_back(10.0F, y, z);
+    clusters.add(tree, view, cv::Mat1b(240, 320, std::uint8_t{255}));
+    return clusters.label_at({10, 5, 2.5F}) == CellLabel::kTarget;
+  };
+  EXPECT_FALSE(leaked_tree(0)) << "at the default reach";
+  EXPECT_TRUE(leaked_tree(3.0F)) << "at the old 3 m the mask alone takes it in";
+}
+
 }  // namespace
 }  // namespace flyco::perception

@@ -33,7 +33,7 @@ struct ClusterConfig {
   // at most twice). A same-looking building behind the target touches it in the image, and a
   // mask that leaks into it there would otherwise take it in as soon as the LiDAR reaches it;
   // one structure is one connected piece, so its new cells lie near its old ones.
-  float target_reach = 3.0F;
+  float target_reach = 2.0F;
   float ground_z = 0.0F;         // m, world; the take-off plane
   float ground_margin = 0.3F;    // m; points below ground_z + this are ground
   std::size_t capacity = 1 << 19;  // cells (~20,000 m^2 of surface at 0.2 m)
