@@ -9,7 +9,8 @@ namespace flyco::mapping {
 namespace {
 
 // The grid's cells along one axis, split into runs whose voxels lie in the same map brick.
-// At most 49 runs for the grid's 48 cells plus one for a brick straddled at the start.
+// The default grid's 112 cells of two voxels cross 29 bricks at most. Past kMaxRuns the rest
+// stays in the last run: the sweep is slower there, the values the same.
 struct BrickRuns {
   static constexpr int kMaxRuns = 256;
   std::array<int, kMaxRuns + 1> begin{};  // cell index where run r begins; begin[count] = cells
