@@ -17,7 +17,6 @@
 #include "flyco/delivery/image_recorder.hpp"
 #include "flyco/hal/sim/coverage_evaluator.hpp"
 #include "flyco/hal/sim/scene.hpp"
-#include "flyco/planning/point_kd_tree.hpp"
 #include "flyco/planning/surface_mesh.hpp"
 
 namespace flyco::sim_app {

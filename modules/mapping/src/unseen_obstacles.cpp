@@ -37,7 +37,7 @@ void UnseenObstacles::begin(const topics::ClearanceGrid& grid) {
 }
 
 bool UnseenObstacles::seed(const Eigen::Vector3i& c, const Eigen::Vector3f& at) {
-  const auto i = std::uint32_t(c.x() + size_.x() * (c.y() + size_.y() * c.z()));
+  const std::size_t i = cell_index(c.x(), c.y(), c.z());
   if (nearest_[i] >= 0 || seeds_.size() == kMaxSeeds) return false;  // one seed per cell is enough at the grid's resolution
   nearest_[i] = std::int32_t(seeds_.size());
   seeds_.push_back(at);
@@ -94,7 +94,6 @@ std::size_t UnseenObstacles::add_blind_floor(const Eigen::Vector3f& drone, const
 
 void UnseenObstacles::lower(topics::ClearanceGrid& grid) {
   const Eigen::Vector3i n = size_;
-  const auto index = [&](int x, int y, int z) { return std::size_t(x) + std::size_t(n.x()) * (std::size_t(y) + std::size_t(n.y()) * std::size_t(z)); };
   const float r2 = config_.radius * config_.radius;
   const auto distance2 = [&](int x, int y, int z, std::int32_t seed) {
     return (grid.cell_centre(x, y, z) - seeds_[std::size_t(seed)]).squaredNorm();
@@ -102,11 +101,11 @@ void UnseenObstacles::lower(topics::ClearanceGrid& grid) {
   constexpr int kStep[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   for (std::size_t head = 0; head < queue_.size(); ++head) {
     const Eigen::Vector3i at = unpack_cell(queue_[head]);
-    const std::int32_t seed = nearest_[index(at.x(), at.y(), at.z())];
+    const std::int32_t seed = nearest_[cell_index(at.x(), at.y(), at.z())];
     for (const auto& s : kStep) {
       const int a = at.x() + s[0], b = at.y() + s[1], d = at.z() + s[2];
       if (a < 0 || b < 0 || d < 0 || a >= n.x() || b >= n.y() || d >= n.z()) continue;
-      const std::size_t m = index(a, b, d);
+      const std::size_t m = cell_index(a, b, d);
       const float to_seed = distance2(a, b, d, seed);
       if (to_seed > r2) continue;
       if (nearest_[m] >= 0 && distance2(a, b, d, nearest_[m]) <= to_seed) continue;
@@ -117,7 +116,7 @@ void UnseenObstacles::lower(topics::ClearanceGrid& grid) {
   }
   for (const std::uint64_t packed : touched_) {
     const Eigen::Vector3i at = unpack_cell(packed);
-    std::int32_t& nearest = nearest_[index(at.x(), at.y(), at.z())];
+    std::int32_t& nearest = nearest_[cell_index(at.x(), at.y(), at.z())];
     grid.lower(at.x(), at.y(), at.z(), std::sqrt(distance2(at.x(), at.y(), at.z(), nearest)));
     nearest = -1;
   }

@@ -65,6 +65,9 @@ class UnseenObstacles {
 
  private:
   bool seed(const Eigen::Vector3i& cell, const Eigen::Vector3f& at);
+  std::size_t cell_index(int x, int y, int z) const {  // into nearest_, x fastest as the grid's own
+    return std::size_t(x) + std::size_t(size_.x()) * (std::size_t(y) + std::size_t(size_.y()) * std::size_t(z));
+  }
 
   UnseenObstaclesConfig config_;
   Eigen::Vector3i size_ = Eigen::Vector3i::Zero();
