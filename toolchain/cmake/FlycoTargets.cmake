@@ -65,6 +65,15 @@ function(flyco_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 60)
   endif()
+  # A timeout is there to catch a hang, so it scales with how much slower the build runs:
+  # ThreadSanitizer slows the threaded suites 5-15x against an optimised build, ASan about 2x.
+  # Unscaled, the systems-check flight on the default scene (13 s optimised) timed out at 180 s
+  # under TSan on a slow CI machine (stop 23).
+  if("thread" IN_LIST FLYCO_SANITIZE)
+    math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * 3")
+  elseif("address" IN_LIST FLYCO_SANITIZE)
+    math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * 2")
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   flyco_warnings(${name})
