@@ -5,7 +5,6 @@
 #include <unordered_map>
 
 #include "flyco/delivery/colmap_model.hpp"
-#include "flyco/planning/triangle_bvh.hpp"
 
 namespace flyco::sim_app {
 namespace {
@@ -103,26 +102,18 @@ DeliveryEvaluation evaluate_delivery(const TruthSurface& truth, const std::files
   return e;
 }
 
-PredictionScorer::PredictionScorer(const TruthSurface& truth, double tolerance_m) : tolerance_(float(tolerance_m)) {
+std::vector<Eigen::Vector3f> truth_points_for_scoring(const TruthSurface& truth) {
   hal::sim::CoverageConfig config;
   config.grid = 0.2;
   const hal::sim::CoverageEvaluator surface = truth.evaluator(config);
-  // At most kMaxTruth points, evenly strided: the score runs on the lockstep driver's thread,
-  // and a large structure at 0.2 m has hundreds of thousands.
   const std::size_t stride = std::max<std::size_t>(1, (surface.samples().size() + kMaxTruth - 1) / kMaxTruth);
+  std::vector<Eigen::Vector3f> points;
+  points.reserve(surface.samples().size() / stride + 1);
   for (std::size_t i = 0; i < surface.samples().size(); i += stride) {
     const auto& s = surface.samples()[i];
-    truth_.emplace_back(s.position[0], s.position[1], s.position[2]);
+    points.emplace_back(s.position[0], s.position[1], s.position[2]);
   }
-}
-
-double PredictionScorer::score(const planning::SurfaceMesh& predicted) const {
-  if (truth_.empty() || predicted.triangles.empty()) return 0.0;
-  planning::TriangleBvh bvh;
-  bvh.build(predicted);
-  std::size_t reached = 0;
-  for (const Eigen::Vector3f& p : truth_) reached += bvh.any_within(p, tolerance_) ? 1 : 0;
-  return double(reached) / double(truth_.size());
+  return points;
 }
 
 }  // namespace flyco::sim_app

@@ -17,7 +17,6 @@
 #include "flyco/delivery/image_recorder.hpp"
 #include "flyco/hal/sim/coverage_evaluator.hpp"
 #include "flyco/hal/sim/scene.hpp"
-#include "flyco/planning/surface_mesh.hpp"
 
 namespace flyco::sim_app {
 
@@ -70,20 +69,9 @@ platform::Status load_truth_surface(const hal::sim::Scene& scene, const hal::sim
 DeliveryEvaluation evaluate_delivery(const TruthSurface& truth, const std::filesystem::path& dir,
                                      const std::vector<delivery::RecordedImage>& recorded, double camera_range_m);
 
-// Shape completeness of predictions: the share of the true surface (up to 20,000 points
-// spread evenly over it) within `tolerance_m` of the predicted surface, its triangles. (It
-// was measured to the predicted points: they are rho_min = 0.5 m apart, so a true point midway
-// between them, or a prediction standing 0.2 m off the wall, read as missed, and the score sat
-// at 30-45 % where the camera saw 95 % of the truth.)
-class PredictionScorer {
- public:
-  explicit PredictionScorer(const TruthSurface& truth, double tolerance_m = 0.3);
-  double score(const planning::SurfaceMesh& predicted) const;
-  const std::vector<Eigen::Vector3f>& truth() const { return truth_; }
-
- private:
-  std::vector<Eigen::Vector3f> truth_;
-  float tolerance_;
-};
+// Points for the prediction score (prediction_scorer.hpp): the true surface sampled at 0.2 m,
+// at most 20,000 of them, evenly strided (the score runs on the lockstep driver's thread, and a
+// large structure at 0.2 m has hundreds of thousands).
+std::vector<Eigen::Vector3f> truth_points_for_scoring(const TruthSurface& truth);
 
 }  // namespace flyco::sim_app

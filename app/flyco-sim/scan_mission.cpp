@@ -17,6 +17,7 @@
 #include "flyco/mission/mission_prompt.hpp"
 #include "flyco/platform/log.hpp"
 #include "delivery_evaluation.hpp"
+#include "prediction_scorer.hpp"
 #include "lockstep_stack.hpp"
 #include "mission_report.hpp"
 #include "route_record.hpp"
@@ -289,7 +290,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
     return 2;
   }
   hal::sim::CoverageEvaluator coverage = truth_surface.evaluator({.grid = 0.1, .max_range = scan_config.coverage.max_range});
-  const PredictionScorer scorer(truth_surface);
+  const PredictionScorer scorer(truth_points_for_scoring(truth_surface));
   std::vector<TimedValue> predicted_curve;
   std::uint64_t scored_prediction = 0;
   platform::Nanos next_score{0};  // predictions are scored at most every 5 s
