@@ -56,6 +56,7 @@ struct Run {
   bool ran = false, reused = false, success = false;
   double flight_s = NAN, completeness = NAN, wall_s = NAN;
   std::string result;
+  std::string cpu;  // the processor it was flown on (bench_run.json)
 };
 
 struct Options {
@@ -196,14 +197,47 @@ std::string file_fingerprint(const fs::path& path) {
   return hex;
 }
 
-nlohmann::json run_stamp(const Run& r, const std::string& fingerprint) { return {{"flyco_sim_fnv1a", fingerprint}, {"args", r.args}}; }
+// The processor's model name: the same build can fly differently on another CPU (Embree picks
+// its ray kernels by instruction set), so each run records where it was flown and the table
+// lists them.
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const auto colon = line.find(':');
+    std::string name = colon == std::string::npos ? line : line.substr(colon + 1);
+    name.erase(0, name.find_first_not_of(' '));
+    std::replace(name.begin(), name.end(), ',', ' ');  // it goes into runs.csv
+    return name;
+  }
+  return "unknown";
+}
 
-// True when `r.out` holds a finished run of this build with these arguments.
-bool already_flown(const Run& r, const std::string& fingerprint) {
+// What names a run: the binary and its arguments, less --out (the folder the stamp lives in, so
+// a results folder can be moved or given as a relative path).
+nlohmann::json run_stamp(const Run& r, const std::string& fingerprint) {
+  std::vector<std::string> args;
+  for (std::size_t i = 0; i < r.args.size(); ++i) {
+    if (r.args[i] == "--out") {
+      ++i;
+      continue;
+    }
+    args.push_back(r.args[i]);
+  }
+  return {{"flyco_sim_fnv1a", fingerprint}, {"args", args}};
+}
+
+// True when `r.out` holds a finished run of this build with these arguments; `cpu` gets the
+// processor it was flown on.
+bool already_flown(const Run& r, const std::string& fingerprint, std::string& cpu) {
   std::ifstream in(r.out / "bench_run.json");
   if (!in || !fs::exists(r.out / "report.json")) return false;
   try {
-    return nlohmann::json::parse(in) == run_stamp(r, fingerprint);
+    const nlohmann::json kept = nlohmann::json::parse(in);
+    const nlohmann::json want = run_stamp(r, fingerprint);
+    if (kept.value("flyco_sim_fnv1a", "") != want["flyco_sim_fnv1a"] || !kept.contains("args") || kept["args"] != want["args"]) return false;
+    cpu = kept.value("cpu", "unknown");
+    return true;
   } catch (const nlohmann::json::exception&) {
     return false;
   }
@@ -257,19 +291,32 @@ void write_outputs(const std::vector<Run>& runs, const std::vector<SceneEntry>& 
   std::size_t flown = 0;
   {
     std::ofstream csv(opt.out / "runs.csv.part");
-    csv << "scene,method,seed,result,success,flight_time_s,completeness,wall_s\n";
+    csv << "scene,method,seed,result,success,flight_time_s,completeness,wall_s,cpu\n";
     for (const Run& r : runs) {
       if (!r.ran) continue;
       ++flown;
       csv << r.scene << "," << r.method << "," << r.seed << "," << r.result << "," << (r.success ? 1 : 0) << "," << r.flight_s << ","
-          << r.completeness << "," << r.wall_s << "\n";
+          << r.completeness << "," << r.wall_s << "," << r.cpu << "\n";
     }
   }
   fs::rename(opt.out / "runs.csv.part", opt.out / "runs.csv");
+  std::map<std::string, int> runs_on;
+  for (const Run& r : runs)
+    if (r.ran) ++runs_on[r.cpu];
   std::ofstream md(opt.out / "table.md.part");
   md << "# Mission benchmark (" << opt.seeds << " seeds, scan limit " << opt.max_scan << " s, LiDAR "
      << (opt.lidar_mount.empty() ? std::string("as each scene mounts it") : opt.lidar_mount) << ")\n\n"
-     << flown << " of " << runs.size() << " runs flown (flyco-sim build " << fingerprint << ", FNV-1a of the binary).\n\n"
+     << flown << " of " << runs.size() << " runs flown (flyco-sim build " << fingerprint << ", FNV-1a of the binary).";
+  if (!runs_on.empty()) {
+    md << " Flown on";
+    const char* sep = " ";
+    for (const auto& [cpu, n] : runs_on) {
+      md << sep << cpu << " (" << n << (n == 1 ? " run" : " runs") << ")";
+      sep = "; ";
+    }
+    md << ".";
+  }
+  md << "\n\n"
      << "Flight time (s) and information completeness (%): mean ± std [min, max] over the successful runs; success = landed, no "
         "contact within 0.55 m, within 1500 s, out of the seeds flown.\n\n"
      << "| scene | method | flight time (s) | completeness (%) | success | vs ours (time) |\n|---|---|---|---|---|---|\n";
@@ -336,6 +383,7 @@ int main(int argc, char** argv) {
     scenes = chosen;
   }
   const std::string fingerprint = file_fingerprint(opt.flyco_sim);
+  const std::string cpu = cpu_model();
   std::vector<Run> runs;
   for (int seed = 1; seed <= opt.seeds; ++seed)
     for (const SceneEntry& s : scenes)
@@ -346,7 +394,7 @@ int main(int argc, char** argv) {
         r.seed = seed;
         r.out = opt.out / s.name / m / ("seed-" + std::to_string(seed));
         r.args = sim_arguments(r, s, opt);
-        if (opt.resume && already_flown(r, fingerprint)) {
+        if (opt.resume && already_flown(r, fingerprint, r.cpu)) {
           read_report(r);
           r.reused = r.ran;
         }
@@ -368,7 +416,12 @@ int main(int argc, char** argv) {
       const int status = spawn_and_wait(opt.flyco_sim, r.args, r.out / "flyco-sim.log");
       Run flown = r;  // read outside the lock, published under it: write_outputs reads every run
       read_report(flown);
-      if (flown.ran) std::ofstream(r.out / "bench_run.json") << run_stamp(flown, fingerprint).dump(1) << "\n";
+      flown.cpu = cpu;
+      if (flown.ran) {
+        nlohmann::json stamp = run_stamp(flown, fingerprint);
+        stamp["cpu"] = cpu;
+        std::ofstream(r.out / "bench_run.json") << stamp.dump(1) << "\n";
+      }
       std::lock_guard<std::mutex> lock(print);
       r = flown;
       std::printf("  [%zu/%zu] %-14s %-16s seed %2d: %s, %.1f s, completeness %.1f %% (exit %d)\n", done.fetch_add(1) + 1, runs.size(),
