@@ -58,6 +58,7 @@ endif()
 if(TARGET flyco_prediction)
   #   ./build/host-release/tests/bench/bench_request_builder
   flyco_bench(bench_request_builder SOURCES bench_request_builder.cpp DEPS flyco::prediction)
+  target_include_directories(bench_request_builder PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 endif()
 if(TARGET flyco-ground AND TARGET flyco_fake_cellular_link)
   #   ./build/host-release/tests/bench/bench_prediction_link [--requests N]   (spawns flyco-ground)

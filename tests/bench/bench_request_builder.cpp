@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 // The onboard request build (prediction thread, 1 Hz) on a building-sized target map: the
 // whole build, and the part of it that leaves detached stray parts out before farthest-point
-// sampling (keep_main_parts over the 16384-point pool).
+// sampling (keep_main_parts over the 16384-point pool), and the farthest-point sampling itself
+// (2048 of the pool's 16384 points) against the point-by-point scan it replaced.
 //
 //   ./build/host-release/tests/bench/bench_request_builder
 #include <benchmark/benchmark.h>
 
 #include <random>
 
+#include "farthest_point_reference.hpp"
+#include "flyco/geometry/farthest_point_sampling.hpp"
 #include "flyco/geometry/main_parts.hpp"
 #include "flyco/prediction/request_builder.hpp"
 
@@ -55,6 +58,30 @@ void BM_KeepMainPartsOfThePool(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_KeepMainPartsOfThePool)->Unit(benchmark::kMillisecond);
+
+// The request's sampling: 2048 of a 16384-point pool of the building's map.
+std::vector<Eigen::Vector3f> sampling_pool() {
+  std::vector<Eigen::Vector3f> pool = building_map();
+  pool.resize(16384);
+  return pool;
+}
+
+void BM_FarthestPointSample(benchmark::State& state) {
+  const std::vector<Eigen::Vector3f> pool = sampling_pool();
+  std::vector<std::size_t> chosen;
+  std::vector<float> scratch;
+  for (auto _ : state) {
+    geometry::farthest_point_sample(pool, 2048, chosen, scratch);
+    benchmark::DoNotOptimize(chosen.data());
+  }
+}
+BENCHMARK(BM_FarthestPointSample)->Unit(benchmark::kMillisecond);
+
+void BM_FarthestPointSamplePointByPoint(benchmark::State& state) {
+  const std::vector<Eigen::Vector3f> pool = sampling_pool();
+  for (auto _ : state) benchmark::DoNotOptimize(test::farthest_point_reference(pool, 2048).data());
+}
+BENCHMARK(BM_FarthestPointSamplePointByPoint)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include <opencv2/imgproc.hpp>
 
 #include "flyco/perception/box_tracker.hpp"
 #include "flyco/geometry/farthest_point_sampling.hpp"
+#include "farthest_point_reference.hpp"
 #include "flyco/perception/memory_bank.hpp"
 
 namespace flyco::perception {
@@ -85,6 +89,22 @@ TEST(FarthestPointSampling, SpreadsOverTheSet) {
   EXPECT_TRUE((chosen[1] == 0 && chosen[2] == 100) || (chosen[1] == 100 && chosen[2] == 0)) << "then the ends";
   geometry::farthest_point_sample(pts, 500, chosen, scratch);
   EXPECT_EQ(chosen.size(), pts.size()) << "never more than the set";
+}
+
+TEST(FarthestPointSampling, ChoosesExactlyWhatThePointByPointScanChose) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-20, 20);
+  std::vector<Eigen::Vector3f> cloud;
+  for (int i = 0; i < 3001; ++i) cloud.emplace_back(u(rng), u(rng), 0.1F * std::round(u(rng)));  // an odd count: a SIMD tail
+  for (int i = 0; i < 40; ++i) cloud.push_back(cloud[std::size_t(7 * i)]);                     // duplicates: ties
+  std::vector<std::size_t> chosen;
+  std::vector<float> scratch;
+  geometry::farthest_point_sample(cloud, 512, chosen, scratch);
+  EXPECT_EQ(chosen, test::farthest_point_reference(cloud, 512));
+  const std::vector<Eigen::Vector3f> same(9, Eigen::Vector3f(1, 2, 3));
+  geometry::farthest_point_sample(same, 4, chosen, scratch);
+  EXPECT_EQ(chosen, test::farthest_point_reference(same, 4)) << "all one point: stops after the first";
+  EXPECT_EQ(chosen.size(), 1U);
 }
 
 }  // namespace
