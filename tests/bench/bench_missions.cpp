@@ -197,20 +197,28 @@ std::string file_fingerprint(const fs::path& path) {
   return hex;
 }
 
-// The processor's model name: the same build can fly differently on another CPU (Embree picks
-// its ray kernels by instruction set), so each run records where it was flown and the table
-// lists them.
+// The processor's model name and its widest vector instructions: the same build can fly
+// differently on another CPU (Embree picks its ray kernels by instruction set), so each run
+// records where it was flown and the table lists them.
 std::string cpu_model() {
   std::ifstream in("/proc/cpuinfo");
+  std::string name = "unknown", isa;
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("model name", 0) != 0) continue;
     const auto colon = line.find(':');
-    std::string name = colon == std::string::npos ? line : line.substr(colon + 1);
-    name.erase(0, name.find_first_not_of(' '));
-    std::replace(name.begin(), name.end(), ',', ' ');  // it goes into runs.csv
-    return name;
+    if (colon == std::string::npos) continue;
+    std::string value = line.substr(colon + 1);
+    value.erase(0, value.find_first_not_of(' '));
+    if (line.rfind("model name", 0) == 0 && name == "unknown") name = value;
+    if (line.rfind("flags", 0) == 0 && isa.empty()) {
+      const std::string flags = " " + value + " ";
+      isa = flags.find(" avx512f ") != std::string::npos ? "AVX-512"
+            : flags.find(" avx2 ") != std::string::npos ? "AVX2"
+            : flags.find(" sse4_2 ") != std::string::npos ? "SSE4.2" : "";
+    }
   }
-  return "unknown";
+  if (!isa.empty()) name += " / " + isa;
+  std::replace(name.begin(), name.end(), ',', ' ');  // it goes into runs.csv
+  return name;
 }
 
 // What names a run: the binary and its arguments, less --out (the folder the stamp lives in, so
