@@ -2,6 +2,7 @@
 #include "prediction_scorer.hpp"
 
 #include <algorithm>
+#include <utility>
 
 #include "flyco/planning/triangle_bvh.hpp"
 
