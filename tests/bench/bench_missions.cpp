@@ -359,8 +359,10 @@ void write_outputs(const std::vector<Run>& runs, const std::vector<SceneEntry>& 
   fs::rename(opt.out / "table.md.part", opt.out / "table.md");
 }
 
-// One plot: completeness against flight time, a point per run, per method.
-void plot_runs(const Options& opt) {
+// One plot: completeness against flight time, a point per run, per method. None before a run
+// has a flight time (gnuplot refuses an empty range).
+void plot_runs(const std::vector<Run>& runs, const Options& opt) {
+  if (std::none_of(runs.begin(), runs.end(), [](const Run& r) { return r.ran && std::isfinite(r.flight_s); })) return;
   {
     std::ofstream gp(opt.out / "plot.gp");
     gp << "set datafile separator ','\nset terminal pngcairo size 900,600 font 'sans,10'\nset output 'runs.png'\nset grid\n"
@@ -437,6 +439,7 @@ int main(int argc, char** argv) {
                   status);
       std::fflush(stdout);
       write_outputs(runs, scenes, opt, fingerprint);
+      plot_runs(runs, opt);  // the plot too, so a table stopped part way has its picture
     }
   };
   std::vector<std::thread> pool;
@@ -444,7 +447,7 @@ int main(int argc, char** argv) {
   for (auto& t : pool) t.join();
 
   write_outputs(runs, scenes, opt, fingerprint);
-  plot_runs(opt);
+  plot_runs(runs, opt);
   std::ifstream table(opt.out / "table.md");
   std::printf("\n%s", std::string(std::istreambuf_iterator<char>(table), {}).c_str());
   return 0;
