@@ -10,6 +10,9 @@ namespace flyco::sim_app {
 namespace {
 constexpr std::size_t kMaxTruth = 20000;
 
+// The step that takes at most kMaxTruth of `size` points, evenly spread.
+std::size_t stride_for_at_most_max_truth(std::size_t size) { return std::max<std::size_t>(1, (size + kMaxTruth - 1) / kMaxTruth); }
+
 // One point per cell not recalled (the cell's first sample, whose normal says which way it
 // faces), every k-th of them so at most kMaxTruth.
 MissedSurface missed_cells(const hal::sim::CoverageEvaluator& evaluator) {
@@ -28,7 +31,7 @@ MissedSurface missed_cells(const hal::sim::CoverageEvaluator& evaluator) {
   }
   const double n = double(cells);
   m.shares = {double(all.size()) / n, double(up) / n, double(side) / n, double(down) / n, double(once) / n};
-  const std::size_t stride = std::max<std::size_t>(1, (all.size() + kMaxTruth - 1) / kMaxTruth);
+  const std::size_t stride = stride_for_at_most_max_truth(all.size());
   for (std::size_t i = 0; i < all.size(); i += stride) m.points.push_back(all[i]);
   return m;
 }
@@ -106,7 +109,7 @@ std::vector<Eigen::Vector3f> truth_points_for_scoring(const TruthSurface& truth)
   hal::sim::CoverageConfig config;
   config.grid = 0.2;
   const hal::sim::CoverageEvaluator surface = truth.evaluator(config);
-  const std::size_t stride = std::max<std::size_t>(1, (surface.samples().size() + kMaxTruth - 1) / kMaxTruth);
+  const std::size_t stride = stride_for_at_most_max_truth(surface.samples().size());
   std::vector<Eigen::Vector3f> points;
   points.reserve(surface.samples().size() / stride + 1);
   for (std::size_t i = 0; i < surface.samples().size(); i += stride) {

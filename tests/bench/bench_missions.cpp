@@ -241,10 +241,11 @@ bool already_flown(const Run& r, const std::string& fingerprint, std::string& cp
   std::ifstream in(r.out / "bench_run.json");
   if (!in || !fs::exists(r.out / "report.json")) return false;
   try {
-    const nlohmann::json kept = nlohmann::json::parse(in);
-    const nlohmann::json want = run_stamp(r, fingerprint);
-    if (kept.value("flyco_sim_fnv1a", "") != want["flyco_sim_fnv1a"] || !kept.contains("args") || kept["args"] != want["args"]) return false;
-    cpu = kept.value("cpu", "unknown");
+    nlohmann::json kept = nlohmann::json::parse(in);
+    const std::string flown_on = kept.value("cpu", "unknown");
+    kept.erase("cpu");  // where it was flown does not name the run, only the build and arguments do
+    if (kept != run_stamp(r, fingerprint)) return false;
+    cpu = flown_on;
     return true;
   } catch (const nlohmann::json::exception&) {
     return false;

@@ -39,13 +39,14 @@ void farthest_point_sample(std::span<const Eigen::Vector3f> points, std::size_t 
   // are in the L1 cache, and the search for the farthest point's index looks in one block.
   constexpr std::size_t kBlock = 512;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  const auto block_length = [&](std::size_t b) { return std::min(kBlock, n - b * kBlock); };
   while (chosen.size() < std::min(count, n)) {
     chosen.push_back(next);
     const Eigen::Vector3f& c = points[next];
     float farthest = -1;
     std::size_t farthest_block = 0;
     for (std::size_t b = 0; b < blocks; ++b) {
-      const Eigen::Index at = Eigen::Index(b * kBlock), len = Eigen::Index(std::min(kBlock, n - b * kBlock));
+      const Eigen::Index at = Eigen::Index(b * kBlock), len = Eigen::Index(block_length(b));
       // x^2 + (y^2 + z^2): the order Eigen's squaredNorm() sums a 3-vector in, so the distances,
       // and with them the choice, are the same to the bit as a per-point squaredNorm().
       auto block = nearest.segment(at, len);
@@ -59,7 +60,7 @@ void farthest_point_sample(std::span<const Eigen::Vector3f> points, std::size_t 
     if (farthest <= 0) break;  // every remaining point coincides with a chosen one
     // The first point at that distance, as a strict "farther than" scan would pick.
     const float* first = nearest.data() + farthest_block * kBlock;
-    next = std::size_t(std::find(first, first + std::min(kBlock, n - farthest_block * kBlock), farthest) - nearest.data());
+    next = std::size_t(std::find(first, first + block_length(farthest_block), farthest) - nearest.data());
   }
 }
 
