@@ -107,10 +107,14 @@ std::size_t FrontierExplorer::route(const Eigen::Vector3f& drone, const planning
     }
     goals_.push_back({at, std::clamp(pitch_to(f.towards_unknown), -1.2F, 0.3F), yaw_to(f.towards_unknown), key, 0});
   }
-  for (const auto& [key, s] : surfaces_) {
+  for (auto& [key, s] : surfaces_) {
     if (s.seen) continue;
     const Eigen::Vector3f centre = s.sum / float(s.cells);
     const Eigen::Vector3f at = floor_height(centre + s.outward.normalized() * config_.view_distance);
+    if ((at - drone).norm() <= config_.dwell_radius && ++s.dwell >= config_.dwell_cycles) {
+      s.seen = true;  // what the camera could see from there it has had time to see
+      continue;
+    }
     const Eigen::Vector3f look = centre - at;
     goals_.push_back({at, std::clamp(pitch_to(look), -1.5F, 0.5F), yaw_to(look), key, 1});
   }

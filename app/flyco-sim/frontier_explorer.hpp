@@ -12,8 +12,12 @@
 //   - a viewpoint `view_distance` out from each surface bin no camera frame has seen yet,
 //     looking at it,
 //   - the centre of each part of the box the grid's window has never covered.
-// A goal the local planner gave up on is done as well. When none is left, nothing reachable
-// is left to see and the mission returns.
+// A goal the local planner gave up on is done as well, and so is a surface goal the drone has
+// hovered at for `dwell_cycles` cycles without the camera seeing the surface: the gimbal tilts
+// at most 30 degrees up, so the underside of an overhang is never in view from below it, and
+// nearest first the drone would stay there for the rest of the mission (the fire station,
+// seed 1: 850 s at one eave). When none is left, nothing reachable is left to see and the
+// mission returns.
 #pragma once
 #include <cstdint>
 #include <unordered_map>
@@ -39,6 +43,8 @@ struct ExplorationConfig {
   float min_height = 2.5F;         // m, lowest goal
   float seen_range = 8.0F;         // m: a surface bin in a frame's view within this range is seen
   std::size_t max_goals = 48;      // per route
+  float dwell_radius = 1.5F;       // m: the drone is at a surface goal's viewpoint
+  int dwell_cycles = 5;            // cycles there (1 Hz; the gimbal turns 100 degrees in 5 s) before it is done unseen
 };
 
 class FrontierExplorer {
@@ -68,7 +74,8 @@ class FrontierExplorer {
   struct Surface {
     Eigen::Vector3f sum = Eigen::Vector3f::Zero(), outward = Eigen::Vector3f::Zero();
     int cells = 0;
-    bool seen = false;
+    int dwell = 0;      // cycles the drone spent at its viewpoint
+    bool seen = false;  // or done without being seen (given up, dwelt at)
   };
   struct Goal {
     Eigen::Vector3f at;

@@ -161,5 +161,49 @@ TEST(FrontierExplorer, FrontiersAndUnseenSurfacesAreGoalsUntilVisitedSeenOrGiven
   EXPECT_EQ(left, 0U);
 }
 
+// The underside of an overhang, 10 m up: a 2 x 2 m slab (one bin) with observed free space
+// below and around it and nothing known above (out of the box there). Its goal is 5 m under
+// it, where the gimbal (at most 30 degrees up) never frames it.
+topics::ClearanceGrid overhang_grid() {
+  topics::ClearanceGrid g({0.3F, {60, 60, 50}});
+  g.place(Eigen::Vector3f(0, 0, 7));
+  for (int z = 0; z < g.size().z(); ++z)
+    for (int y = 0; y < g.size().y(); ++y)
+      for (int x = 0; x < g.size().x(); ++x) {
+        const Eigen::Vector3f c = g.cell_centre(x, y, z);
+        const bool slab = c.x() > 0 && c.x() < 2 && c.y() > 0 && c.y() < 2 && c.z() > 10;
+        g.set(x, y, z, slab ? 0.0F : 5.0F, c.z() < 10.6F);
+      }
+  return g;
+}
+
+TEST(FrontierExplorer, ASurfaceTheCameraNeverSeesIsDoneAfterTheDroneDweltAtItsViewpoint) {
+  ExplorationConfig c;
+  c.box = Eigen::AlignedBox3f(Eigen::Vector3f(-8, -8, 0), Eigen::Vector3f(8, 8, 10.6F));
+  FrontierExplorer explorer(c);
+  const planning::UnreachablePoints none;
+  planning::GlobalPath route;
+  // Away from the overhang the goal under it stays, however many cycles pass.
+  const Eigen::Vector3f away(6, 6, 4);
+  for (int cycle = 0; cycle < 3 * c.dwell_cycles; ++cycle) {
+    explorer.map(overhang_grid(), away);
+    ASSERT_GT(explorer.route(away, none, 1.0F, route), 0U) << "cycle " << cycle;
+  }
+  ASSERT_EQ(route.count, 1U);
+  const Eigen::Vector3f under(route.points[0].x, route.points[0].y, route.points[0].z);
+  EXPECT_LT((under.head<2>() - Eigen::Vector2f(1, 1)).norm(), 0.5F) << "the goal is below the overhang";
+  EXPECT_NEAR(under.z(), 10.3F - c.view_distance, 0.5F);
+  EXPECT_GT(route.points[0].pitch, 0.4F) << "looking up as far as it may";
+  // At it, with no frame ever seeing the surface: done after dwell_cycles, and nothing is left.
+  std::size_t left = 1;
+  int cycles = 0;
+  for (; cycles < 3 * c.dwell_cycles && left > 0; ++cycles) {
+    explorer.map(overhang_grid(), under);
+    left = explorer.route(under, none, 1.0F, route);
+  }
+  EXPECT_EQ(left, 0U);
+  EXPECT_EQ(cycles, c.dwell_cycles);
+}
+
 }  // namespace
 }  // namespace flyco::sim_app
