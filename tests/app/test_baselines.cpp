@@ -83,19 +83,32 @@ TEST(HeightFieldModel, WallsSeenFromBelowMakeOneClosedSolidWithTheRoofFilled) {
   EXPECT_NE(too_big.message().find("columns"), std::string::npos) << too_big.message();
 }
 
-// A grid around the origin: observed free for x < 4 (the rest never seen), with a wall of
-// occupied cells at x in [-6, -5.6].
-topics::ClearanceGrid half_seen_grid() {
-  topics::ClearanceGrid g({0.3F, {60, 60, 40}});
-  g.place(Eigen::Vector3f(0, 0, 6));
+struct CellState {
+  float clearance;
+  bool known;
+};
+
+// A grid of 0.3 m cells centred on `centre`, each cell as `state(its centre)` says.
+template <class State>
+topics::ClearanceGrid grid_of(const Eigen::Vector3i& size, const Eigen::Vector3f& centre, State state) {
+  topics::ClearanceGrid g({0.3F, size});
+  g.place(centre);
   for (int z = 0; z < g.size().z(); ++z)
     for (int y = 0; y < g.size().y(); ++y)
       for (int x = 0; x < g.size().x(); ++x) {
-        const Eigen::Vector3f c = g.cell_centre(x, y, z);
-        const float to_wall = std::min(5.0F, std::max({0.0F, -6.0F - c.x(), c.x() + 5.6F}));  // to the slab x in [-6, -5.6]
-        g.set(x, y, z, to_wall, c.x() < 4.0F);
+        const CellState cell = state(g.cell_centre(x, y, z));
+        g.set(x, y, z, cell.clearance, cell.known);
       }
   return g;
+}
+
+// A grid around the origin: observed free for x < 4 (the rest never seen), with a wall of
+// occupied cells at x in [-6, -5.6].
+topics::ClearanceGrid half_seen_grid() {
+  return grid_of({60, 60, 40}, {0, 0, 6}, [](const Eigen::Vector3f& c) {
+    const float to_wall = std::min(5.0F, std::max({0.0F, -6.0F - c.x(), c.x() + 5.6F}));  // to the slab x in [-6, -5.6]
+    return CellState{to_wall, c.x() < 4.0F};
+  });
 }
 
 TEST(FrontierExplorer, FrontiersAndUnseenSurfacesAreGoalsUntilVisitedSeenOrGivenUp) {
@@ -165,16 +178,10 @@ TEST(FrontierExplorer, FrontiersAndUnseenSurfacesAreGoalsUntilVisitedSeenOrGiven
 // below and around it and nothing known above (out of the box there). Its goal is 5 m under
 // it, where the gimbal (at most 30 degrees up) never frames it.
 topics::ClearanceGrid overhang_grid() {
-  topics::ClearanceGrid g({0.3F, {60, 60, 50}});
-  g.place(Eigen::Vector3f(0, 0, 7));
-  for (int z = 0; z < g.size().z(); ++z)
-    for (int y = 0; y < g.size().y(); ++y)
-      for (int x = 0; x < g.size().x(); ++x) {
-        const Eigen::Vector3f c = g.cell_centre(x, y, z);
-        const bool slab = c.x() > 0 && c.x() < 2 && c.y() > 0 && c.y() < 2 && c.z() > 10;
-        g.set(x, y, z, slab ? 0.0F : 5.0F, c.z() < 10.6F);
-      }
-  return g;
+  return grid_of({60, 60, 50}, {0, 0, 7}, [](const Eigen::Vector3f& c) {
+    const bool slab = c.x() > 0 && c.x() < 2 && c.y() > 0 && c.y() < 2 && c.z() > 10;
+    return CellState{slab ? 0.0F : 5.0F, c.z() < 10.6F};
+  });
 }
 
 TEST(FrontierExplorer, ASurfaceTheCameraNeverSeesIsDoneAfterTheDroneDweltAtItsViewpoint) {
