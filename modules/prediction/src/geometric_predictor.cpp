@@ -333,7 +333,10 @@ void GeometricPredictor::snap_mesh_to_observed(const PredictionRequest& r, const
   // top vertices stacked under a roof land on the same roof point), and the response's 16-bit
   // coordinates then merge them: the planner's mesh check refuses such a mesh. Triangles that
   // come out thinner than a twentieth of a cell keep their vertices where the mesher put them;
-  // a restored vertex can spoil a neighbour, hence the rounds.
+  // a restored vertex can spoil a neighbour, hence the rounds, until one restores nothing
+  // (a restored vertex stays restored, so that comes). Four rounds were not always enough: on
+  // the fire station (seed 1) six thin triangles were left at 56 s, and the planner refused
+  // such predictions.
   const float min_edge = 0.05F * cell, min_area = 0.5F * min_edge * cell;
   const auto spoilt = [&](const std::array<std::uint32_t, 3>& t) {
     const Eigen::Vector3f& a = mesh.vertices[t[0]];
@@ -341,8 +344,8 @@ void GeometricPredictor::snap_mesh_to_observed(const PredictionRequest& r, const
     const Eigen::Vector3f& c = mesh.vertices[t[2]];
     return std::min({(b - a).norm(), (c - b).norm(), (a - c).norm()}) < min_edge || 0.5F * (b - a).cross(c - a).norm() < min_area;
   };
-  for (int round = 0; round < 4; ++round) {
-    bool restored = false;
+  for (bool restored = true; restored;) {
+    restored = false;
     for (const auto& t : mesh.triangles) {
       if (!spoilt(t)) continue;
       for (std::uint32_t v : t) {
@@ -350,7 +353,6 @@ void GeometricPredictor::snap_mesh_to_observed(const PredictionRequest& r, const
         mesh.vertices[v] = before[v];
       }
     }
-    if (!restored) break;
   }
 }
 

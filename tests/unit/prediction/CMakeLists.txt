@@ -4,6 +4,7 @@ flyco_test(prediction_unit_tests
                    test_ground_telemetry.cpp
            DEPS flyco::prediction flyco::planning_global flyco::zstd flyco::opencv_imgcodecs LABELS prediction)
 target_include_directories(prediction_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(prediction_unit_tests PRIVATE FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET flyco_prediction_onnx)
   flyco_test(prediction_onnx_tests SOURCES test_onnx_predictor.cpp DEPS flyco::prediction_onnx flyco::planning_global
              LABELS prediction)

@@ -4,7 +4,10 @@
 // mesh passes its own checks.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <random>
+#include <string>
 
 #include "box_target.hpp"
 #include "flyco/planning/surface_mesh.hpp"
@@ -113,6 +116,23 @@ TEST(GeometricPredictor, CompletesTheHiddenSideAndKeepsTheObservedPoints) {
   EXPECT_LT(sum / double(hidden.size()), 1.0) << "metres from the hidden back wall to the prediction";
   // Spacing near rho_min = 0.5 m: the predicted area is sampled, not a few points.
   EXPECT_GT(out.points.size(), r.points.size() + 400);
+}
+
+TEST(GeometricPredictor, ARecordedRequestWhoseSnappingNeedsManyRoundsGivesAMeshThePlannerTakes) {
+  // tests/data/prediction/SOURCE.txt: four rounds of restoring thin triangles left six.
+  std::ifstream in(std::string(FLYCO_SOURCE_DIR) + "/tests/data/prediction/fire_station_seed1_56s.req", std::ios::binary);
+  ASSERT_TRUE(in.good());
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  PredictionRequest r;
+  const auto decoded = decode_request(bytes, r);
+  ASSERT_TRUE(decoded.is_ok()) << decoded.message();
+  GeometricPredictor predictor;
+  PredictedSurface out;
+  ASSERT_TRUE(predictor.predict(r, out).is_ok());
+  planning::SurfaceMesh world = as_planner_mesh(out.vertices, out.triangles);
+  for (auto& v : world.vertices) v = r.normalisation.to_world(v).cast<float>();
+  const auto check = planning::check_mesh(world);
+  EXPECT_TRUE(check.is_ok()) << check.message();
 }
 
 TEST(GeometricPredictor, RefusesARequestWithTooFewPoints) {
