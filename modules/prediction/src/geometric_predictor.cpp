@@ -439,7 +439,7 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
     o.limit = kBoxLimit - config_.box_margin;
     o.step = kMaskedTopStep;
     o.margin_px = config_.silhouette_margin_px;
-    prior.top = masked_top(frames, prior.hull, o);
+    prior.top = masked_top(frames, prior.hull, r.points, o);
     stats_.masked_rise = prior.top - hi.z();
     hi.z() = std::max(hi.z(), prior.top);
   }

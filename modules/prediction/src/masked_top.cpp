@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_set>
+
 #include <opencv2/imgproc.hpp>
 
 namespace flyco::prediction {
@@ -32,6 +35,7 @@ std::vector<cv::Point2f> footprint_samples(const std::vector<cv::Point2f>& footp
 
 struct PreparedFrame {
   Eigen::Isometry3d camera_from_local;
+  Eigen::Vector3d eye = Eigen::Vector3d::Zero();  // the camera, normalised
   float camera_z = 0;  // normalised height of the camera
   const hal::CameraIntrinsics* k = nullptr;
   const cv::Mat1b* mask = nullptr;
@@ -39,15 +43,45 @@ struct PreparedFrame {
   double slack_px = 0;
 };
 
+// The cells (of `cell`) that hold observed points: what a line of sight cannot pass.
+class Occluders {
+ public:
+  Occluders(std::span<const Eigen::Vector3f> points, float cell) : cell_(cell) {
+    cells_.reserve(points.size());
+    for (const auto& p : points)
+      if (p.allFinite()) cells_.insert(key(p.cast<double>()));
+  }
+  // Whether the segment from `eye` to `target` passes an occupied cell before the last 1.5
+  // cells short of `target` (the target's own neighbourhood, the roof edge under it, does not
+  // hide it).
+  bool hidden(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) const {
+    const Eigen::Vector3d d = target - eye;
+    const double length = d.norm(), step = 0.5 * double(cell_);
+    for (double t = 0; t < length - 1.5 * double(cell_); t += step)
+      if (cells_.count(key(eye + d * (t / length))) != 0) return true;
+    return false;
+  }
+
+ private:
+  std::int64_t key(const Eigen::Vector3d& p) const {
+    const auto c = [&](double v) { return std::int64_t(std::floor(v / double(cell_))) + (std::int64_t(1) << 20); };
+    return (c(p.x()) << 42) | (c(p.y()) << 21) | c(p.z());
+  }
+  float cell_;
+  std::unordered_set<std::int64_t> cells_;
+};
+
 }  // namespace
 
-float masked_top(std::span<const MaskedFrame> frames, const std::vector<cv::Point2f>& footprint, const MaskedTopOptions& o) {
+float masked_top(std::span<const MaskedFrame> frames, const std::vector<cv::Point2f>& footprint, std::span<const Eigen::Vector3f> observed,
+                 const MaskedTopOptions& o) {
   std::vector<PreparedFrame> prepared;
   for (const MaskedFrame& f : frames) {
     if (f.camera == nullptr || f.mask == nullptr || f.mask->empty() || cv::countNonZero(*f.mask) == 0) continue;
     PreparedFrame p;
     p.camera_from_local = f.camera->local_from_camera.inverse(Eigen::Isometry);
-    p.camera_z = float(f.camera->local_from_camera.translation().z());
+    p.eye = f.camera->local_from_camera.translation();
+    p.camera_z = float(p.eye.z());
     p.k = &f.camera->intrinsics;
     p.mask = f.mask;
     p.slack_px = std::max(0.5, o.margin_px * double(f.mask->cols) / 252.0);  // as the silhouette carving's
@@ -59,6 +93,7 @@ float masked_top(std::span<const MaskedFrame> frames, const std::vector<cv::Poin
   float top = o.observed_top;
   if (prepared.empty() || !(o.step > 0)) return top;
   const std::vector<cv::Point2f> samples = footprint_samples(footprint);
+  const Occluders occluders(observed, o.occluder_cell > 0 ? o.occluder_cell : 2 * o.step);
   const double radius = 0.5 * double(o.step);
   for (float z = o.observed_top + o.step; z <= o.limit; z += o.step) {
     std::size_t target = 0;
@@ -75,7 +110,7 @@ float masked_top(std::span<const MaskedFrame> frames, const std::vector<cv::Poin
           refuted = true;
           break;
         }
-        vouched = vouched || ((*f.mask)(y, x) != 0 && f.camera_z <= z);
+        vouched = vouched || ((*f.mask)(y, x) != 0 && f.camera_z <= z && !occluders.hidden(f.eye, point));
       }
       if (vouched && !refuted) ++target;
     }

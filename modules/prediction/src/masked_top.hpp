@@ -8,7 +8,12 @@
 // sample above the observed top counts as target when some frame shows it inside its mask from
 // level or below (the line of sight beyond it rises away from everything observed, so the mask
 // there is the target's own) and no frame that sees it shows it away from the mask (the visual
-// hull). A frame looking down cannot vouch for a sample: behind it lies the observed roof.
+// hull). A frame looking down cannot vouch for a sample: behind it lies the observed roof. Nor
+// can a frame whose line of sight to the sample passes through observed surface first: there
+// the mask is that surface's. A camera low and close to a wall the LiDAR saw to its top sees
+// the wall over all of the space above the roof behind it (the fire station, seed 1: eight
+// frames from under the south wall raised the prior from 11.4 m to 21 m for one prediction in
+// twenty, and each such prediction sent the route after a roof that is not there).
 // Space the LiDAR has seen empty is carved afterwards as elsewhere.
 #include <span>
 #include <vector>
@@ -30,10 +35,13 @@ struct MaskedTopOptions {
   float step = 0;            // between the levels looked at (normalised)
   double margin_px = 1;      // mask slack for segmentation error, px of a 252 px wide mask
   std::size_t min_samples = 2;  // a level counts with this many target samples (one is noise)
+  float occluder_cell = 0;   // normalised cells the observed points occlude lines of sight in; 0: 2 steps
 };
 
 // The highest level (normalised z, at most options.limit) with target samples over the
 // footprint polygon (x, y of the observed points' convex hull); options.observed_top when none.
-float masked_top(std::span<const MaskedFrame> frames, const std::vector<cv::Point2f>& footprint, const MaskedTopOptions& options);
+// `observed` are the observed points (normalised), the occluders of the lines of sight.
+float masked_top(std::span<const MaskedFrame> frames, const std::vector<cv::Point2f>& footprint, std::span<const Eigen::Vector3f> observed,
+                 const MaskedTopOptions& options);
 
 }  // namespace flyco::prediction

@@ -121,5 +121,22 @@ TEST(MaskedTop, AnyFrameShowingTheSpaceEmptyStopsTheRise) {
   EXPECT_LT(predicted_top(predictor, r), 5.0);
 }
 
+TEST(MaskedTop, AFrameUnderAWallSeenToItsTopCannotVouchForTheSpaceBehindIt) {
+  // The LiDAR saw the front to its 10 m top. A camera 3 m in front of it and 2 m up sees the
+  // wall over the whole column above the roof behind (a point 5 m over the back edge is at 30
+  // degrees up from it, the wall's top at 70): the mask there is the wall's, in front of the
+  // point, so it says nothing about it.
+  PredictionRequest r = lower_part_seen(10.0);
+  r.silhouettes = {block_view(r, {0, -9, 2}, {0, 0, 8}, 10.0)};
+  GeometricPredictor predictor;
+  EXPECT_LT(predicted_top(predictor, r), 11.0);
+  EXPECT_LT(predictor.last_stats().masked_rise * r.normalisation.scale, 0.5);
+  // From 30 m, over the wall: a point above the roof is in open sky there, and the same mask
+  // shape (the block to 14 m, say a tank on it) raises the prior.
+  r.silhouettes = {block_view(r, {0, -30, 3}, {0, 0, 7}, 14.0)};
+  GeometricPredictor far_view;
+  EXPECT_GT(predicted_top(far_view, r), 11.5);
+}
+
 }  // namespace
 }  // namespace flyco::prediction
