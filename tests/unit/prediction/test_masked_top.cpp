@@ -76,6 +76,13 @@ double predicted_top(GeometricPredictor& predictor, const PredictionRequest& r) 
   return top;
 }
 
+// The prediction stays below `ceiling` metres and the masks raised the prior by under 0.5 m.
+void expect_no_rise(const PredictionRequest& r, double ceiling) {
+  GeometricPredictor predictor;
+  EXPECT_LT(predicted_top(predictor, r), ceiling);
+  EXPECT_LT(predictor.last_stats().masked_rise * r.normalisation.scale, 0.5);
+}
+
 TEST(MaskedTop, ThePriorRisesToTheTopAFrameFromBelowShows) {
   // Seen to 4 m by the LiDAR; cameras at 3 m in front and off the end see the whole 10 m block.
   PredictionRequest r = lower_part_seen(4.0);
@@ -97,9 +104,7 @@ TEST(MaskedTop, ThePriorRisesToTheTopAFrameFromBelowShows) {
 TEST(MaskedTop, AMaskThatEndsAtTheObservedTopRaisesNothing) {
   PredictionRequest r = lower_part_seen(4.0);
   r.silhouettes = {block_view(r, {0, -30, 3}, {0, 0, 2}, 4.0)};
-  GeometricPredictor predictor;
-  EXPECT_LT(predicted_top(predictor, r), 5.0);
-  EXPECT_LT(predictor.last_stats().masked_rise * r.normalisation.scale, 0.5);
+  expect_no_rise(r, 5.0);
 }
 
 TEST(MaskedTop, AFrameLookingDownCannotVouchForSpaceAboveTheObservedTop) {
@@ -107,9 +112,7 @@ TEST(MaskedTop, AFrameLookingDownCannotVouchForSpaceAboveTheObservedTop) {
   // there is the observed part, so it says nothing about what stands higher.
   PredictionRequest r = lower_part_seen(4.0);
   r.silhouettes = {block_view(r, {0, -12, 25}, {0, 0, 0}, 4.0)};
-  GeometricPredictor predictor;
-  EXPECT_LT(predicted_top(predictor, r), 5.0);
-  EXPECT_LT(predictor.last_stats().masked_rise * r.normalisation.scale, 0.5);
+  expect_no_rise(r, 5.0);
 }
 
 TEST(MaskedTop, AnyFrameShowingTheSpaceEmptyStopsTheRise) {
@@ -128,9 +131,7 @@ TEST(MaskedTop, AFrameUnderAWallSeenToItsTopCannotVouchForTheSpaceBehindIt) {
   // point, so it says nothing about it.
   PredictionRequest r = lower_part_seen(10.0);
   r.silhouettes = {block_view(r, {0, -9, 2}, {0, 0, 8}, 10.0)};
-  GeometricPredictor predictor;
-  EXPECT_LT(predicted_top(predictor, r), 11.0);
-  EXPECT_LT(predictor.last_stats().masked_rise * r.normalisation.scale, 0.5);
+  expect_no_rise(r, 11.0);
   // From 30 m, over the wall: a point above the roof is in open sky there, and the same mask
   // shape (the block to 14 m, say a tank on it) raises the prior.
   r.silhouettes = {block_view(r, {0, -30, 3}, {0, 0, 7}, 14.0)};
