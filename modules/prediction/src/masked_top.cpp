@@ -36,14 +36,14 @@ std::vector<cv::Point2f> footprint_samples(const std::vector<cv::Point2f>& footp
 struct PreparedFrame {
   Eigen::Isometry3d camera_from_local;
   Eigen::Vector3d eye = Eigen::Vector3d::Zero();  // the camera, normalised
-  float camera_z = 0;  // normalised height of the camera
   const hal::CameraIntrinsics* k = nullptr;
   const cv::Mat1b* mask = nullptr;
   cv::Mat1f to_mask;   // px from each pixel to the nearest mask pixel
   double slack_px = 0;
 };
 
-// The cells (of `cell`) that hold observed points: what a line of sight cannot pass.
+// The cells (of `cell`) that hold observed points: what a line of sight cannot pass. A set of
+// cells rather than PointBuckets' radius search: a march step asks about one cell, not 27.
 class Occluders {
  public:
   Occluders(std::span<const Eigen::Vector3f> points, float cell) : cell_(cell) {
@@ -81,7 +81,6 @@ float masked_top(std::span<const MaskedFrame> frames, const std::vector<cv::Poin
     PreparedFrame p;
     p.camera_from_local = f.camera->local_from_camera.inverse(Eigen::Isometry);
     p.eye = f.camera->local_from_camera.translation();
-    p.camera_z = float(p.eye.z());
     p.k = &f.camera->intrinsics;
     p.mask = f.mask;
     p.slack_px = std::max(0.5, o.margin_px * double(f.mask->cols) / 252.0);  // as the silhouette carving's
@@ -93,7 +92,7 @@ float masked_top(std::span<const MaskedFrame> frames, const std::vector<cv::Poin
   float top = o.observed_top;
   if (prepared.empty() || !(o.step > 0)) return top;
   const std::vector<cv::Point2f> samples = footprint_samples(footprint);
-  const Occluders occluders(observed, o.occluder_cell > 0 ? o.occluder_cell : 2 * o.step);
+  const Occluders occluders(observed, 2 * o.step);  // two levels wide: wider than the observed points' spacing
   const double radius = 0.5 * double(o.step);
   for (float z = o.observed_top + o.step; z <= o.limit; z += o.step) {
     std::size_t target = 0;
@@ -110,7 +109,7 @@ float masked_top(std::span<const MaskedFrame> frames, const std::vector<cv::Poin
           refuted = true;
           break;
         }
-        vouched = vouched || ((*f.mask)(y, x) != 0 && f.camera_z <= z && !occluders.hidden(f.eye, point));
+        vouched = vouched || ((*f.mask)(y, x) != 0 && float(f.eye.z()) <= z && !occluders.hidden(f.eye, point));
       }
       if (vouched && !refuted) ++target;
     }

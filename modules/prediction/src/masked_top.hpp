@@ -12,8 +12,8 @@
 // can a frame whose line of sight to the sample passes through observed surface first: there
 // the mask is that surface's. A camera low and close to a wall the LiDAR saw to its top sees
 // the wall over all of the space above the roof behind it (the fire station, seed 1: eight
-// frames from under the south wall raised the prior from 11.4 m to 21 m for one prediction in
-// twenty, and each such prediction sent the route after a roof that is not there).
+// frames from under the south wall raised the prior from 11.4 m to as much as 21 m for single
+// predictions, and each such prediction sent the route after a roof that is not there).
 // Space the LiDAR has seen empty is carved afterwards as elsewhere.
 #include <span>
 #include <vector>
@@ -35,7 +35,6 @@ struct MaskedTopOptions {
   float step = 0;            // between the levels looked at (normalised)
   double margin_px = 1;      // mask slack for segmentation error, px of a 252 px wide mask
   std::size_t min_samples = 2;  // a level counts with this many target samples (one is noise)
-  float occluder_cell = 0;   // normalised cells the observed points occlude lines of sight in; 0: 2 steps
 };
 
 // The highest level (normalised z, at most options.limit) with target samples over the
