@@ -6,7 +6,7 @@
 //
 //   bench_missions [--setting quick|full] [--seeds N] [--scenes a,b] [--methods a,b] [--jobs N]
 //                  [--max-scan S] [--lidar-mount upright|inverted] [--out DIR] [--manifest FILE] [--resume]
-//                  [--flyco-sim BINARY]
+//                  [--flyco-sim BINARY] [--table-only]
 //
 // Methods: ours, upper-bound (the true closed mesh as the prediction), two-stage (the Plan3D
 // paradigm: lawnmower, ground-truth pick, one offline coverage plan), explore-z1 / explore-z2 (the
@@ -18,7 +18,9 @@
 // --resume keeps a run already in --out when it was flown by the same flyco-sim binary (a hash of
 // the file) with the same arguments: on a 2-core machine the quick setting takes several sittings.
 // --flyco-sim flies another binary than this build's (a kept copy: one table, one build, while
-// the tree moves on).
+// the tree moves on). --table-only flies nothing: it rewrites the table, runs.csv and the plot
+// from the runs --resume would keep, for a table flown in pieces (one scene or method at a time
+// rewrites them with that piece alone).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -68,6 +70,7 @@ struct Options {
   fs::path out = "mission-benchmark";
   fs::path manifest = fs::path(FLYCO_SOURCE_DIR) / "tests/bench/missions/scenes.toml";
   bool resume = false;
+  bool table_only = false;  // write the outputs from the kept runs, fly none
   std::string flyco_sim = FLYCO_SIM_BINARY;
 };
 
@@ -84,6 +87,10 @@ bool parse(int argc, char** argv, Options& o) {
     const std::string a = argv[i];
     if (a == "--resume") {
       o.resume = true;
+      continue;
+    }
+    if (a == "--table-only") {
+      o.resume = o.table_only = true;
       continue;
     }
     if (i + 1 >= argc) {
@@ -444,7 +451,7 @@ int main(int argc, char** argv) {
     }
   };
   std::vector<std::thread> pool;
-  for (int j = 0; j < opt.jobs; ++j) pool.emplace_back(worker);
+  for (int j = 0; j < (opt.table_only ? 0 : opt.jobs); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
 
   write_outputs(runs, scenes, opt, fingerprint);
