@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <functional>
-#include <limits>
 #include <unordered_set>
 
 #include <opencv2/imgproc.hpp>
@@ -73,36 +71,6 @@ class Occluders {
   std::unordered_set<std::int64_t> cells_;
 };
 
-// Where the segment from `from` to `to` (x, y) enters the convex `polygon`, as a fraction of its
-// length (Cyrus-Beck): 0 when `from` is inside, 1 when the polygon is degenerate.
-float entry_fraction(const cv::Point2f& from, const cv::Point2f& to, const std::vector<cv::Point2f>& polygon) {
-  if (polygon.size() < 3) return 1;
-  double area2 = 0;
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    const cv::Point2f& a = polygon[i];
-    const cv::Point2f& b = polygon[(i + 1) % polygon.size()];
-    area2 += double(a.x) * b.y - double(b.x) * a.y;
-  }
-  const double d_x = double(to.x) - from.x, d_y = double(to.y) - from.y;
-  double enter = 0, leave = 1;
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    const cv::Point2f& a = polygon[i];
-    const cv::Point2f& b = polygon[(i + 1) % polygon.size()];
-    // The edge's outward normal, whichever way the hull winds.
-    const double n_x = area2 > 0 ? double(b.y) - a.y : double(a.y) - b.y;
-    const double n_y = area2 > 0 ? double(a.x) - b.x : double(b.x) - a.x;
-    const double num = n_x * (double(from.x) - a.x) + n_y * (double(from.y) - a.y), den = n_x * d_x + n_y * d_y;
-    if (den == 0) {
-      if (num > 0) return 1;  // parallel and outside: take the sample itself
-      continue;
-    }
-    const double t = -num / den;
-    if (den < 0) enter = std::max(enter, t);
-    else leave = std::min(leave, t);
-  }
-  return enter <= leave ? float(std::clamp(enter, 0.0, 1.0)) : 1.0F;
-}
-
 }  // namespace
 
 float masked_top(std::span<const MaskedFrame> frames, const std::vector<cv::Point2f>& footprint, std::span<const Eigen::Vector3f> observed,
@@ -126,22 +94,12 @@ float masked_top(std::span<const MaskedFrame> frames, const std::vector<cv::Poin
   const std::vector<cv::Point2f> samples = footprint_samples(footprint);
   const Occluders occluders(observed, 2 * o.step);  // two levels wide: wider than the observed points' spacing
   const double radius = 0.5 * double(o.step);
-  // Per frame and sample, where the line of sight enters the footprint's column (x, y only, so
-  // the same at every level).
-  std::vector<float> entry(prepared.size() * samples.size());
-  for (std::size_t f = 0; f < prepared.size(); ++f)
-    for (std::size_t i = 0; i < samples.size(); ++i)
-      entry[f * samples.size() + i] =
-          entry_fraction(cv::Point2f(float(prepared[f].eye.x()), float(prepared[f].eye.y())), samples[i], footprint);
-  // Per sample, the highest level its masks vouch for.
-  std::vector<float> evidence(samples.size(), -std::numeric_limits<float>::infinity());
   for (float z = o.observed_top + o.step; z <= o.limit; z += o.step) {
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      const Eigen::Vector3d point(samples[i].x, samples[i].y, z);
-      float vouched = -std::numeric_limits<float>::infinity();
-      bool refuted = false;
-      for (std::size_t fi = 0; fi < prepared.size(); ++fi) {
-        const PreparedFrame& f = prepared[fi];
+    std::size_t target = 0;
+    for (const auto& s : samples) {
+      const Eigen::Vector3d point(s.x, s.y, z);
+      bool vouched = false, refuted = false;
+      for (const PreparedFrame& f : prepared) {
         const Eigen::Vector3d c = f.camera_from_local * point;
         if (c.z() <= 1e-3) continue;  // behind the camera: it says nothing
         const double u = f.k->fx * c.x() / c.z() + f.k->cx, v = f.k->fy * c.y() / c.z() + f.k->cy;
@@ -151,25 +109,13 @@ float masked_top(std::span<const MaskedFrame> frames, const std::vector<cv::Poin
           refuted = true;
           break;
         }
-        if ((*f.mask)(y, x) == 0 || float(f.eye.z()) > z || occluders.hidden(f.eye, point)) continue;
-        // The mask says the target is somewhere on this line of sight; the least it shows is
-        // the column's side where the line enters it, lower than the sample since the line
-        // rises. A camera under a wall whose top the LiDAR has not seen yet sees that wall
-        // over the whole column behind: credited at the sample, it raised the fire station's
-        // prior from 11.4 m to 21 m once the frames came from round the building.
-        const float t = entry[fi * samples.size() + i];
-        vouched = std::max(vouched, float(f.eye.z()) + t * (z - float(f.eye.z())));
+        vouched = vouched || ((*f.mask)(y, x) != 0 && float(f.eye.z()) <= z && !occluders.hidden(f.eye, point));
       }
-      if (!refuted) evidence[i] = std::max(evidence[i], vouched);
+      if (vouched && !refuted) ++target;
     }
+    if (target >= o.min_samples) top = z + 0.5F * o.step;
   }
-  // The level that min_samples samples reach (one is noise).
-  if (evidence.size() < o.min_samples || o.min_samples == 0) return top;
-  std::nth_element(evidence.begin(), evidence.begin() + std::ptrdiff_t(o.min_samples - 1), evidence.end(), std::greater<float>());
-  const float reached = evidence[o.min_samples - 1];
-  if (const float levels = std::floor((reached - o.observed_top) / o.step); levels >= 1)
-    top = o.observed_top + levels * o.step + 0.5F * o.step;
-  return std::min(std::max(top, o.observed_top), o.limit);
+  return std::min(top, o.limit);
 }
 
 }  // namespace flyco::prediction

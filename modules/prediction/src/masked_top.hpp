@@ -14,10 +14,6 @@
 // the wall over all of the space above the roof behind it (the fire station, seed 1: eight
 // frames from under the south wall raised the prior from 11.4 m to as much as 21 m for single
 // predictions, and each such prediction sent the route after a roof that is not there).
-// Where the LiDAR has not yet seen a wall's top, nothing observed blocks those lines, so a
-// frame's mask is credited at the least height it shows: where its line of sight enters the
-// footprint's column, not at the sample behind (frames from round the fire station at 70 s,
-// with the LiDAR at 9.95 m of its 11.4: 21.4 m credited at the samples, 11.1 m at the entries).
 // Space the LiDAR has seen empty is carved afterwards as elsewhere.
 #include <span>
 #include <vector>

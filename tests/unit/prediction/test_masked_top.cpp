@@ -139,19 +139,5 @@ TEST(MaskedTop, AFrameUnderAWallSeenToItsTopCannotVouchForTheSpaceBehindIt) {
   EXPECT_GT(predicted_top(far_view, r), 11.5);
 }
 
-TEST(MaskedTop, AFrameUnderAWallWhoseTopTheLidarHasNotSeenRaisesThePriorToThatTopOnly) {
-  // The LiDAR saw the front to 8 m of its 10 m. From 6 m in front and 2 m up the camera sees
-  // the wall to its top (53 degrees up) over the whole column behind: a point 14 m over the
-  // footprint's middle lies behind the wall at 8 m. The mask shows target as high as the
-  // wall's edge where the lines of sight enter the column, not over the back of the roof
-  // (credited at the samples themselves, the prior rose to about 18 m).
-  PredictionRequest r = lower_part_seen(8.0);
-  r.silhouettes = {block_view(r, {0, -12, 2}, {0, 0, 8}, 10.0)};
-  GeometricPredictor predictor;
-  const double top = predicted_top(predictor, r);
-  EXPECT_GT(top, 9.0) << "the wall's top, which the camera saw";
-  EXPECT_LT(top, 10.8) << "not the space behind it";
-}
-
 }  // namespace
 }  // namespace flyco::prediction

@@ -6,22 +6,15 @@
 // one view showed (GeometricPredictor's masked top), so the predicted top came and went from one
 // request to the next as the drone turned (fire station, seed 1: one global cycle in nine
 // planned on a prediction 20 % larger than those round it, against one in twenty without the
-// rise). This memory keeps up to `capacity` frames whose cameras stand apart. Each slot has a
-// place, the camera of the frame that opened it. A frame with the target in its mask opens a
-// slot when its camera stands farther from every place than the closest two places stand from
-// each other; it takes the place of the one of those two that the others crowd more, so the
-// ends of a path stay. A frame from within `same_place` of a place replaces that slot's frame
-// (the newer mask of the same view) but not its place: were distances measured from the
-// replacing frame, a slot would creep along with the drone a few decimetres per frame and no
-// second one would open (before this, on the fire station, seed 1: one kept frame, always
-// among the newest, for the whole flight).
+// rise). This memory keeps up to `capacity` frames whose cameras stand apart: a frame with the
+// target in its mask is kept when its camera stands farther from every kept camera than the
+// closest two kept ones stand from each other, taking the older one's place; one from within
+// `same_place` of a kept camera replaces that frame (the newer mask of the same view).
 // The prediction thread owns it; once its slots are filled, offering copies into their
 // buffers and allocates nothing.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "flyco/perception/segmented_frame_buffer.hpp"
 
@@ -49,7 +42,6 @@ class ViewSpreadFrames {
 
   ViewSpreadConfig config_;
   std::vector<perception::SegmentedFrame> kept_;
-  std::vector<Eigen::Vector3d> places_;  // per slot: the camera of the frame that opened it
 };
 
 }  // namespace flyco::prediction
