@@ -422,6 +422,12 @@ int main(int argc, char** argv) {
   std::printf("bench_missions: %zu runs (%zu scenes x %zu methods x %d seeds), %zu kept from an earlier sitting, %d at a time; flyco-sim %s\n",
               runs.size(), scenes.size(), opt.methods.size(), opt.seeds, reused, opt.jobs, fingerprint.c_str());
 
+  if (opt.table_only && reused == 0) {
+    // A wrong --flyco-sim (another hash) keeps nothing: an empty table must not replace a kept one.
+    std::fprintf(stderr, "bench_missions: --table-only: no run in %s was flown by this flyco-sim (%s); nothing rewritten\n",
+                 opt.out.c_str(), fingerprint.c_str());
+    return 1;
+  }
   std::atomic<std::size_t> next{0}, done{reused};
   std::mutex print;
   const auto worker = [&] {
