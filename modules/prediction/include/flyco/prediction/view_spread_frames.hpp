@@ -10,6 +10,11 @@
 // target in its mask is kept when its camera stands farther from every kept camera than the
 // closest two kept ones stand from each other, taking the older one's place; one from within
 // `same_place` of a kept camera replaces that frame (the newer mask of the same view).
+// Known defect, kept on purpose for now: distances are measured from the replacing frame, so
+// at flight speed each new frame is within `same_place` of the last kept one and the single
+// slot creeps along with the drone; in flight the memory holds one frame, among the newest.
+// The fix (branch wip/view-spread) made the fire station's predictions open rooms behind the
+// bay doors to the planner, so it waits for that (issue 8's note of 2026-12-18).
 // The prediction thread owns it; once its slots are filled, offering copies into their
 // buffers and allocates nothing.
 #include <cstddef>
