@@ -59,8 +59,8 @@ MissionParams::MissionParams() {
                "No safe trajectory: hover this long waiting for one, then return (and land where it is if the way home has none for this long).");
   b.add_double("planner_recover_s", config.planner_recover_s, d.planner_recover_s, 0.0, 60.0, "s",
                "A hover for want of a safe trajectory ends once the planner has had one for this long.");
-  b.add_int("planner_give_ups_per_hold", config.planner_give_ups_per_hold, d.planner_give_ups_per_hold, 0, 100, "",
-            "Viewpoints the local planner gives up during one such hover that each restart its planner_hover_s.");
+  b.add_double("planner_hold_max_s", config.planner_hold_max_s, d.planner_hold_max_s, 0.0, 3600.0, "s",
+               "Each viewpoint the local planner gives up during such a hover restarts its planner_hover_s, while the hover is younger than this.");
   b.add_double("geofence_radius_m", config.geofence_radius_m, d.geofence_radius_m, 0.0, 100000.0, "m",
                "Horizontal distance from the take-off point beyond which the drone returns; 0: no fence.");
   b.add_double("geofence_max_height_m", config.geofence_max_height_m, d.geofence_max_height_m, 0.0, 10000.0, "m",

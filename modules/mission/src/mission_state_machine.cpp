@@ -145,7 +145,6 @@ void MissionStateMachine::scanning(const MissionInputs& in) {
   if (!in.trajectory_ok) {
     hold_reason_ = Reason::kPlannerFailed;
     hover_clock_ = now;
-    hold_give_ups_ = 0;
     return go(MissionState::kHolding, Reason::kPlannerFailed, now);
   }
   if (!target_found_ && now - scan_started_ > seconds(c_.target_search_s))
@@ -182,15 +181,16 @@ void MissionStateMachine::holding(const MissionInputs& in) {
   // The planner keeps trying while the aircraft hovers. A trajectory that comes and goes is
   // not a recovery: it must last, and the hold's own length decides the landing.
   if (trajectory_recovered(now)) return go(MissionState::kScanning, Reason::kPlannerBack, now);
-  // Landing where it hovers could put it on the structure it scans (a roof under it): it
-  // goes home instead, and lands where it is only if no way home can be planned either.
+  // Each viewpoint the local planner gives up is progress through the route: it restarts the
+  // hover's clock, for as long as the whole hold is younger than planner_hold_max_s. A count of
+  // four give-ups returned the fire station with a third of it unseen, from in front of seven
+  // viewpoints behind a wall; the bound in time still ends a hold that never gets anywhere.
   if (in.viewpoints_given_up > given_up_seen_) {
     given_up_seen_ = in.viewpoints_given_up;
-    if (hold_give_ups_ < c_.planner_give_ups_per_hold) {
-      ++hold_give_ups_;
-      hover_clock_ = now;
-    }
+    if (now - since_ < seconds(c_.planner_hold_max_s)) hover_clock_ = now;
   }
+  // Landing where it hovers could put it on the structure it scans (a roof under it): it
+  // goes home instead, and lands where it is only if no way home can be planned either.
   if (now - hover_clock_ > seconds(c_.planner_hover_s)) return end_scan(MissionState::kReturning, Reason::kPlannerFailed, now);
 }
 

@@ -137,8 +137,9 @@ TEST(MissionFailsafe, NoSafeTrajectoryHoversAndResumesWhenOneComesBack) {
 }
 
 // The local planner giving viewpoints up during the hover is working through the route: each
-// restarts the hover's clock, a few times, and then the return comes all the same.
-TEST(MissionFailsafe, ViewpointsGivenUpInTheHoverPutTheReturnOffAFewTimes) {
+// restarts the hover's clock, as many as come (the fire station once had seven behind a wall in
+// a row), but only while the hold is younger than planner_hold_max_s.
+TEST(MissionFailsafe, ViewpointsGivenUpInTheHoverPutTheReturnOffUntilTheHoldIsTooLong) {
   MissionHarness h;
   h.fly_to_scanning();
   h.in.viewpoints_given_up = 2;  // given up before the hold: no credit for them
@@ -146,15 +147,36 @@ TEST(MissionFailsafe, ViewpointsGivenUpInTheHoverPutTheReturnOffAFewTimes) {
   h.in.trajectory_ok = false;
   h.run_for(100ms);
   ASSERT_EQ(h.sm.state(), MissionState::kHolding);
-  for (int i = 0; i < 4; ++i) {
+  const mission::MissionConfig c;
+  // One give-up every 4 s keeps the hover going, past the old cap of four, up to the bound.
+  int give_ups = 0;
+  for (double held = 0.1; held + 4.1 < c.planner_hold_max_s; held += 4.1) {
     h.run_for(4s);
     ++h.in.viewpoints_given_up;
+    ++give_ups;
     h.run_for(100ms);
-    ASSERT_EQ(h.sm.state(), MissionState::kHolding) << "give-up " << i;
+    ASSERT_EQ(h.sm.state(), MissionState::kHolding) << "give-up " << give_ups;
   }
+  EXPECT_GT(give_ups, 10);
+  // Past the bound a give-up no longer restarts the clock: the return comes planner_hover_s
+  // after the last one that did.
   h.run_for(4s);
-  ++h.in.viewpoints_given_up;  // the fifth: past planner_give_ups_per_hold
+  ++h.in.viewpoints_given_up;
   h.run_for(1200ms);
+  EXPECT_EQ(h.sm.state(), MissionState::kReturning);
+  EXPECT_EQ(h.sm.outcome(), Reason::kPlannerFailed);
+}
+
+// Without give-ups the hover ends after planner_hover_s, however long the bound.
+TEST(MissionFailsafe, AHoverWithNoViewpointGivenUpReturnsAfterPlannerHover) {
+  MissionHarness h;
+  h.fly_to_scanning();
+  h.in.trajectory_ok = false;
+  h.run_for(100ms);
+  ASSERT_EQ(h.sm.state(), MissionState::kHolding);
+  h.run_for(4800ms);
+  EXPECT_EQ(h.sm.state(), MissionState::kHolding);
+  h.run_for(400ms);
   EXPECT_EQ(h.sm.state(), MissionState::kReturning);
   EXPECT_EQ(h.sm.outcome(), Reason::kPlannerFailed);
 }

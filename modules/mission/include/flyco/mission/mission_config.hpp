@@ -50,7 +50,8 @@ struct MissionConfig {
   double planner_hover_s = 5;            // no safe trajectory: hover this long, then return (and land
                                          // if the way home has none for this long either)
   double planner_recover_s = 1;          // a safe trajectory this long ends the hover
-  std::int64_t planner_give_ups_per_hold = 4;  // viewpoints given up in one hover that restart its clock
+  double planner_hold_max_s = 60;        // viewpoints given up restart that hover's clock while the
+                                         // hover is younger than this
   double geofence_radius_m = 0;          // horizontal distance from take-off; 0: no fence
   double geofence_max_height_m = 0;      // above take-off; 0: no ceiling
   double home_radius_m = 1.5;            // this close (horizontally) above take-off counts as home

@@ -122,7 +122,7 @@ class MissionStateMachine {
   platform::Nanos trajectory_good_since_{-1};  // the planner's safe trajectory, unbroken since then
   platform::Nanos unreachable_since_{-1};
   // The planner-failure hover's clock: from entering the hold, or from the last viewpoint the
-  // local planner gave up in it (at most planner_give_ups_per_hold times).
+  // local planner gave up in it (while the hold is younger than planner_hold_max_s).
   platform::Nanos hover_clock_{0};
   // The way home's clocks (returning()): which return they belong to (its state_since), the
   // closest it has come to the take-off point and when, and since when it has had no lasting
@@ -132,7 +132,6 @@ class MissionStateMachine {
   platform::Nanos closer_since_{0};
   platform::Nanos way_home_failing_since_{-1};
   std::uint64_t given_up_seen_ = 0;
-  int hold_give_ups_ = 0;
   std::uint64_t predictions_seen_ = 0;
   std::int64_t settled_run_ = 0;       // successive predictions that changed less than settled_change_m
   double coverage_best_ = 0;            // the best coverage so far, and when it last rose
