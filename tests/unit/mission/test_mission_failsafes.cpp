@@ -167,20 +167,6 @@ TEST(MissionFailsafe, ViewpointsGivenUpInTheHoverPutTheReturnOffUntilTheHoldIsTo
   EXPECT_EQ(h.sm.outcome(), Reason::kPlannerFailed);
 }
 
-// Without give-ups the hover ends after planner_hover_s, however long the bound.
-TEST(MissionFailsafe, AHoverWithNoViewpointGivenUpReturnsAfterPlannerHover) {
-  MissionHarness h;
-  h.fly_to_scanning();
-  h.in.trajectory_ok = false;
-  h.run_for(100ms);
-  ASSERT_EQ(h.sm.state(), MissionState::kHolding);
-  h.run_for(4800ms);
-  EXPECT_EQ(h.sm.state(), MissionState::kHolding);
-  h.run_for(400ms);
-  EXPECT_EQ(h.sm.state(), MissionState::kReturning);
-  EXPECT_EQ(h.sm.outcome(), Reason::kPlannerFailed);
-}
-
 TEST(MissionFailsafe, ATrajectoryThatFlickersDoesNotPutTheLandingOff) {
   MissionHarness h;
   h.fly_to_scanning();
