@@ -16,9 +16,9 @@
 // by no image and the estimate at 95%.
 #include <Eigen/Geometry>
 #include <cstdint>
-#include <unordered_map>
 
 #include "flyco/planning/camera_model.hpp"
+#include "flyco/planning/facing_cell_map.hpp"
 #include "flyco/planning/triangle_bvh.hpp"
 #include "flyco/planning/viewpoint_generation.hpp"
 
@@ -40,7 +40,7 @@ struct CameraCoverageConfig {
 
 class CameraCoverageRecord final : public ObservedSurface {
  public:
-  explicit CameraCoverageRecord(CameraCoverageConfig config = {}) : c_(config) {}
+  explicit CameraCoverageRecord(CameraCoverageConfig config = {}) : c_(config), cells_(config.cell) {}
 
   // Marks what `view` sees of `targets`, occluded by the triangles in `bvh` (the predicted
   // mesh). Returns how many targets it saw. A view that is not finite is ignored.
@@ -60,13 +60,10 @@ class CameraCoverageRecord final : public ObservedSurface {
     std::uint32_t views = 0;      // distinct views that marked the cell
     std::uint64_t last_view = 0;  // the latest of them (a view marks a cell once however many targets fall in it)
   };
-  std::uint64_t key(const Eigen::Vector3i& c, int facing) const;
-  Eigen::Vector3i cell_of(const Eigen::Vector3f& p) const;
-  template <typename Visit>
-  void visit_marks_near(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, Visit&& visit) const;
+  float cos_max_incidence() const;
 
   CameraCoverageConfig c_;
-  std::unordered_map<std::uint64_t, Mark> cells_;
+  FacingCellMap<Mark> cells_;
   std::uint64_t views_added_ = 0;
 };
 
