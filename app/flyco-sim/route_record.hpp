@@ -25,6 +25,7 @@ class RouteRecord {
     // The mesh's coverage targets: all, those not yet observed, and of those the ones a safe
     // viewpoint can see (the route covers exactly these).
     std::uint32_t surface_targets = 0, open_targets = 0, coverable_targets = 0;
+    std::uint32_t missed_targets = 0, written_off_cells = 0;  // see planning::MissedTargetRecord
     Eigen::Vector3f drone = Eigen::Vector3f::Zero();
     Eigen::Vector3f first_viewpoint = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
     float route_time_s = 0;  // the route's flight time by the planner's cost model

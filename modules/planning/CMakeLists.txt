@@ -14,6 +14,7 @@ flyco_library(planning_global
     global/src/global_planner.cpp
     global/src/global_planning_stage.cpp
     global/src/camera_coverage_record.cpp
+    global/src/missed_target_record.cpp
     global/src/surface_change.cpp
   INCLUDE global/include
   DEPS flyco::platform Eigen3::Eigen

@@ -255,6 +255,62 @@ TEST(GlobalPlannerConsistency, AnObservedLeadIsDropped) {
   EXPECT_TRUE(plan.route.order.empty());
 }
 
+// A camera that never sees what a viewpoint was planned to see (the model's frustum and the
+// gimbal's disagree at the edge of the view) would keep that viewpoint first for ever, the
+// drone circling it: the water tower's livelock. Three cycles at it write its targets off.
+TEST(GlobalPlannerMissedTargets, WhatTheCameraKeepsMissingFromItsViewpointIsWrittenOffAfterThreeCycles) {
+  for (const bool consistency : {true, false}) {
+    GlobalPlannerConfig config = small_config();
+    config.consistency = consistency;
+    ASSERT_EQ(config.missed.misses_to_write_off, 3U);
+    GlobalPlanner planner(config);
+    const SurfaceMesh box = test::box_block(4, 4, 4);
+    GlobalPlan plan;
+    ASSERT_TRUE(planner.plan(input_for(box), plan).is_ok());
+    ASSERT_FALSE(plan.route.order.empty());
+    const Eigen::Vector3f lead = plan.viewpoints[plan.route.order.front()].position;
+    PlannerInput at_lead = input_for(box);
+    at_lead.drone.position = lead;
+    std::size_t open_before = 0;
+    for (int cycle = 1; cycle <= 2; ++cycle) {
+      ASSERT_TRUE(planner.plan(at_lead, plan).is_ok());
+      EXPECT_GT(plan.stats.missed, 0U) << "cycle " << cycle;
+      EXPECT_EQ(plan.stats.written_off_cells, 0U) << "cycle " << cycle;
+      ASSERT_FALSE(plan.route.order.empty());
+      EXPECT_LT((plan.viewpoints[plan.route.order.front()].position - lead).norm(), 1e-4F)
+          << "the viewpoint at the drone still heads the route (cycle " << cycle << ", consistency " << consistency << ")";
+      open_before = plan.stats.targets;
+    }
+    ASSERT_TRUE(planner.plan(at_lead, plan).is_ok());
+    EXPECT_GT(plan.stats.written_off_cells, 0U);
+    EXPECT_LT(plan.stats.targets, open_before) << "written-off targets are no longer open";
+    for (const Viewpoint& vp : plan.viewpoints)
+      EXPECT_GT((vp.position - lead).norm(), 1e-4F) << "the viewpoint of the missed view is gone (consistency " << consistency << ")";
+    planner.reset();
+    ASSERT_TRUE(planner.plan(at_lead, plan).is_ok());
+    EXPECT_EQ(plan.stats.written_off_cells, 0U) << "a reset forgets the misses";
+  }
+}
+
+// Flying past, or anywhere but at the route's first viewpoint, is no miss.
+TEST(GlobalPlannerMissedTargets, OnlyCyclesAtTheFirstViewpointCountAsMisses) {
+  GlobalPlanner planner(small_config());
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  GlobalPlan plan;
+  ASSERT_TRUE(planner.plan(input_for(box), plan).is_ok());
+  ASSERT_FALSE(plan.route.order.empty());
+  const Eigen::Vector3f lead = plan.viewpoints[plan.route.order.front()].position;
+  const Eigen::Vector3f start = input_for(box).drone.position;
+  PlannerInput on_the_way = input_for(box);
+  // 2 m short of it, on the way there: outside the 1.5 m release radius.
+  on_the_way.drone.position = lead + 2.0F * (start - lead).normalized();
+  for (int cycle = 0; cycle < 5; ++cycle) {
+    ASSERT_TRUE(planner.plan(on_the_way, plan).is_ok());
+    EXPECT_EQ(plan.stats.missed, 0U);
+    EXPECT_EQ(plan.stats.written_off_cells, 0U);
+  }
+}
+
 TEST(GlobalPlanningStage, PublishesEachGoodRouteAndKeepsItThroughAFailedCycle) {
   GlobalPlanningStage stage(small_config());
   GlobalPath path;

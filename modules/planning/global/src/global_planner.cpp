@@ -31,7 +31,7 @@ float mean_edge_length(const SurfaceMesh& mesh) {
 }
 
 GlobalPlanner::GlobalPlanner(GlobalPlannerConfig config)
-    : config_(config), pool_(std::make_unique<platform::WorkerPool>(config.workers)) {}
+    : config_(config), pool_(std::make_unique<platform::WorkerPool>(config.workers)), missed_(config.missed) {}
 
 platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out) {
   out = {};
@@ -56,11 +56,15 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
   out.stats.inliers_ms = elapsed_ms(t);
 
   t = platform::cpu_stopwatch_now();
+  if (last_first_ && (last_first_->position - input.drone.position).norm() < config_.lead_release_radius)
+    out.stats.missed = missed_.count_misses(*last_first_, config_.camera, targets, bvh, input.observed);
+  out.stats.written_off_cells = missed_.written_off_cells();
+  const SeenOrWrittenOff observed(input.observed, &missed_, config_.camera);
   CoverageProblem problem;
   problem.bvh = &bvh;
   problem.inliers = &inliers;
   problem.targets = &targets;
-  problem.observed = input.observed;
+  problem.observed = &observed;
   problem.obstacles = input.obstacles;
   problem.camera = config_.camera;
   const bool with_history = config_.consistency && history_.valid;
@@ -124,6 +128,11 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
   out.stats.route_ms = elapsed_ms(t);
 
   // What the next cycle needs.
+  if (out.route.order.empty()) {
+    last_first_.reset();
+  } else {
+    last_first_ = set.viewpoints[out.route.order.front()];
+  }
   history_.valid = true;
   history_.mean_edge = mean_edge;
   history_.viewpoints.viewpoints = set.viewpoints;

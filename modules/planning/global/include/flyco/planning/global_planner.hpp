@@ -9,10 +9,12 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "flyco/planning/camera_model.hpp"
 #include "flyco/planning/inside_tests.hpp"
+#include "flyco/planning/missed_target_record.hpp"
 #include "flyco/planning/route_planning.hpp"
 #include "flyco/planning/surface_mesh.hpp"
 #include "flyco/planning/viewpoint_generation.hpp"
@@ -38,6 +40,11 @@ struct GlobalPlannerConfig {
   // viewpoint is no longer held first (see PreviousViewpoints::lead). Without a release, a
   // viewpoint whose view the camera missed on arrival would head every route for ever.
   float lead_release_radius = 1.5F;
+  // Each cycle the drone spends within lead_release_radius of the last route's first viewpoint
+  // counts a miss against what that viewpoint was to see and the camera still has not; targets
+  // missed often enough are no longer planned for (see MissedTargetRecord), with or without
+  // consistency, so that no viewpoint holds the route for a view the camera cannot take.
+  MissedTargetConfig missed;
   std::size_t workers = 0;         // extra threads for the per-group routes (0: the caller only)
 };
 
@@ -62,6 +69,8 @@ struct CycleStats {
   std::size_t targets = 0, coverable = 0;  // of those, not yet observed; of those, seen by a safe candidate
   std::size_t reused = 0;   // viewpoints carried over from the last cycle
   std::size_t matched = 0;  // leading groups matched to the last sequence
+  std::size_t missed = 0;   // targets the last route's first viewpoint was to see, unseen with the drone there
+  std::size_t written_off_cells = 0;  // surface cells no longer planned for, all cycles so far
   LeadOutcome lead = LeadOutcome::kNoLead;  // the last route's first viewpoint, this cycle
   InlierStats inliers;
 };
@@ -82,7 +91,11 @@ class GlobalPlanner {
   platform::Status plan(const PlannerInput& input, GlobalPlan& out);
 
   // Forget the last cycle (a new target, or the mission restarted).
-  void reset() { history_ = {}; }
+  void reset() {
+    history_ = {};
+    missed_.clear();
+    last_first_.reset();
+  }
   const GlobalPlannerConfig& config() const { return config_; }
 
  private:
@@ -97,6 +110,8 @@ class GlobalPlanner {
   GlobalPlannerConfig config_;
   std::unique_ptr<platform::WorkerPool> pool_;
   History history_;
+  MissedTargetRecord missed_;
+  std::optional<Viewpoint> last_first_;  // the last route's first viewpoint
 };
 
 // Symmetric chamfer distance between two point sets (CD_d of Eq. 12): the mean of the two
