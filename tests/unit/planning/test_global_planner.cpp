@@ -198,6 +198,7 @@ TEST(GlobalPlannerConsistency, TheViewpointTheDroneFliesToStaysFirst) {
   for (const bool consistency : {true, false}) {
     GlobalPlannerConfig config = small_config();
     config.consistency = consistency;
+    config.viewpoints.min_new_targets = 1;  // the set this scene's drone positions were chosen for
     GlobalPlanner planner(config);
     const SurfaceMesh u = test::u_block();
     const SurfaceMesh u2 = test::nudged(u, 1);
@@ -255,6 +256,45 @@ TEST(GlobalPlannerConsistency, AnObservedLeadIsDropped) {
   EXPECT_TRUE(plan.route.order.empty());
 }
 
+// A viewpoint costs the flight to it whatever it sees: a patch of one or two open targets gets
+// none, a patch of a few square metres does.
+TEST(GlobalPlanner, APatchTooSmallForAViewpointGetsNone) {
+  struct AllBut final : ObservedSurface {
+    Eigen::Vector3f centre;
+    float radius = 0;
+    bool observed(const Eigen::Vector3f& p, const Eigen::Vector3f&) const override { return (p - centre).norm() > radius; }
+  };
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  const GlobalPlannerConfig config = small_config();
+  ASSERT_EQ(config.viewpoints.min_new_targets, 3U);
+  Eigen::Vector3f top_centre = Eigen::Vector3f::Zero();
+  float top = -1e9F;
+  for (const auto& v : box.vertices) top = std::max(top, v.z());
+  for (const auto& v : box.vertices) top_centre += v / float(box.vertices.size());
+  top_centre.z() = top;
+  const CoverageTargets targets = sample_surface(box, config.effective_target_spacing());
+  for (const float radius : {0.45F, 1.6F}) {
+    AllBut open;
+    open.centre = top_centre;
+    open.radius = radius;
+    std::size_t left = 0;
+    for (std::size_t i = 0; i < targets.points.size(); ++i) left += open.observed(targets.points[i], targets.normals[i]) ? 0 : 1;
+    GlobalPlanner planner(config);
+    PlannerInput in = input_for(box);
+    in.observed = &open;
+    GlobalPlan plan;
+    ASSERT_TRUE(planner.plan(in, plan).is_ok());
+    if (left < 3) {
+      ASSERT_GE(left, 1U) << "the small patch holds a target";
+      EXPECT_TRUE(plan.route.order.empty()) << left << " open targets";
+      EXPECT_EQ(plan.stats.coverable, 0U);
+    } else {
+      EXPECT_FALSE(plan.route.order.empty()) << left << " open targets";
+      EXPECT_EQ(plan.stats.coverable, left);
+    }
+  }
+}
+
 // A camera that never sees what a viewpoint was planned to see (the model's frustum and the
 // gimbal's disagree at the edge of the view) would keep that viewpoint first for ever, the
 // drone circling it: the water tower's livelock. Three cycles at it write its targets off.
@@ -262,6 +302,7 @@ TEST(GlobalPlannerMissedTargets, WhatTheCameraKeepsMissingFromItsViewpointIsWrit
   for (const bool consistency : {true, false}) {
     GlobalPlannerConfig config = small_config();
     config.consistency = consistency;
+    config.viewpoints.min_new_targets = 1;  // the set whose nearest viewpoint heads the route afresh too
     ASSERT_EQ(config.missed.misses_to_write_off, 3U);
     GlobalPlanner planner(config);
     const SurfaceMesh box = test::box_block(4, 4, 4);

@@ -101,6 +101,7 @@ Selection select_viewpoints(std::vector<Candidate> reused, std::vector<Candidate
                             const Visibility& visibility, const CoverageProblem& problem, const ViewpointOptions& options) {
   Selection out;
   std::vector<std::uint8_t> covered(open_count, 0);
+  const std::size_t min_gain = std::max<std::size_t>(1, options.min_new_targets);
   auto take = [&](const Candidate& c, bool from_last) {
     for (std::uint32_t t : c.seen) {
       out.covered += covered[t] == 0 ? 1 : 0;
@@ -110,7 +111,7 @@ Selection select_viewpoints(std::vector<Candidate> reused, std::vector<Candidate
     out.reused.push_back(from_last ? 1 : 0);
   };
   for (const Candidate& c : reused)
-    if (gain(c.seen, covered) > 0) take(c, true);
+    if (gain(c.seen, covered) >= min_gain) take(c, true);
 
   // Eq. 10: strongest first, each pulling in and removing its weaker neighbours.
   std::vector<std::uint32_t> order(pool.size());
@@ -127,7 +128,7 @@ Selection select_viewpoints(std::vector<Candidate> reused, std::vector<Candidate
   for (std::uint32_t i : order) {
     if (alive[i] == 0) continue;
     alive[i] = 0;
-    if (bound_gain(pool[i], covered) == 0) continue;  // nothing left for it to add, whatever its rays say
+    if (bound_gain(pool[i], covered) < min_gain) continue;  // too little left for it to add, whatever its rays say
     visibility.make_exact(pool[i]);
     pool_tree.within(pool[i].vp.position, options.merge_radius, near);
     weaker.clear();
@@ -143,7 +144,7 @@ Selection select_viewpoints(std::vector<Candidate> reused, std::vector<Candidate
       }
       for (const Candidate* n : weaker) alive[std::size_t(n - pool.data())] = 0;
     }
-    if (gain(c.seen, covered) > 0) take(c, false);
+    if (gain(c.seen, covered) >= min_gain) take(c, false);
   }
 
   // The pruning may have removed the only candidate that saw some target: cover what is left
@@ -152,20 +153,20 @@ Selection select_viewpoints(std::vector<Candidate> reused, std::vector<Candidate
   using Entry = std::pair<std::size_t, std::uint32_t>;
   std::priority_queue<Entry> heap;
   for (std::uint32_t i = 0; i < pool.size(); ++i)
-    if (const std::size_t g = bound_gain(pool[i], covered); g > 0) heap.push({g, i});
+    if (const std::size_t g = bound_gain(pool[i], covered); g >= min_gain) heap.push({g, i});
   while (!heap.empty()) {
     const std::uint32_t i = heap.top().second;
     heap.pop();
     visibility.make_exact(pool[i]);
     const std::size_t g = gain(pool[i].seen, covered);
-    if (g == 0) continue;
+    if (g < min_gain) continue;
     if (heap.empty() || g >= heap.top().first) {
       take(pool[i], false);
     } else {
       heap.push({g, i});
     }
   }
-  // Every target any candidate sees is covered now.
+  // Every target any candidate sees is covered now, but for patches too small for a viewpoint.
   out.coverable = out.covered;
 
   // Minimal set: drop, weakest first, any new viewpoint whose every target another one also sees.

@@ -59,6 +59,12 @@ struct ViewpointOptions {
   float effective_candidate_spacing() const {
     return candidate_spacing > 0 ? candidate_spacing : 0.3F * viewing_distance;
   }
+  // A viewpoint, new or carried over, must see at least this many open targets (about 1.5 m^2
+  // at the default 0.7 m target spacing). A viewpoint costs the flight to it whatever it sees:
+  // on the fire station (seed 1) the route's first viewpoints from 380 to 520 s saw 1-5 targets
+  // each (eave undersides, a wall's foot behind clutter), and the camera's share of the
+  // building stood at 84 % for 140 s while the drone flew them. 1: any gain keeps a viewpoint.
+  std::size_t min_new_targets = 3;
 };
 
 // The mesh and what the planner knows about it for one cycle.
@@ -86,7 +92,7 @@ struct ViewpointSet {
   std::vector<std::vector<std::uint32_t>> seen;  // per viewpoint, the unobserved targets it covers
   std::vector<std::uint8_t> reused;              // per viewpoint, 1 when it came from the last cycle
   std::size_t targets = 0;     // unobserved targets
-  std::size_t coverable = 0;   // of those, seen by at least one safe candidate
+  std::size_t coverable = 0;   // of those, seen by a safe candidate, in patches of at least min_new_targets
   std::size_t covered = 0;     // seen by the chosen viewpoints (equals coverable by construction)
   std::size_t candidates = 0;  // generated
   std::size_t safe_candidates = 0;
