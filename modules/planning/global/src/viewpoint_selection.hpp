@@ -46,7 +46,7 @@ class Visibility {
 struct Selection {
   std::vector<Candidate> chosen;     // exact
   std::vector<std::uint8_t> reused;  // per chosen
-  std::size_t coverable = 0;         // open targets some candidate (or a merged pose) sees
+  std::size_t coverable = 0;         // open targets the chosen viewpoints see (each seeing min_new_targets or more)
   std::size_t covered = 0;
 };
 

@@ -83,7 +83,7 @@ enum class LeadOutcome : std::uint8_t {
   kReached,      // the drone is at it: an ordinary last-cycle viewpoint now (Eq. 11)
   kKept,         // carried over, first in `viewpoints`
   kUnsafe,       // too close to the mesh or an obstacle now (or the local planner gave it up)
-  kNothingLeft,  // every target it saw is observed (it was flown to, or seen on the way)
+  kNothingLeft,  // fewer than min_new_targets of what it saw are open (it was flown to, or seen on the way)
 };
 const char* to_string(LeadOutcome outcome);
 
