@@ -56,8 +56,8 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
   out.stats.inliers_ms = elapsed_ms(t);
 
   t = platform::cpu_stopwatch_now();
-  if (last_first_ && (last_first_->position - input.drone.position).norm() < config_.lead_release_radius)
-    out.stats.missed = missed_.count_misses(*last_first_, config_.camera, targets, bvh, input.observed);
+  if (const Viewpoint* first = last_first(); first != nullptr && (first->position - input.drone.position).norm() < config_.lead_release_radius)
+    out.stats.missed = missed_.count_misses(*first, config_.camera, targets, bvh, input.observed);
   out.stats.written_off_cells = missed_.written_off_cells();
   const SeenOrWrittenOff observed(input.observed, &missed_, config_.camera);
   CoverageProblem problem;
@@ -128,11 +128,6 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
   out.stats.route_ms = elapsed_ms(t);
 
   // What the next cycle needs.
-  if (out.route.order.empty()) {
-    last_first_.reset();
-  } else {
-    last_first_ = set.viewpoints[out.route.order.front()];
-  }
   history_.valid = true;
   history_.mean_edge = mean_edge;
   history_.viewpoints.viewpoints = set.viewpoints;

@@ -14,6 +14,7 @@ std::size_t MissedTargetRecord::count_misses(const Viewpoint& viewpoint, const C
   for (std::size_t i = 0; i < targets.points.size(); ++i) {
     const Eigen::Vector3f& p = targets.points[i];
     const Eigen::Vector3f& n = targets.normals[i];
+    // The cheap frustum test first, the observed record's lookup next, the occlusion ray last.
     if (!frustum.admits(p, n) || (observed != nullptr && observed->observed(p, n)) || !frustum.sees(p, n, bvh)) continue;
     Misses& m = cells_.at(p, n);
     if (m.last_cycle != this_cycle) {
@@ -25,10 +26,10 @@ std::size_t MissedTargetRecord::count_misses(const Viewpoint& viewpoint, const C
   return missed;
 }
 
-bool MissedTargetRecord::written_off(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, const CameraModel& camera) const {
+bool MissedTargetRecord::written_off(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, float cos_max) const {
   if (written_off_ == 0) return false;
   bool off = false;
-  cells_.visit_near(p, normal, std::cos(camera.max_incidence), [&](const Misses& m) { return off = m.count >= c_.misses_to_write_off; });
+  cells_.visit_near(p, normal, cos_max, [&](const Misses& m) { return off = m.count >= c_.misses_to_write_off; });
   return off;
 }
 

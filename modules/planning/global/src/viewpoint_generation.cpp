@@ -108,7 +108,7 @@ ViewpointSet generate_viewpoints(const CoverageProblem& problem, const Viewpoint
         continue;
       }
       detail::Candidate c = visibility.evaluate(vp, true);
-      if (c.seen.size() < std::max<std::size_t>(1, options.min_new_targets)) {
+      if (c.seen.size() < options.effective_min_new_targets()) {
         if (is_lead) result.lead = LeadOutcome::kNothingLeft;
         continue;
       }

@@ -101,7 +101,7 @@ Selection select_viewpoints(std::vector<Candidate> reused, std::vector<Candidate
                             const Visibility& visibility, const CoverageProblem& problem, const ViewpointOptions& options) {
   Selection out;
   std::vector<std::uint8_t> covered(open_count, 0);
-  const std::size_t min_gain = std::max<std::size_t>(1, options.min_new_targets);
+  const std::size_t min_gain = options.effective_min_new_targets();
   auto take = [&](const Candidate& c, bool from_last) {
     for (std::uint32_t t : c.seen) {
       out.covered += covered[t] == 0 ? 1 : 0;

@@ -17,10 +17,11 @@
 // and while scanning: no camera frame -> return; link down past carry-on -> hold (the onboard
 // predictor carried on until then), back when the link is; no safe trajectory -> hold (the
 // planner keeps trying the route), back once it has had one for planner_recover_s, return after
-// planner_hover_s in the hold however it flickers (each viewpoint the local planner gives up in
-// the hold restarts that clock, while the hold is younger than planner_hold_max_s: it is working
-// through the route) (landing there could put it on the structure it scans), and land where it is when the way home has no safe trajectory for planner_hover_s
-// either (flickering or not); target never in the map -> return; scanning longer than
+// planner_hover_s in the hold however it flickers (landing there could put it on the structure
+// it scans; each viewpoint the local planner gives up in the hold restarts that clock, while the
+// hold is younger than planner_hold_max_s: it is working through the route), and land where it
+// is when the way home has no safe trajectory for planner_hover_s either (flickering or not);
+// target never in the map -> return; scanning longer than
 // max_scan_s -> return. And while returning: no return_progress_m closer to the take-off point
 // for return_progress_s -> land where it is.
 #include <array>

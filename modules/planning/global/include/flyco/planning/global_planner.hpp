@@ -9,7 +9,6 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <vector>
 
 #include "flyco/planning/camera_model.hpp"
@@ -94,7 +93,6 @@ class GlobalPlanner {
   void reset() {
     history_ = {};
     missed_.clear();
-    last_first_.reset();
   }
   const GlobalPlannerConfig& config() const { return config_; }
 
@@ -111,7 +109,13 @@ class GlobalPlanner {
   std::unique_ptr<platform::WorkerPool> pool_;
   History history_;
   MissedTargetRecord missed_;
-  std::optional<Viewpoint> last_first_;  // the last route's first viewpoint
+  // The last route's first viewpoint (kept with or without consistency), or null.
+  const Viewpoint* last_first() const {
+    const long lead = history_.viewpoints.lead;
+    return history_.valid && lead >= 0 && std::size_t(lead) < history_.viewpoints.viewpoints.size()
+               ? &history_.viewpoints.viewpoints[std::size_t(lead)]
+               : nullptr;
+  }
 };
 
 // Symmetric chamfer distance between two point sets (CD_d of Eq. 12): the mean of the two

@@ -10,6 +10,7 @@
 // planning cycle spent at a route's first viewpoint counts a miss against each target it was
 // to see and that is still unseen, and a target missed `misses_to_write_off` times is no
 // longer planned for. It still counts against completeness: only the planner forgets it.
+#include <cmath>
 #include <cstdint>
 
 #include "flyco/planning/camera_model.hpp"
@@ -35,8 +36,8 @@ class MissedTargetRecord {
   std::size_t count_misses(const Viewpoint& viewpoint, const CameraModel& camera, const CoverageTargets& targets,
                            const TriangleBvh& bvh, const ObservedSurface* observed);
 
-  // Missed often enough next to `p`, facing within the camera's incidence of `normal`.
-  bool written_off(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, const CameraModel& camera) const;
+  // Missed often enough next to `p`, facing within acos(cos_max) of `normal`.
+  bool written_off(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, float cos_max) const;
   std::size_t written_off_cells() const { return written_off_; }
   void clear();
 
@@ -54,16 +55,17 @@ class MissedTargetRecord {
 // What the planner plans for: `seen` and what `missed` has written off (either may be null).
 class SeenOrWrittenOff final : public ObservedSurface {
  public:
+  // A written-off mark counts for targets facing within the camera's incidence limit of it.
   SeenOrWrittenOff(const ObservedSurface* seen, const MissedTargetRecord* missed, const CameraModel& camera)
-      : seen_(seen), missed_(missed), camera_(camera) {}
+      : seen_(seen), missed_(missed), cos_max_(std::cos(camera.max_incidence)) {}
   bool observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const override {
-    return (seen_ != nullptr && seen_->observed(p, normal)) || (missed_ != nullptr && missed_->written_off(p, normal, camera_));
+    return (seen_ != nullptr && seen_->observed(p, normal)) || (missed_ != nullptr && missed_->written_off(p, normal, cos_max_));
   }
 
  private:
   const ObservedSurface* seen_;
   const MissedTargetRecord* missed_;
-  CameraModel camera_;
+  float cos_max_;
 };
 
 }  // namespace flyco::planning

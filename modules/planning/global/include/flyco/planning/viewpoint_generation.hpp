@@ -65,6 +65,7 @@ struct ViewpointOptions {
   // each (eave undersides, a wall's foot behind clutter), and the camera's share of the
   // building stood at 84 % for 140 s while the drone flew them. 1: any gain keeps a viewpoint.
   std::size_t min_new_targets = 3;
+  std::size_t effective_min_new_targets() const { return min_new_targets > 0 ? min_new_targets : 1; }
 };
 
 // The mesh and what the planner knows about it for one cycle.
