@@ -214,7 +214,6 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   local.planner.limits.clearance = 0.85;
   local.planner.astar.safe_radius = std::max(local.planner.astar.safe_radius, 1.0F);
   local.planner.viewpoints_fixed = opt.viewpoints_fixed;
-  local.camera_in_body = stack.camera_offset();
   stack.enable_local_flight(local, {}, runner.routes());
   // Where the LiDAR has not looked (a roof under the drone: upright, the Mid-360 sees nothing
   // below -7 degrees), the newest prediction stands in as an obstacle for the local planner; with
