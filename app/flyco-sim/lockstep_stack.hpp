@@ -88,6 +88,7 @@ class LockstepStack {
     local_ = std::make_unique<LocalFlight>(planner, control, fc(), gimbal_, routes);
   }
   LocalFlight* local_flight() { return local_.get(); }
+  const LocalFlight* local_flight() const { return local_.get(); }
   platform::LoopStats local_loop_stats() const { return local_loop_.stats(); }
 
   // Before start(): one more periodic thread on the lockstep clock (the closed loop's
@@ -166,14 +167,15 @@ class LockstepStack {
                      mapping_loop_.run(
                          [this](platform::LoopContext&) {
                            // Lockstep charges a fixed compute time to the clock; the real CPU
-                           // time of each cycle is kept here as well.
-                           const platform::Nanos cpu0 = platform::cpu_stopwatch_now();
+                           // time of each cycle is kept here as well (the thread's own, so
+                           // that other work on the host does not count).
+                           const platform::Nanos cpu0 = platform::thread_cpu_now();
                            mapping::Pose pose;
                            while (pose_ring_->try_pop(pose)) mapping_->add_pose(pose);
                            while (packet_ring_->try_pop(packet_)) mapping_->add_packet(packet_);
                            if (local_) local_->after_mapping(*mapping_);
                            if (after_mapping_) after_mapping_(*mapping_, clock_.now());
-                           const std::int64_t cpu = (platform::cpu_stopwatch_now() - cpu0).count();
+                           const std::int64_t cpu = (platform::thread_cpu_now() - cpu0).count();
                            if (cpu > mapping_cpu_max_ns_.load()) mapping_cpu_max_ns_.store(cpu);
                            mapping_cpu_sum_ns_.fetch_add(cpu);
                          },
@@ -239,6 +241,7 @@ class LockstepStack {
     mapping_->label_scan = [this](mapping::DeskewedScan& scan) { perception_->label(scan, clock_.now()); };
   }
   SimPerception* perception() { return perception_.get(); }
+  const SimPerception* perception() const { return perception_.get(); }
   // Before start(): see the map before each window move, on the mapping thread.
   void set_before_recenter(std::function<void(mapping::OccupancyMap&)> hook) { mapping_->before_recenter = std::move(hook); }
   // After stop(): the map itself, e.g. to drain it into the mission octree.

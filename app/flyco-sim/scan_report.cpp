@@ -42,6 +42,22 @@ std::string closest_text(double m) {
   return fixed(m, 2) + " m";
 }
 
+// The mapping thread's CPU time per 10 Hz cycle on this host (lockstep charges the clock a
+// fixed time, so these are the only real figures): all of it; the simulator's rendering of
+// each camera frame (not the onboard computer's work); the cross-modal refinement (with the
+// simulated segmenter in place of the GPU's); and the local planner's clearance grid (export
+// and unseen obstacles). The rest is the mapping stage's own: scans, occupancy, ESDF.
+std::string mapping_thread_json(const LockstepStack& stack) {
+  const double cycles = std::max<double>(1.0, double(stack.mapping_loop_stats().cycles));
+  const SimPerceptionCounters none;
+  const SimPerceptionCounters& p = stack.perception() != nullptr ? stack.perception()->counters() : none;
+  const auto ms = [](double ns) { return fixed(1e-6 * ns, 2); };
+  return "{\"cycles\": " + std::to_string(stack.mapping_loop_stats().cycles) + ", \"cpu_mean_ms\": " + ms(double(stack.mapping_cpu_sum_ns()) / cycles) +
+         ", \"cpu_max_ms\": " + ms(double(stack.mapping_cpu_max_ns())) + ", \"camera_render_mean_ms\": " + ms(double(p.render_cpu_ns) / cycles) +
+         ", \"refinement_mean_ms\": " + ms(double(p.refine_cpu_ns) / cycles) + ", \"refinement_max_ms\": " + ms(double(p.refine_cpu_max_ns)) +
+         ", \"clearance_grid_mean_ms\": " + ms(stack.local_flight() != nullptr ? double(stack.local_flight()->export_cpu_sum_ns()) / cycles : 0.0) + "}";
+}
+
 }  // namespace
 
 void write_scan_report(const std::filesystem::path& out, const ScanReport& r, const ScanLoop& scan, LockstepStack& stack,
@@ -87,7 +103,7 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
          << ", \"ring_drops\": " << stack.mapping_drops()
          // The local planner's grid: export plus the unseen obstacles, on the mapping thread.
          << ", \"clearance_export_max_ms\": " << (stack.local_flight() != nullptr ? 1e-6 * double(stack.local_flight()->export_cpu_max_ns()) : 0.0)
-         << "},\n"
+         << ", \"thread\": " << mapping_thread_json(stack) << "},\n"
          << "  \"lidar\": {\"packets\": " << lidar.packets << ", \"lost\": " << lidar.lost << ", \"crc_errors\": " << lidar.crc_errors
          << ", \"malformed\": " << lidar.malformed << "},\n"
          << "  \"events\": [\n";

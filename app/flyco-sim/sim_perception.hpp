@@ -7,6 +7,7 @@
 // gimbal driver's feedback, both at the frame's time (CameraPoseSource). Runs inside the
 // mapping stage's label hook, on the mapping thread; lockstep guarantees the simulator is not
 // stepping meanwhile.
+#include <algorithm>
 #include <atomic>
 
 #include <opencv2/core.hpp>
@@ -18,6 +19,7 @@
 #include "flyco/perception/cross_modal_refiner.hpp"
 #include "flyco/perception/segmented_frame_buffer.hpp"
 #include "flyco/perception/sim_segmenter.hpp"
+#include "flyco/platform/clock.hpp"
 
 namespace flyco::sim_app {
 
@@ -26,6 +28,11 @@ struct SimPerceptionCounters {
   std::uint64_t no_view = 0;        // no camera pose at the frame's time (reason logged by the source)
   std::uint64_t start_failures = 0;
   std::uint64_t refused = 0;        // frames the refiner refused
+  // CPU time on the mapping thread (ns): the simulator rendering each frame, which the real
+  // camera does not cost the onboard computer, and the refinement after it (with the
+  // simulated segmenter, where the real one runs on the GPU).
+  std::int64_t render_cpu_ns = 0;
+  std::int64_t refine_cpu_ns = 0, refine_cpu_max_ns = 0;
 };
 
 class SimPerception {
@@ -53,7 +60,11 @@ class SimPerception {
       last_no_view_ = r;
       return;
     }
+    const platform::Nanos render0 = platform::thread_cpu_now();
     sim_.render({.colour = true, .object_ids = true, .depth = false}, image_);
+    const platform::Nanos refine0 = platform::thread_cpu_now();
+    counters_.render_cpu_ns += (refine0 - render0).count();
+    const RefineTimer timer(refine0, counters_);
     camera_frames_.fetch_add(1, std::memory_order_relaxed);
     const cv::Mat3b bgr(image_.intrinsics.height, image_.intrinsics.width, reinterpret_cast<cv::Vec3b*>(image_.bgr.data()));
     model_.set_object_ids(cv::Mat_<std::uint16_t>(image_.intrinsics.height, image_.intrinsics.width, image_.object_id.data()));
@@ -80,6 +91,17 @@ class SimPerception {
   mapping::PoseLookup last_no_view() const { return last_no_view_; }
 
  private:
+  // Adds the time from `start` to its end of scope to the refinement's counters.
+  struct RefineTimer {
+    platform::Nanos start;
+    SimPerceptionCounters& counters;
+    ~RefineTimer() {
+      const std::int64_t ns = (platform::thread_cpu_now() - start).count();
+      counters.refine_cpu_ns += ns;
+      counters.refine_cpu_max_ns = std::max(counters.refine_cpu_max_ns, ns);
+    }
+  };
+
   hal::sim::Simulator& sim_;
   const hal::Gimbal& gimbal_;
   perception::CameraPoseSource camera_;

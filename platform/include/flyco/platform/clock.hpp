@@ -5,6 +5,8 @@
 // same code behaves the same on both (DESIGN.md section 3).
 #include <atomic>
 #include <chrono>
+#include <cstdint>
+#include <ctime>
 
 namespace flyco::platform {
 
@@ -55,6 +57,14 @@ class MonotonicClock final : public Clock {
 // Real elapsed time for measuring compute, independent of which Clock the stack runs on.
 inline Nanos cpu_stopwatch_now() noexcept {
   return std::chrono::duration_cast<Nanos>(std::chrono::steady_clock::now().time_since_epoch());
+}
+
+// CPU time the calling thread has used: unlike the stopwatch, it does not count the time the
+// thread waited for a core, so a figure taken on a loaded host is what the work costs.
+inline Nanos thread_cpu_now() noexcept {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return Nanos(std::int64_t(t.tv_sec) * 1'000'000'000 + t.tv_nsec);
 }
 
 }  // namespace flyco::platform
