@@ -216,9 +216,9 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   local.planner.viewpoints_fixed = opt.viewpoints_fixed;
   // The body origin, not the camera, flies through each viewpoint: the gimbal's 0.3 m lever arm
   // is not compensated. Compensating it (bdb35ae, reverted) made fire station seed 3 climb
-  // along the west wall under an eave no scan had seen (above the map window's top, then in
-  // the Mid-360's blind cone above +52 degrees) and touch it; it comes back with a guard
-  // against climbing into unseen space next to the structure.
+  // along the west wall under an overhang no scan had seen (the scene's Mid-360 is inverted:
+  // nothing above +7 degrees is in view) and touch it; it comes back with a guard against
+  // climbing into unseen space next to the structure.
   stack.enable_local_flight(local, {}, runner.routes());
   // Where the LiDAR has not looked (a roof under the drone: upright, the Mid-360 sees nothing
   // below -7 degrees), the newest prediction stands in as an obstacle for the local planner; with
