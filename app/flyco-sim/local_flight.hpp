@@ -17,6 +17,7 @@
 #include "flyco/planning/clearance_grid_map.hpp"
 #include "flyco/planning/local_planning_stage.hpp"
 #include "flyco/platform/triple_buffer.hpp"
+#include "cpu_tally.hpp"
 
 namespace flyco::sim_app {
 
@@ -33,17 +34,15 @@ class LocalFlight {
     exported_scans_ = mapping.counters().scans;
     const hal::FcTelemetry t = fc_.telemetry();
     if (!t.valid || !t.position.finite()) return;
-    const platform::Nanos cpu0 = platform::thread_cpu_now();  // the thread's own: other load on the host does not count
-    topics::ClearanceGrid& grid = grids_.back();
-    const Eigen::Vector3f drone(float(t.position.x), float(t.position.y), float(t.position.z));
-    mapping::export_clearance(mapping.map(), mapping.field(), drone, grid);
-    if (after_export_) after_export_(grid, drone);
-    grid.scan = exported_scans_;
-    grid.t_sample_ns = t.t_sample.count();
-    grids_.publish();
-    const std::int64_t cpu = (platform::thread_cpu_now() - cpu0).count();
-    if (cpu > export_cpu_max_ns_.load()) export_cpu_max_ns_.store(cpu);
-    export_cpu_sum_ns_.fetch_add(cpu);
+    export_cpu_.time([&] {
+      topics::ClearanceGrid& grid = grids_.back();
+      const Eigen::Vector3f drone(float(t.position.x), float(t.position.y), float(t.position.z));
+      mapping::export_clearance(mapping.map(), mapping.field(), drone, grid);
+      if (after_export_) after_export_(grid, drone);
+      grid.scan = exported_scans_;
+      grid.t_sample_ns = t.t_sample.count();
+      grids_.publish();
+    });
   }
 
   // Before the threads start: called on the mapping thread on each exported grid before it
@@ -76,8 +75,8 @@ class LocalFlight {
   control::ControlStage& control() { return control_; }
   // After the threads stopped.
   const planning::LocalPlanningStage& planner() const { return planner_; }
-  std::int64_t export_cpu_max_ns() const { return export_cpu_max_ns_.load(); }
-  std::int64_t export_cpu_sum_ns() const { return export_cpu_sum_ns_.load(); }
+  std::int64_t export_cpu_max_ns() const { return export_cpu_.max_ns(); }
+  std::int64_t export_cpu_sum_ns() const { return export_cpu_.sum_ns(); }
 
  private:
   hal::FlightController& fc_;
@@ -90,7 +89,7 @@ class LocalFlight {
   planning::LocalPlanningStage planner_;
   control::ControlStage control_;
   std::uint64_t exported_scans_ = 0;  // mapping thread
-  std::atomic<std::int64_t> export_cpu_max_ns_{0}, export_cpu_sum_ns_{0};
+  CpuTally export_cpu_;  // the grid's export and unseen obstacles, on the mapping thread
 };
 
 }  // namespace flyco::sim_app

@@ -22,6 +22,7 @@
 #include "flyco/platform/spsc_ring.hpp"
 #include "flyco/platform/sim_clock.hpp"
 #include "flyco/platform/thread_group.hpp"
+#include "cpu_tally.hpp"
 #include "latency_record.hpp"
 #include "local_flight.hpp"
 #include "sim_perception.hpp"
@@ -169,15 +170,13 @@ class LockstepStack {
                            // Lockstep charges a fixed compute time to the clock; the real CPU
                            // time of each cycle is kept here as well (the thread's own, so
                            // that other work on the host does not count).
-                           const platform::Nanos cpu0 = platform::thread_cpu_now();
-                           mapping::Pose pose;
-                           while (pose_ring_->try_pop(pose)) mapping_->add_pose(pose);
-                           while (packet_ring_->try_pop(packet_)) mapping_->add_packet(packet_);
-                           if (local_) local_->after_mapping(*mapping_);
-                           if (after_mapping_) after_mapping_(*mapping_, clock_.now());
-                           const std::int64_t cpu = (platform::thread_cpu_now() - cpu0).count();
-                           if (cpu > mapping_cpu_max_ns_.load()) mapping_cpu_max_ns_.store(cpu);
-                           mapping_cpu_sum_ns_.fetch_add(cpu);
+                           mapping_cpu_.time([this] {
+                             mapping::Pose pose;
+                             while (pose_ring_->try_pop(pose)) mapping_->add_pose(pose);
+                             while (packet_ring_->try_pop(packet_)) mapping_->add_packet(packet_);
+                             if (local_) local_->after_mapping(*mapping_);
+                             if (after_mapping_) after_mapping_(*mapping_, clock_.now());
+                           });
                          },
                          stop);
                    });
@@ -251,8 +250,8 @@ class LockstepStack {
   const mapping::MappingStage* mapping() const { return mapping_.get(); }
   platform::LoopStats mapping_loop_stats() const { return mapping_loop_.stats(); }
   std::uint64_t mapping_drops() const { return mapping_drops_.load(); }
-  std::int64_t mapping_cpu_max_ns() const { return mapping_cpu_max_ns_.load(); }
-  std::int64_t mapping_cpu_sum_ns() const { return mapping_cpu_sum_ns_.load(); }
+  std::int64_t mapping_cpu_max_ns() const { return mapping_cpu_.max_ns(); }
+  std::int64_t mapping_cpu_sum_ns() const { return mapping_cpu_.sum_ns(); }
 
  private:
   using PacketRing = platform::SpscRing<hal::LidarPacket, 1024>;  // ~0.5 s of packets
@@ -292,7 +291,7 @@ class LockstepStack {
   hal::LidarPacket packet_;
   platform::Nanos last_pose_t_{-1};
   std::atomic<std::uint64_t> mapping_drops_{0};
-  std::atomic<std::int64_t> mapping_cpu_max_ns_{0}, mapping_cpu_sum_ns_{0};  // written by the mapping thread only
+  CpuTally mapping_cpu_;  // written by the mapping thread only
   platform::ThreadGroup threads_;
   hal::Vec3 lidar_offset_;   // where the simulator mounts the Mid-360 on the body
   hal::LidarMount lidar_mount_;  // and which way up

@@ -48,14 +48,17 @@ std::string closest_text(double m) {
 // simulated segmenter in place of the GPU's); and the local planner's clearance grid (export
 // and unseen obstacles). The rest is the mapping stage's own: scans, occupancy, ESDF.
 std::string mapping_thread_json(const LockstepStack& stack) {
-  const double cycles = std::max<double>(1.0, double(stack.mapping_loop_stats().cycles));
-  const SimPerceptionCounters none;
-  const SimPerceptionCounters& p = stack.perception() != nullptr ? stack.perception()->counters() : none;
-  const auto ms = [](double ns) { return fixed(1e-6 * ns, 2); };
-  return "{\"cycles\": " + std::to_string(stack.mapping_loop_stats().cycles) + ", \"cpu_mean_ms\": " + ms(double(stack.mapping_cpu_sum_ns()) / cycles) +
-         ", \"cpu_max_ms\": " + ms(double(stack.mapping_cpu_max_ns())) + ", \"camera_render_mean_ms\": " + ms(double(p.render_cpu_ns) / cycles) +
-         ", \"refinement_mean_ms\": " + ms(double(p.refine_cpu_ns) / cycles) + ", \"refinement_max_ms\": " + ms(double(p.refine_cpu_max_ns)) +
-         ", \"clearance_grid_mean_ms\": " + ms(stack.local_flight() != nullptr ? double(stack.local_flight()->export_cpu_sum_ns()) / cycles : 0.0) + "}";
+  const std::uint64_t cycles = stack.mapping_loop_stats().cycles;
+  const auto mean_ms = [&](std::int64_t sum_ns) { return fixed(1e-6 * double(sum_ns) / double(std::max<std::uint64_t>(1, cycles)), 2); };
+  const auto ms = [](std::int64_t ns) { return fixed(1e-6 * double(ns), 2); };
+  const CpuTally none;
+  const SimPerception* p = stack.perception();
+  const CpuTally& render = p != nullptr ? p->render_cpu() : none;
+  const CpuTally& refine = p != nullptr ? p->refine_cpu() : none;
+  return "{\"cycles\": " + std::to_string(cycles) + ", \"cpu_mean_ms\": " + mean_ms(stack.mapping_cpu_sum_ns()) +
+         ", \"cpu_max_ms\": " + ms(stack.mapping_cpu_max_ns()) + ", \"camera_render_mean_ms\": " + mean_ms(render.sum_ns()) +
+         ", \"refinement_mean_ms\": " + mean_ms(refine.sum_ns()) + ", \"refinement_max_ms\": " + ms(refine.max_ns()) +
+         ", \"clearance_grid_mean_ms\": " + mean_ms(stack.local_flight() != nullptr ? stack.local_flight()->export_cpu_sum_ns() : 0) + "}";
 }
 
 }  // namespace

@@ -7,7 +7,6 @@
 // gimbal driver's feedback, both at the frame's time (CameraPoseSource). Runs inside the
 // mapping stage's label hook, on the mapping thread; lockstep guarantees the simulator is not
 // stepping meanwhile.
-#include <algorithm>
 #include <atomic>
 
 #include <opencv2/core.hpp>
@@ -19,7 +18,7 @@
 #include "flyco/perception/cross_modal_refiner.hpp"
 #include "flyco/perception/segmented_frame_buffer.hpp"
 #include "flyco/perception/sim_segmenter.hpp"
-#include "flyco/platform/clock.hpp"
+#include "cpu_tally.hpp"
 
 namespace flyco::sim_app {
 
@@ -28,11 +27,6 @@ struct SimPerceptionCounters {
   std::uint64_t no_view = 0;        // no camera pose at the frame's time (reason logged by the source)
   std::uint64_t start_failures = 0;
   std::uint64_t refused = 0;        // frames the refiner refused
-  // CPU time on the mapping thread (ns): the simulator rendering each frame, which the real
-  // camera does not cost the onboard computer, and the refinement after it (with the
-  // simulated segmenter, where the real one runs on the GPU).
-  std::int64_t render_cpu_ns = 0;
-  std::int64_t refine_cpu_ns = 0, refine_cpu_max_ns = 0;
 };
 
 class SimPerception {
@@ -60,12 +54,25 @@ class SimPerception {
       last_no_view_ = r;
       return;
     }
-    const platform::Nanos render0 = platform::thread_cpu_now();
-    sim_.render({.colour = true, .object_ids = true, .depth = false}, image_);
-    const platform::Nanos refine0 = platform::thread_cpu_now();
-    counters_.render_cpu_ns += (refine0 - render0).count();
-    const RefineTimer timer(refine0, counters_);
+    render_cpu_.time([&] { sim_.render({.colour = true, .object_ids = true, .depth = false}, image_); });
     camera_frames_.fetch_add(1, std::memory_order_relaxed);
+    refine_cpu_.time([&] { refine(scan, now, view); });
+  }
+
+  const perception::CrossModalRefiner& refiner() const { return refiner_; }
+  perception::SegmentedFrameBuffer& frames() { return frames_; }
+  const SimPerceptionCounters& counters() const { return counters_; }
+  // CPU time on the mapping thread: the simulator rendering each frame, which the real camera
+  // does not cost the onboard computer, and the refinement after it (with the simulated
+  // segmenter, where the real one runs on the GPU).
+  const CpuTally& render_cpu() const { return render_cpu_; }
+  const CpuTally& refine_cpu() const { return refine_cpu_; }
+  std::uint64_t camera_frames() const { return camera_frames_.load(std::memory_order_relaxed); }  // any thread
+  mapping::PoseLookup last_no_view() const { return last_no_view_; }
+
+ private:
+  // The rendered frame through the cross-modal refiner: `scan`'s points get its labels.
+  void refine(mapping::DeskewedScan& scan, platform::Nanos now, const perception::CameraView& view) {
     const cv::Mat3b bgr(image_.intrinsics.height, image_.intrinsics.width, reinterpret_cast<cv::Vec3b*>(image_.bgr.data()));
     model_.set_object_ids(cv::Mat_<std::uint16_t>(image_.intrinsics.height, image_.intrinsics.width, image_.object_id.data()));
     points_.clear();
@@ -84,24 +91,6 @@ class SimPerception {
     frames_.publish(frame.frame, now, bgr, result_.mask, view);
   }
 
-  const perception::CrossModalRefiner& refiner() const { return refiner_; }
-  perception::SegmentedFrameBuffer& frames() { return frames_; }
-  const SimPerceptionCounters& counters() const { return counters_; }
-  std::uint64_t camera_frames() const { return camera_frames_.load(std::memory_order_relaxed); }  // any thread
-  mapping::PoseLookup last_no_view() const { return last_no_view_; }
-
- private:
-  // Adds the time from `start` to its end of scope to the refinement's counters.
-  struct RefineTimer {
-    platform::Nanos start;
-    SimPerceptionCounters& counters;
-    ~RefineTimer() {
-      const std::int64_t ns = (platform::thread_cpu_now() - start).count();
-      counters.refine_cpu_ns += ns;
-      counters.refine_cpu_max_ns = std::max(counters.refine_cpu_max_ns, ns);
-    }
-  };
-
   hal::sim::Simulator& sim_;
   const hal::Gimbal& gimbal_;
   perception::CameraPoseSource camera_;
@@ -114,7 +103,8 @@ class SimPerception {
   perception::PerceptionResult result_;
   platform::Nanos last_gimbal_{-1};
   SimPerceptionCounters counters_;
-  std::atomic<std::uint64_t> camera_frames_{0};  // frames rendered (received), target or not
+  std::atomic<std::uint64_t> camera_frames_{0};
+  CpuTally render_cpu_, refine_cpu_;  // frames rendered (received), target or not
   mapping::PoseLookup last_no_view_ = mapping::PoseLookup::kOk;
 };
 
