@@ -52,7 +52,14 @@ platform::Status UdpSocket::open(const Ipv4Endpoint& local, int receive_buffer, 
   const int one = 1;
   setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   if (broadcast) setsockopt(fd_, SOL_SOCKET, SO_BROADCAST, &one, sizeof one);
-  if (receive_buffer > 0) setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
+  if (receive_buffer > 0) {
+    // SO_RCVBUF is capped at net.core.rmem_max (208 KiB on a stock kernel, about 90 ms of the
+    // Mid-360's point stream); SO_RCVBUFFORCE passes the cap when the process has CAP_NET_ADMIN,
+    // as the onboard service and CI (root) do. Without it, take what SO_RCVBUF grants: the
+    // caller reads the size back with receive_buffer_bytes() and says so.
+    if (setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &receive_buffer, sizeof receive_buffer) != 0)
+      setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
+  }
   const sockaddr_in a = to_sockaddr(local);
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
     const int err = errno;
@@ -96,6 +103,14 @@ std::uint16_t UdpSocket::local_port() const {
   socklen_t len = sizeof a;
   if (fd_ < 0 || getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len) != 0) return 0;
   return ntohs(a.sin_port);
+}
+
+int UdpSocket::receive_buffer_bytes() const {
+  int granted = 0;
+  socklen_t len = sizeof granted;
+  if (fd_ < 0 || getsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &granted, &len) != 0) return 0;
+  // Linux reports twice the size asked for (the other half is its bookkeeping; socket(7)).
+  return granted / 2;
 }
 
 std::uint32_t wait_readable(std::span<const UdpSocket* const> sockets, platform::Nanos timeout) {

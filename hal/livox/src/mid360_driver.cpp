@@ -7,6 +7,8 @@ namespace flyco::hal::livox {
 namespace {
 
 constexpr double kStandardGravity = 9.80665;  // m/s^2 per g (the IMU reports g)
+// The point stream at the Mid-360's full 200,000 points/s: 2083 datagrams/s of kMaxPacketSize.
+constexpr int kFullRateBytesPerMs = int(200'000 / kPointsPerPacket * kMaxPacketSize / 1000);
 
 }  // namespace
 
@@ -56,6 +58,12 @@ platform::Status Mid360Driver::start() {
   if (auto s = discovery_socket_.open({any, config_.host_discovery_port}, 0, true); !s) return s;
   if (auto s = command_socket_.open({any, p.host_command}); !s) return s;
   if (auto s = point_socket_.open({any, p.host_point}, config_.receive_buffer_bytes); !s) return s;
+  if (const int granted = point_socket_.receive_buffer_bytes(); granted < config_.receive_buffer_bytes)
+    FLYCO_LOG_WARN("livox",
+                   "point socket got %d of the %d bytes of receive buffer asked for: a stall of the "
+                   "driver thread longer than about %d ms drops points (raise net.core.rmem_max or "
+                   "run with CAP_NET_ADMIN)",
+                   granted, config_.receive_buffer_bytes, granted / kFullRateBytesPerMs);
   if (auto s = imu_socket_.open({any, p.host_imu}, 1 << 18); !s) return s;
 
   std::array<std::uint8_t, kMaxCommandFrame> reply_buf{};

@@ -31,7 +31,8 @@ class UdpSocket {
   UdpSocket(const UdpSocket&) = delete;
   UdpSocket& operator=(const UdpSocket&) = delete;
 
-  // Binds to `local` (ip 0.0.0.0 = any interface). `receive_buffer` sets SO_RCVBUF when > 0.
+  // Binds to `local` (ip 0.0.0.0 = any interface). `receive_buffer` > 0 asks for that many bytes
+  // of kernel receive buffer, past net.core.rmem_max where the process is privileged.
   platform::Status open(const Ipv4Endpoint& local, int receive_buffer = 0, bool broadcast = false);
   void close();
   bool is_open() const { return fd_ >= 0; }
@@ -43,6 +44,8 @@ class UdpSocket {
   // longer than `buffer` is reported with its full size (MSG_TRUNC), so callers can count it.
   long receive(std::span<std::uint8_t> buffer, Ipv4Endpoint* from = nullptr);
 
+  // The receive buffer the kernel granted, in the caller's bytes (0 when closed).
+  int receive_buffer_bytes() const;
   // Local port actually bound (useful after binding port 0).
   std::uint16_t local_port() const;
 
