@@ -230,12 +230,15 @@ class LockstepStack {
   hal::livox::Mid360Driver& lidar() { return lidar_; }
   hal::dji_rsdk::RsdkGimbal& gimbal() { return gimbal_; }
   hal::FlightController& fc() { return sim_.flight_controller(); }
+  // Where the simulator mounts the gimbal on the body (FLU, m): perception and the local
+  // planner need the same lever arm.
+  Eigen::Vector3d camera_offset() const { return {camera_offset_.x, camera_offset_.y, camera_offset_.z}; }
   std::uint64_t packets() const { return packets_.load(); }
   std::uint64_t imu_samples() const { return imu_samples_.load(); }
   // After enable_mapping(), before start(): label each scan with perception in the loop.
   void enable_perception(perception::SimSegmenterConfig model, perception::RefinerConfig refiner, perception::Prompt prompt) {
     perception_ = std::make_unique<SimPerception>(sim_, gimbal_, mapping_->poses(),
-                                                  perception::CameraMount{Eigen::Vector3d(camera_offset_.x, camera_offset_.y, camera_offset_.z)},
+                                                  perception::CameraMount{camera_offset()},
                                                   std::move(model), refiner, std::move(prompt));
     mapping_->label_scan = [this](mapping::DeskewedScan& scan) { perception_->label(scan, clock_.now()); };
   }

@@ -214,27 +214,34 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   local.planner.limits.clearance = 0.85;
   local.planner.astar.safe_radius = std::max(local.planner.astar.safe_radius, 1.0F);
   local.planner.viewpoints_fixed = opt.viewpoints_fixed;
-  // The body origin, not the camera, flies through each viewpoint: the gimbal's 0.3 m lever arm
-  // is not compensated. Compensating it (bdb35ae, reverted) made fire station seed 3 climb
-  // along the west wall under an overhang no scan had seen (the scene's Mid-360 is inverted:
-  // nothing above +7 degrees is in view) and touch it; it comes back with a guard against
-  // climbing into unseen space next to the structure.
+  // The camera, not the body origin, is what goes through each viewpoint (the gimbal hangs
+  // 0.29 m off it); safe with the inverted LiDAR's blind ceiling below, not without it.
+  local.camera_in_body = stack.camera_offset();
   stack.enable_local_flight(local, {}, runner.routes());
   // Where the LiDAR has not looked (a roof under the drone: upright, the Mid-360 sees nothing
   // below -7 degrees), the newest prediction stands in as an obstacle for the local planner; with
   // --blind-floor, so does a floor under what some scan saw free over the predicted structure.
-  mapping::UnseenObstacles unseen({.lower_fov_deg = float(-lidar_band.min_deg)});
+  // A LiDAR that cannot look up (inverted: nothing above +7 degrees) gets the mirror, a ceiling
+  // of unseen space beside the walls the map has: fire station seed 3 climbed along the west
+  // wall under the upper storey's unseen 0.8 m overhang and touched it.
+  mapping::UnseenObstacles unseen({.lower_fov_deg = float(-lidar_band.min_deg), .upper_fov_deg = float(lidar_band.max_deg)});
+  const bool blind_ceiling = lidar_band.max_deg < 20.0;
   stack.local_flight()->set_after_export([&](topics::ClearanceGrid& grid, const Eigen::Vector3f& drone) {
     unseen.begin(grid);
     if (const auto p = scan.prediction(); p != nullptr) {
       unseen.add_predicted(p->surface.points, grid);
-      if (opt.blind_floor) {  // over the predicted structure and below its top, 1 m beyond both (it may fall short)
-        Eigen::AlignedBox3f predicted;
+      Eigen::AlignedBox3f predicted;
+      if (blind_ceiling || opt.blind_floor)
         for (const Eigen::Vector3f& q : p->surface.points) predicted.extend(q);
-        if (!predicted.isEmpty())
-          unseen.add_blind_floor(drone, Eigen::AlignedBox2f(predicted.min().head<2>().array() - 1.0F, predicted.max().head<2>().array() + 1.0F),
-                                 predicted.max().z() + 1.0F, grid);
-      }
+      // Over the predicted structure and below its top, widened by what it may fall short by:
+      // 1 m, and for the ceiling an overhang's reach beyond the walls it was predicted from.
+      const auto widened = [&](float by) {
+        return Eigen::AlignedBox2f(predicted.min().head<2>().array() - by, predicted.max().head<2>().array() + by);
+      };
+      if (blind_ceiling && !predicted.isEmpty())
+        unseen.add_blind_ceiling(drone, widened(2.0F), predicted.max().z() + 1.0F, grid);
+      if (opt.blind_floor && !predicted.isEmpty())
+        unseen.add_blind_floor(drone, widened(1.0F), predicted.max().z() + 1.0F, grid);
     }
     unseen.lower(grid);
   });

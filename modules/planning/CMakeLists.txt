@@ -30,6 +30,7 @@ flyco_library(planning_local
     local/src/local_planner.cpp
     local/src/local_trajectory.cpp
     local/src/local_planning_stage.cpp
+    local/src/camera_lever_arm.cpp
   INCLUDE local/include
   DEPS flyco::planning_global flyco::platform flyco::common_topics Eigen3::Eigen)
 target_compile_options(flyco_planning_local PRIVATE $<$<CONFIG:Debug>:-O1>)

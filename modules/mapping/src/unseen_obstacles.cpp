@@ -18,6 +18,24 @@ std::uint64_t pack_cell(int x, int y, int z) {
 Eigen::Vector3i unpack_cell(std::uint64_t packed) {
   return {int(packed & kPackMask), int((packed >> kPackBits) & kPackMask), int(packed >> (2 * kPackBits))};
 }
+
+// Calls column(x, y, horizontal) for each column of `grid` within `radius` of the drone (m,
+// horizontally) whose centre lies over `footprint`.
+template <class Column>
+void for_each_column_near(const Eigen::Vector3f& drone, const Eigen::AlignedBox2f& footprint, float radius,
+                          const topics::ClearanceGrid& grid, Column&& column) {
+  const float res = grid.resolution();
+  const Eigen::Vector3f& origin = grid.origin();
+  const Eigen::Vector3i& n = grid.size();
+  const int reach = int(std::ceil(radius / res));
+  const int cx = int(std::floor((drone.x() - origin.x()) / res)), cy = int(std::floor((drone.y() - origin.y()) / res));
+  for (int y = std::max(0, cy - reach); y <= std::min(n.y() - 1, cy + reach); ++y)
+    for (int x = std::max(0, cx - reach); x <= std::min(n.x() - 1, cx + reach); ++x) {
+      const Eigen::Vector3f centre = grid.cell_centre(x, y, 0);
+      const float horizontal = (centre.head<2>() - drone.head<2>()).norm();
+      if (horizontal <= radius && footprint.contains(centre.head<2>())) column(x, y, horizontal);
+    }
+}
 }  // namespace
 
 void UnseenObstacles::begin(const topics::ClearanceGrid& grid) {
@@ -63,32 +81,59 @@ std::size_t UnseenObstacles::add_blind_floor(const Eigen::Vector3f& drone, const
   const float res = grid.resolution();
   const Eigen::Vector3f& origin = grid.origin();
   const float slope = std::tan(config_.lower_fov_deg * float(M_PI) / 180.0F);
-  const int reach = int(std::ceil(config_.floor_radius / res));
-  const int cx = int(std::floor((drone.x() - origin.x()) / res)), cy = int(std::floor((drone.y() - origin.y()) / res));
   std::size_t added = 0;
-  for (int y = std::max(0, cy - reach); y <= std::min(size_.y() - 1, cy + reach); ++y)
-    for (int x = std::max(0, cx - reach); x <= std::min(size_.x() - 1, cx + reach); ++x) {
-      const Eigen::Vector3f centre = grid.cell_centre(x, y, 0);
-      const float horizontal = (centre.head<2>() - drone.head<2>()).norm();
-      if (horizontal > config_.floor_radius || !footprint.contains(centre.head<2>())) continue;
-      // The lower edge of what the LiDAR sees from here, at this column's distance.
-      const float edge = std::min({drone.z() - slope * horizontal, drone.z() - kBodyBelow, ceiling});
-      int z = std::min(size_.z() - 1, int(std::floor((edge - origin.z()) / res)));
-      int run = 0;
-      for (; z >= 0; --z) {
-        if (grid.cell_known(x, y, z)) {
-          // An obstacle the map has: it knows what is below. Seen free: the column goes on.
-          if (grid.clearance(grid.cell_centre(x, y, z)) < 0.5F * res) break;
-          run = 0;
-          continue;
-        }
-        if (++run < config_.floor_run) continue;
-        const int top = z + config_.floor_run - 1;
-        added += seed({x, y, top}, grid.cell_centre(x, y, top)) ? 1 : 0;
-        break;
+  for_each_column_near(drone, footprint, config_.floor_radius, grid, [&](int x, int y, float horizontal) {
+    // The lower edge of what the LiDAR sees from here, at this column's distance.
+    const float edge = std::min({drone.z() - slope * horizontal, drone.z() - kBodyBelow, ceiling});
+    int z = std::min(size_.z() - 1, int(std::floor((edge - origin.z()) / res)));
+    int run = 0;
+    for (; z >= 0; --z) {
+      if (grid.cell_known(x, y, z)) {
+        // An obstacle the map has: it knows what is below. Seen free: the column goes on.
+        if (grid.clearance(grid.cell_centre(x, y, z)) < 0.5F * res) break;
+        run = 0;
+        continue;
       }
+      if (++run < config_.floor_run) continue;
+      const int top = z + config_.floor_run - 1;
+      added += seed({x, y, top}, grid.cell_centre(x, y, top)) ? 1 : 0;
+      break;
     }
+  });
   stats_.floor_seeds += added;
+  return added;
+}
+
+std::size_t UnseenObstacles::add_blind_ceiling(const Eigen::Vector3f& drone, const Eigen::AlignedBox2f& footprint, float top,
+                                               const topics::ClearanceGrid& grid) {
+  if (!drone.allFinite() || footprint.isEmpty() || !std::isfinite(top)) return 0;
+  const float res = grid.resolution();
+  const Eigen::Vector3f& origin = grid.origin();
+  const float slope = std::tan(config_.upper_fov_deg * float(M_PI) / 180.0F);
+  const int top_cell = std::min(size_.z() - 1, int(std::floor((top - origin.z()) / res)));
+  std::size_t added = 0;
+  for_each_column_near(drone, footprint, config_.floor_radius, grid, [&](int x, int y, float horizontal) {
+    const float edge = std::max(drone.z() + slope * horizontal, drone.z() + config_.ceiling_above_body);
+    int run = 0;
+    for (int z = std::max(0, int(std::floor((edge - origin.z()) / res))); z <= top_cell; ++z) {
+      const Eigen::Vector3f at = grid.cell_centre(x, y, z);
+      if (grid.cell_known(x, y, z)) {
+        if (grid.clearance(at) < 0.5F * res) break;  // the map has what is above
+        run = 0;
+        continue;
+      }
+      // Unseen, but with no mapped obstacle within the band: no wall here to jut out from.
+      if (grid.clearance(at) > config_.ceiling_band) {
+        run = 0;
+        continue;
+      }
+      if (++run < config_.floor_run) continue;
+      const int bottom = z - config_.floor_run + 1;
+      added += seed({x, y, bottom}, grid.cell_centre(x, y, bottom)) ? 1 : 0;
+      break;
+    }
+  });
+  stats_.ceiling_seeds += added;
   return added;
 }
 

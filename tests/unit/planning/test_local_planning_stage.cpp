@@ -133,6 +133,66 @@ TEST(LocalPlanningStage, FliesARouteLongerThanTheHorizonContinuouslyThroughEvery
   EXPECT_EQ(end.velocity.norm(), 0.0);
 }
 
+// The camera's position for a body on the reference: the arm turned by the heading.
+Eigen::Vector3d camera_at(const TrajectorySample& r, const Eigen::Vector3d& arm) {
+  const double c = std::cos(r.heading), s = std::sin(r.heading);
+  return r.position + Eigen::Vector3d(c * arm.x() - s * arm.y(), s * arm.x() + c * arm.y(), arm.z());
+}
+
+TEST(CameraLeverArm, MovesEachViewpointByTheArmTurnedToItsHeadingAndLeavesWaypoints) {
+  const GlobalPath route = make_route({{1, 2, 3, -0.3F, float(M_PI / 2), 0}, {4, 5, 6, 0, 0, -1}, {7, 8, 9, 0.1F, 0, 1}});
+  GlobalPath body;
+  move_viewpoints_to_body(route, {0.15, 0, 0.25}, body);
+  ASSERT_EQ(body.count, 3U);
+  EXPECT_EQ(body.cycle, route.cycle);
+  // Heading north: forward is +y.
+  EXPECT_NEAR(body.points[0].x, 1.0F, 1e-6F);
+  EXPECT_NEAR(body.points[0].y, 1.85F, 1e-6F);
+  EXPECT_NEAR(body.points[0].z, 2.75F, 1e-6F);
+  EXPECT_EQ(body.points[0].pitch, route.points[0].pitch);
+  EXPECT_EQ(body.points[0].yaw, route.points[0].yaw);
+  EXPECT_EQ(body.points[0].viewpoint, 0);
+  // A waypoint is a place for the body already.
+  EXPECT_EQ(body.points[1].x, 4.0F);
+  EXPECT_EQ(body.points[1].y, 5.0F);
+  EXPECT_EQ(body.points[1].z, 6.0F);
+  // Heading east: forward is +x.
+  EXPECT_NEAR(body.points[2].x, 6.85F, 1e-6F);
+  EXPECT_NEAR(body.points[2].y, 8.0F, 1e-6F);
+  EXPECT_NEAR(body.points[2].z, 8.75F, 1e-6F);
+}
+
+// With the gimbal a lever arm from the body origin, the body flies to where the camera is at each
+// viewpoint.
+TEST(LocalPlanningStage, WithACameraLeverArmTheCameraPassesThroughEveryViewpoint) {
+  const BoxWorld world(test::wall_with_door(true));
+  LocalStageConfig config;
+  config.camera_in_body = {0.15, 0, 0.25};
+  LocalPlanningStage stage(config);
+  const GlobalPath path = door_route();
+  std::vector<double> camera_closest(path.count, 1e9), body_closest(path.count, 1e9);
+  fly_ideal(stage, path, world, hovering(0, 0, 2), 120s, [&](platform::Nanos now, const LocalTrajectory& out, const LocalTrajectory*) {
+    EXPECT_EQ(out.mode, TrajectoryMode::kFollow) << stage.last_error();
+    for (int k = 0; k < 10; ++k) {
+      const TrajectorySample r = sample_trajectory(out, to_seconds(now - out.t_start) + 0.005 * k);
+      const Eigen::Vector3d camera = camera_at(r, config.camera_in_body);
+      for (std::uint32_t i = 0; i < path.count; ++i) {
+        const Eigen::Vector3d q(path.points[i].x, path.points[i].y, path.points[i].z);
+        camera_closest[i] = std::min(camera_closest[i], (camera - q).norm());
+        body_closest[i] = std::min(body_closest[i], (r.position - q).norm());
+      }
+    }
+    return !stage.stats().route_complete;
+  });
+  EXPECT_TRUE(stage.stats().route_complete);
+  EXPECT_EQ(stage.stats().viewpoints_passed, 5U);
+  for (std::uint32_t i = 0; i < path.count; ++i) {
+    if (path.points[i].viewpoint < 0) continue;  // a free point of the optimisation, with or without the arm
+    EXPECT_LT(camera_closest[i], 0.05) << "viewpoint " << i;
+    EXPECT_GT(body_closest[i], 0.2) << "viewpoint " << i << ": the body stays an arm's length off it";
+  }
+}
+
 TEST(LocalPlanningStage, EachPlanRecordsItsLengthDurationViewpointsAndBindingLimit) {
   const BoxWorld world(test::wall_with_door(true));
   LocalPlanningStage stage;

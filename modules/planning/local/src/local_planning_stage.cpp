@@ -185,9 +185,14 @@ void LocalPlanningStage::record_plan_shape(const LocalState& start) {
   stats_.plan_binding = p.binding;
 }
 
-platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const GlobalPath& path, const LocalPlannerMap& map,
+platform::Status LocalPlanningStage::run_cycle(const LocalState& measured, const GlobalPath& route, const LocalPlannerMap& map,
                                                platform::Nanos now) {
   const platform::Nanos cpu0 = platform::cpu_stopwatch_now();
+  // From here on every point is a place for the body: progress, the places given up and the
+  // trajectory all refer to where the aircraft flies.
+  const bool arm = !config_.camera_in_body.isZero();
+  if (arm) move_viewpoints_to_body(route, config_.camera_in_body, body_route_);
+  const GlobalPath& path = arm ? body_route_ : route;
   ++stats_.cycles;
   if (path.cycle != route_cycle_) {  // a new route: its progress starts again
     route_cycle_ = path.cycle;

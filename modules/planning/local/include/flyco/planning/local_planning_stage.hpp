@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "flyco/planning/camera_lever_arm.hpp"
 #include "flyco/planning/local_planner.hpp"
 #include "flyco/planning/local_trajectory.hpp"
 #include "flyco/platform/latest_value.hpp"
@@ -50,6 +51,9 @@ struct LocalStageConfig {
   // s of failed replans towards the same place before it is given up. Below the mission's
   // planner hover (5 s) with room for the recovery it then needs (1 s).
   double give_up_after = 1.5;
+  // The gimbal's pivot in the body frame (FLU, m). The route's viewpoints are where the camera
+  // must be; the stage flies the body to each one less this arm (camera_lever_arm.hpp).
+  Eigen::Vector3d camera_in_body = Eigen::Vector3d::Zero();
 };
 
 struct LocalStageStats {
@@ -82,10 +86,10 @@ class LocalPlanningStage {
  public:
   explicit LocalPlanningStage(LocalStageConfig config = {});
 
-  // `measured`: the aircraft and gimbal now (telemetry); `path`: the newest global route (count
-  // 0 when there is none). Returns the planner's error when this cycle's replan failed (the
+  // `measured`: the aircraft and gimbal now (telemetry); `route`: the newest global route (count
+  // 0 when there is none), its viewpoints the camera's positions. Returns the planner's error when this cycle's replan failed (the
   // published message then says whether the old trajectory is kept or the drone brakes).
-  platform::Status run_cycle(const LocalState& measured, const GlobalPath& path, const LocalPlannerMap& map,
+  platform::Status run_cycle(const LocalState& measured, const GlobalPath& route, const LocalPlannerMap& map,
                              platform::Nanos now);
 
   const platform::LatestValue<LocalTrajectory>& output() const { return output_; }
@@ -118,6 +122,7 @@ class LocalPlanningStage {
 
   LocalStageConfig config_;
   LocalPlanner planner_;
+  GlobalPath body_route_;  // this cycle's route with its viewpoints moved to the body (a member: 12 kB)
   LocalTrajectory message_;  // the last published message; while following, the trajectory in use
   platform::LatestValue<LocalTrajectory> output_;
   std::uint64_t route_cycle_ = 0;     // the route the progress counts on
