@@ -103,8 +103,8 @@ class SimPerception {
   perception::PerceptionResult result_;
   platform::Nanos last_gimbal_{-1};
   SimPerceptionCounters counters_;
-  std::atomic<std::uint64_t> camera_frames_{0};
-  CpuTally render_cpu_, refine_cpu_;  // frames rendered (received), target or not
+  std::atomic<std::uint64_t> camera_frames_{0};  // frames rendered (received), target or not
+  CpuTally render_cpu_, refine_cpu_;
   mapping::PoseLookup last_no_view_ = mapping::PoseLookup::kOk;
 };
 
