@@ -1,9 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
 # Tests of flyco-onboard itself: its thread table and parameters, and the binary run for real.
 flyco_test(onboard_app_tests
-  SOURCES test_thread_table.cpp test_field_config.cpp test_cli.cpp test_health_monitor.cpp
-          test_onboard_binary.cpp
-  DEPS flyco::onboard_app
+  SOURCES test_thread_table.cpp test_field_config.cpp test_flash_files.cpp test_cli.cpp
+          test_health_monitor.cpp test_onboard_binary.cpp
+  DEPS flyco::onboard_app flyco::hal_livox flyco::hal_socketcan
   LABELS app threads
   TIMEOUT 120)
 target_compile_definitions(onboard_app_tests PRIVATE
@@ -11,6 +11,17 @@ target_compile_definitions(onboard_app_tests PRIVATE
   FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(onboard_app_tests flyco-onboard)
 target_include_directories(onboard_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+
+# The drone computer's package (flash/CMakeLists.txt), built with this build's flyco-onboard and
+# read back: every file where the system looks for it, the field configuration kept on upgrade.
+if(FLYCO_BUILD_TESTS)
+  add_test(NAME FlashPackage.HoldsTheBinaryAndTheSystemFilesWhereTheDroneComputerLooks
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DPACKAGE_DIR=${CMAKE_CURRENT_BINARY_DIR}/flash_package
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_flash_package.cmake)
+  set_tests_properties(FlashPackage.HoldsTheBinaryAndTheSystemFilesWhereTheDroneComputerLooks
+                       PROPERTIES LABELS app TIMEOUT 120)
+endif()
 
 if(TARGET flyco-sim)
   flyco_test(sim_stack_tests SOURCES test_baselines.cpp test_planner_camera.cpp test_prediction_scorer.cpp test_return_height.cpp DEPS flyco::sim_stack LABELS app)
