@@ -26,9 +26,14 @@ else()
   set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE amd64)
 endif()
 # The binary links only the C and C++ runtimes. JetPack 6 has glibc 2.35 (toolchain/SYSROOT.md);
-# GCC 12 builds it, so its libstdc++ is needed. Written out rather than found by dpkg-shlibdeps,
-# which cannot read a cross-built binary's dependencies without the Jetson's package database.
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "libc6 (>= 2.35), libstdc++6 (>= 12)")
+# the jetson preset links libstdc++ statically, a host build needs GCC 12's. Written out rather
+# than found by dpkg-shlibdeps, which cannot read a cross-built binary's dependencies without the
+# Jetson's package database.
+if(CMAKE_EXE_LINKER_FLAGS MATCHES "-static-libstdc\\+\\+")
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS "libc6 (>= 2.35)")
+else()
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS "libc6 (>= 2.35), libstdc++6 (>= 12)")
+endif()
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "systemd")
 # onboard.toml is the field configuration: an upgrade must not overwrite what the integrator set.
 configure_file(debian/conffiles "${CMAKE_CURRENT_BINARY_DIR}/debian/conffiles" COPYONLY)
