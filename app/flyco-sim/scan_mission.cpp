@@ -226,6 +226,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   // wall under the upper storey's unseen 0.8 m overhang and touched it.
   mapping::UnseenObstacles unseen({.lower_fov_deg = float(-lidar_band.min_deg), .upper_fov_deg = float(lidar_band.max_deg)});
   const bool blind_ceiling = lidar_band.max_deg < 20.0;
+  ScanReport::UnseenTally unseen_tally;  // mapping thread's; read for the report once it has stopped
   stack.local_flight()->set_after_export([&](topics::ClearanceGrid& grid, const Eigen::Vector3f& drone) {
     unseen.begin(grid);
     if (const auto p = scan.prediction(); p != nullptr) {
@@ -244,6 +245,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
         unseen.add_blind_floor(drone, widened(1.0F), predicted.max().z() + 1.0F, grid);
     }
     unseen.lower(grid);
+    unseen_tally.add(unseen.last().predicted_seeds, unseen.last().floor_seeds, unseen.last().ceiling_seeds);
   });
   runner.attach(
       *stack.local_flight(), [&stack] { return stack.packets(); }, [&stack] { return stack.perception()->camera_frames(); });
@@ -412,6 +414,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   const double flight_s = runner.landed_time().count() > 0 ? platform::to_seconds(runner.landed_time() - runner.take_off_time()) : platform::to_seconds(end);
   const bool success = landed && flight_s <= 1500.0 && !(min_clearance < 0.55);  // the paper's success, the contact radius
   ScanReport r;
+  r.unseen = unseen_tally;
   r.scene = scene.name;
   r.seed = opt.seed;
   r.method = opt.method_name();

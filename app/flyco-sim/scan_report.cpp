@@ -106,7 +106,10 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
          << ", \"ring_drops\": " << stack.mapping_drops()
          // The local planner's grid: export plus the unseen obstacles, on the mapping thread.
          << ", \"clearance_export_max_ms\": " << (stack.local_flight() != nullptr ? 1e-6 * double(stack.local_flight()->export_cpu_max_ns()) : 0.0)
-         << ", \"thread\": " << mapping_thread_json(stack) << "},\n"
+         << ", \"thread\": " << mapping_thread_json(stack) << ", \"unseen_obstacles\": {\"exports\": " << r.unseen.exports
+         << ", \"with_ceiling\": " << r.unseen.with_ceiling << ", \"ceiling_seeds_max\": " << r.unseen.ceiling_seeds_max
+         << ", \"with_floor\": " << r.unseen.with_floor << ", \"floor_seeds_max\": " << r.unseen.floor_seeds_max
+         << ", \"predicted_seeds_max\": " << r.unseen.predicted_seeds_max << "}},\n"
          << "  \"lidar\": {\"packets\": " << lidar.packets << ", \"lost\": " << lidar.lost << ", \"crc_errors\": " << lidar.crc_errors
          << ", \"malformed\": " << lidar.malformed << "},\n"
          << "  \"events\": [\n";

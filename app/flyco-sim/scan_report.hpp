@@ -2,6 +2,7 @@
 #pragma once
 // The scan mission's report: report.json (every figure, the stages' counters, the mission's
 // events) and report.md (the summary a person reads first, with the plots).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -39,6 +40,20 @@ struct ScanReport {
   double min_clearance = 0, battery = 0;
   std::vector<std::string> delivery_problems;
   RouteRecord::LeadCounts leads;  // what became of each route's first viewpoint by the next cycle
+  // The unseen obstacles over the clearance grid's exports: how often the blind ceiling (the
+  // inverted LiDAR's) and the blind floor stood in for what was never scanned, and how large.
+  struct UnseenTally {
+    std::uint64_t exports = 0, with_ceiling = 0, with_floor = 0;
+    std::size_t ceiling_seeds_max = 0, floor_seeds_max = 0, predicted_seeds_max = 0;
+    void add(std::size_t predicted, std::size_t floor, std::size_t ceiling) {
+      ++exports;
+      with_ceiling += ceiling > 0;
+      with_floor += floor > 0;
+      ceiling_seeds_max = std::max(ceiling_seeds_max, ceiling);
+      floor_seeds_max = std::max(floor_seeds_max, floor);
+      predicted_seeds_max = std::max(predicted_seeds_max, predicted);
+    }
+  } unseen;
 };
 
 constexpr double kClearanceSearch = 5.0;  // m
