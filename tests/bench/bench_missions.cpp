@@ -6,7 +6,7 @@
 //
 //   bench_missions [--setting quick|full] [--seeds N] [--scenes a,b] [--methods a,b] [--jobs N]
 //                  [--max-scan S] [--lidar-mount upright|inverted] [--out DIR] [--manifest FILE] [--resume]
-//                  [--flyco-sim BINARY] [--table-only]
+//                  [--flyco-sim BINARY] [--table-only] [--same-flights-as FNV1A[,FNV1A...]]
 //
 // Methods: ours, upper-bound (the true closed mesh as the prediction), two-stage (the Plan3D
 // paradigm: lawnmower, ground-truth pick, one offline coverage plan), explore-z1 / explore-z2 (the
@@ -21,6 +21,11 @@
 // the tree moves on). --table-only flies nothing: it rewrites the table, runs.csv and the plot
 // from the runs --resume would keep, for a table flown in pieces (one scene or method at a time
 // rewrites them with that piece alone).
+// --same-flights-as keeps, beside this build's runs, those the named builds flew with the same
+// arguments: for a build whose change cannot reach some methods' flights (a fix in one
+// baseline's code path), so that only the methods it touches are flown again. Check it first:
+// fly one kept run of each carried method again and compare the reports (equal but for the
+// timings). runs.csv names each run's build, and the table counts the runs of each.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -58,7 +63,8 @@ struct Run {
   bool ran = false, reused = false, success = false;
   double flight_s = NAN, completeness = NAN, wall_s = NAN;
   std::string result;
-  std::string cpu;  // the processor it was flown on (bench_run.json)
+  std::string cpu;    // the processor it was flown on (bench_run.json)
+  std::string build;  // the FNV-1a of the flyco-sim that flew it
 };
 
 struct Options {
@@ -72,6 +78,7 @@ struct Options {
   bool resume = false;
   bool table_only = false;  // write the outputs from the kept runs, fly none
   std::string flyco_sim = FLYCO_SIM_BINARY;
+  std::vector<std::string> same_flights_as;  // other builds whose kept runs count as this one's
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -118,6 +125,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.out = v;
     } else if (a == "--manifest") {
       o.manifest = v;
+    } else if (a == "--same-flights-as") {
+      o.same_flights_as = split(v);
     } else if (a == "--flyco-sim") {
       if (!fs::is_regular_file(v)) return std::fprintf(stderr, "bench_missions: --flyco-sim: no such file '%s'\n", v.c_str()), false;
       o.flyco_sim = v;
@@ -242,18 +251,22 @@ nlohmann::json run_stamp(const Run& r, const std::string& fingerprint) {
   return {{"flyco_sim_fnv1a", fingerprint}, {"args", args}};
 }
 
-// True when `r.out` holds a finished run of this build with these arguments; `cpu` gets the
-// processor it was flown on.
-bool already_flown(const Run& r, const std::string& fingerprint, std::string& cpu) {
+// True when `r.out` holds a finished run with these arguments by one of `builds` (this one,
+// then those of --same-flights-as); `cpu` gets the processor it was flown on, `build` the build.
+bool already_flown(const Run& r, const std::vector<std::string>& builds, std::string& cpu, std::string& build) {
   std::ifstream in(r.out / "bench_run.json");
   if (!in || !fs::exists(r.out / "report.json")) return false;
   try {
     nlohmann::json kept = nlohmann::json::parse(in);
     const std::string flown_on = kept.value("cpu", "unknown");
     kept.erase("cpu");  // where it was flown does not name the run, only the build and arguments do
-    if (kept != run_stamp(r, fingerprint)) return false;
-    cpu = flown_on;
-    return true;
+    for (const std::string& b : builds) {
+      if (kept != run_stamp(r, b)) continue;
+      cpu = flown_on;
+      build = b;
+      return true;
+    }
+    return false;
   } catch (const nlohmann::json::exception&) {
     return false;
   }
@@ -307,22 +320,26 @@ void write_outputs(const std::vector<Run>& runs, const std::vector<SceneEntry>& 
   std::size_t flown = 0;
   {
     std::ofstream csv(opt.out / "runs.csv.part");
-    csv << "scene,method,seed,result,success,flight_time_s,completeness,wall_s,cpu\n";
+    csv << "scene,method,seed,result,success,flight_time_s,completeness,wall_s,cpu,build\n";
     for (const Run& r : runs) {
       if (!r.ran) continue;
       ++flown;
       csv << r.scene << "," << r.method << "," << r.seed << "," << r.result << "," << (r.success ? 1 : 0) << "," << r.flight_s << ","
-          << r.completeness << "," << r.wall_s << "," << r.cpu << "\n";
+          << r.completeness << "," << r.wall_s << "," << r.cpu << "," << r.build << "\n";
     }
   }
   fs::rename(opt.out / "runs.csv.part", opt.out / "runs.csv");
-  std::map<std::string, int> runs_on;
+  std::map<std::string, int> runs_on, runs_by;
   for (const Run& r : runs)
-    if (r.ran) ++runs_on[r.cpu];
+    if (r.ran) ++runs_on[r.cpu], ++runs_by[r.build];
   std::ofstream md(opt.out / "table.md.part");
   md << "# Mission benchmark (" << opt.seeds << " seeds, scan limit " << opt.max_scan << " s, LiDAR "
      << (opt.lidar_mount.empty() ? std::string("as each scene mounts it") : opt.lidar_mount) << ")\n\n"
      << flown << " of " << runs.size() << " runs flown (flyco-sim build " << fingerprint << ", FNV-1a of the binary).";
+  for (const auto& [build, n] : runs_by)
+    if (build != fingerprint)
+      md << " " << n << (n == 1 ? " run was" : " runs were") << " flown by build " << build
+         << ", whose flights this build does not change (--same-flights-as).";
   if (!runs_on.empty()) {
     md << " Flown on";
     const char* sep = " ";
@@ -402,6 +419,8 @@ int main(int argc, char** argv) {
   }
   const std::string fingerprint = file_fingerprint(opt.flyco_sim);
   const std::string cpu = cpu_model();
+  std::vector<std::string> builds{fingerprint};
+  builds.insert(builds.end(), opt.same_flights_as.begin(), opt.same_flights_as.end());
   std::vector<Run> runs;
   for (int seed = 1; seed <= opt.seeds; ++seed)
     for (const SceneEntry& s : scenes)
@@ -412,7 +431,7 @@ int main(int argc, char** argv) {
         r.seed = seed;
         r.out = opt.out / s.name / m / ("seed-" + std::to_string(seed));
         r.args = sim_arguments(r, s, opt);
-        if (opt.resume && already_flown(r, fingerprint, r.cpu)) {
+        if (opt.resume && already_flown(r, builds, r.cpu, r.build)) {
           read_report(r);
           r.reused = r.ran;
         }
@@ -441,6 +460,7 @@ int main(int argc, char** argv) {
       Run flown = r;  // read outside the lock, published under it: write_outputs reads every run
       read_report(flown);
       flown.cpu = cpu;
+      flown.build = fingerprint;
       if (flown.ran) {
         nlohmann::json stamp = run_stamp(flown, fingerprint);
         stamp["cpu"] = cpu;
