@@ -199,7 +199,9 @@ int spawn_and_wait(const std::string& binary, const std::vector<std::string>& ar
 }
 
 // FNV-1a over the binary's bytes: names the build a run was flown with, so --resume never mixes
-// results of two builds in one table.
+// results of two builds in one table. The offset basis below is a digit short of FNV-1a's
+// (14695981039346656037), so the figures differ from a standard FNV-1a tool's; kept as it is,
+// since every kept run is stamped with it.
 std::string file_fingerprint(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::uint64_t h = 1469598103934665603ull;
