@@ -56,11 +56,15 @@ std::vector<std::string> words(const std::string& s) {
   return out;
 }
 
-const auto kService = read_key_values(kFlash + "systemd/flyco-onboard.service");
+// Read on first use, inside a test, so that a missing file fails that test.
+const std::map<std::string, std::string>& service() {
+  static const auto values = read_key_values(kFlash + "systemd/flyco-onboard.service");
+  return values;
+}
 
 TEST(FlashFiles, TheServiceStartsTheBinaryWithTheInstalledFieldConfigurationAndRealTimeOn) {
-  ASSERT_TRUE(kService.count("Service.ExecStart"));
-  std::vector<std::string> command = words(kService.at("Service.ExecStart"));
+  ASSERT_TRUE(service().count("Service.ExecStart"));
+  std::vector<std::string> command = words(service().at("Service.ExecStart"));
   ASSERT_FALSE(command.empty());
   EXPECT_EQ(command[0], "/usr/bin/flyco-onboard");  // flash/CMakeLists.txt: bin under /usr
   std::vector<const char*> argv;
@@ -81,19 +85,19 @@ TEST(FlashFiles, TheServiceGrantsWhatTheRuntimeAsksOfTheKernelAndNothingElse) {
     std::sort(v.begin(), v.end());
     return v;
   };
-  ASSERT_TRUE(kService.count("Service.AmbientCapabilities"));
-  ASSERT_TRUE(kService.count("Service.CapabilityBoundingSet"));
-  EXPECT_EQ(sorted(words(kService.at("Service.AmbientCapabilities"))), sorted(needed));
-  EXPECT_EQ(sorted(words(kService.at("Service.CapabilityBoundingSet"))), sorted(needed));
-  EXPECT_EQ(kService.at("Service.NoNewPrivileges"), "yes");
+  ASSERT_TRUE(service().count("Service.AmbientCapabilities"));
+  ASSERT_TRUE(service().count("Service.CapabilityBoundingSet"));
+  EXPECT_EQ(sorted(words(service().at("Service.AmbientCapabilities"))), sorted(needed));
+  EXPECT_EQ(sorted(words(service().at("Service.CapabilityBoundingSet"))), sorted(needed));
+  EXPECT_EQ(service().at("Service.NoNewPrivileges"), "yes");
   // mlockall(MCL_FUTURE) locks every later allocation: no limit, or a big map would fail.
-  EXPECT_EQ(kService.at("Service.LimitMEMLOCK"), "infinity");
+  EXPECT_EQ(service().at("Service.LimitMEMLOCK"), "infinity");
   int highest = 0;
   for (const auto& t : kThreadTable) highest = std::max(highest, t.priority);
-  EXPECT_GE(std::stoi(kService.at("Service.LimitRTPRIO")), highest)
+  EXPECT_GE(std::stoi(service().at("Service.LimitRTPRIO")), highest)
       << "a thread in kThreadTable asks for a SCHED_FIFO priority the service does not allow";
   // A stack that crashed in flight must not take the aircraft back by itself.
-  EXPECT_EQ(kService.at("Service.Restart"), "no");
+  EXPECT_EQ(service().at("Service.Restart"), "no");
 }
 
 TEST(FlashFiles, TheKernelLetsTheLidarSocketHaveTheBufferItsDriverAsksFor) {
@@ -109,7 +113,7 @@ TEST(FlashFiles, TheCanBusComesUpWhereAndAsFastAsTheGimbalDriverExpects) {
   EXPECT_FALSE(hal::socketcan::SocketCanConfig{}.fd);
   const std::string can_device =
       "sys-subsystem-net-devices-" + hal::socketcan::SocketCanConfig{}.interface + ".device";
-  EXPECT_NE(kService.at("Unit.After").find(can_device), std::string::npos)
+  EXPECT_NE(service().at("Unit.After").find(can_device), std::string::npos)
       << "the service must start after the gimbal's CAN interface exists";
 }
 
