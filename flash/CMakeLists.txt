@@ -35,11 +35,9 @@ else()
   set(CPACK_DEBIAN_PACKAGE_DEPENDS "libc6 (>= 2.35), libstdc++6 (>= 12)")
 endif()
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "systemd")
-# onboard.toml is the field configuration: an upgrade must not overwrite what the integrator set.
-configure_file(debian/conffiles "${CMAKE_CURRENT_BINARY_DIR}/debian/conffiles" COPYONLY)
-configure_file(debian/postinst "${CMAKE_CURRENT_BINARY_DIR}/debian/postinst" COPYONLY)
-configure_file(debian/prerm "${CMAKE_CURRENT_BINARY_DIR}/debian/prerm" COPYONLY)
+# onboard.toml is the field configuration (debian/conffiles): an upgrade must not overwrite what
+# the integrator set. postinst and prerm keep their executable bit from the tree.
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
-    "${CMAKE_CURRENT_BINARY_DIR}/debian/conffiles;${CMAKE_CURRENT_BINARY_DIR}/debian/postinst;${CMAKE_CURRENT_BINARY_DIR}/debian/prerm")
+    "${CMAKE_CURRENT_SOURCE_DIR}/debian/conffiles;${CMAKE_CURRENT_SOURCE_DIR}/debian/postinst;${CMAKE_CURRENT_SOURCE_DIR}/debian/prerm")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 include(CPack)

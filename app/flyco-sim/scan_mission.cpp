@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <optional>
 #include <thread>
 
 #include "flyco/delivery/image_recorder.hpp"
@@ -228,11 +227,6 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   mapping::UnseenObstacles unseen({.lower_fov_deg = float(-lidar_band.min_deg), .upper_fov_deg = float(lidar_band.max_deg)});
   const bool blind_ceiling = lidar_band.max_deg < 20.0;
   ScanReport::UnseenTally unseen_tally;  // mapping thread's; read for the report once it has stopped
-  // The exploration baselines have no prediction: the ceiling stands over their box instead
-  // (explore Z1, fire station seed 2, climbed the north wall under the upper storey's overhang
-  // and touched it at 626 s).
-  const std::optional<Eigen::AlignedBox3f> explored =
-      scan_config.exploration ? std::optional<Eigen::AlignedBox3f>(scan_config.exploration->box) : std::nullopt;
   stack.local_flight()->set_after_export([&](topics::ClearanceGrid& grid, const Eigen::Vector3f& drone) {
     unseen.begin(grid);
     if (const auto p = scan.prediction(); p != nullptr) {
@@ -249,8 +243,12 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
         unseen.add_blind_ceiling(drone, widened(2.0F), predicted.max().z() + 1.0F, grid);
       if (opt.blind_floor && !predicted.isEmpty())
         unseen.add_blind_floor(drone, widened(1.0F), predicted.max().z() + 1.0F, grid);
-    } else if (blind_ceiling && explored) {
-      unseen.add_blind_ceiling(drone, Eigen::AlignedBox2f(explored->min().head<2>(), explored->max().head<2>()), explored->max().z(), grid);
+    } else if (blind_ceiling && scan_config.exploration) {
+      // The exploration baselines have no prediction: the ceiling stands over their box instead
+      // (explore Z1, fire station seed 2, climbed the north wall under the upper storey's
+      // overhang and touched it at 626 s).
+      const Eigen::AlignedBox3f& box = scan_config.exploration->box;
+      unseen.add_blind_ceiling(drone, Eigen::AlignedBox2f(box.min().head<2>(), box.max().head<2>()), box.max().z(), grid);
     }
     unseen.lower(grid);
     unseen_tally.add(unseen.last().predicted_seeds, unseen.last().floor_seeds, unseen.last().ceiling_seeds);
