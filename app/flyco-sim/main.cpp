@@ -36,7 +36,7 @@ struct Options {
 const char* kUsage =
     "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--box X0,Y0,X1,Y1]\n"
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
-    "                 [--lidar-mount upright|inverted]\n"
+    "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
@@ -51,6 +51,7 @@ const char* kUsage =
     "  --synchronous         ablation: global planning runs serially on the local planner's thread\n"
     "  --blind-floor         safety variant: over the predicted structure, unseen space below the LiDAR's lower edge is an obstacle\n"
     "  --lidar-mount M       the Mid-360 upright on top (blind below -7 degrees) or inverted under the body (blind above +7); default: the scene's\n"
+    "  --new-surface-hold N[:M] surface is planned for once N successive predictions have it within M m (default 1: every prediction whole; M default 1)\n"
     "  --two-stage           baseline (Plan3D paradigm): lawnmower over the target's area, then one offline coverage plan\n"
     "  --explore z1|z2       baseline (Star-Searcher paradigm): frontier exploration of a box 5 m (z1) or 15 m (z2) around the target\n"
     "  --hover S             fly the systems check (take-off, S s hover with a gimbal sweep, landing)\n";
@@ -80,7 +81,7 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.two_stage = true;
     } else if (a == "--blind-floor") {
       o.mission.blind_floor = true;
-    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount") && i + 1 < argc) {
+    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount" || a == "--new-surface-hold") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;
       if (a == "--out") o.out = v;
@@ -111,6 +112,19 @@ bool parse(int argc, char** argv, Options& o) {
       }
       if (a == "--hover" && !number(a, v, 0, 3600, o.hover_seconds)) return false;
       if (a == "--max-time" && !number(a, v, 0, 100000, o.mission.max_time_s)) return false;
+      if (a == "--new-surface-hold") {
+        unsigned n = 0;
+        double m = o.mission.new_surface_tolerance_m;
+        char tail = 0;
+        const bool with_tolerance = v.find(':') != std::string::npos;
+        const int got = with_tolerance ? std::sscanf(v.c_str(), "%u:%lf%c", &n, &m, &tail) : std::sscanf(v.c_str(), "%u%c", &n, &tail);
+        if (got != (with_tolerance ? 2 : 1) || n < 1 || n > 100 || !(m > 0 && m < 100) || v[0] == '-') {
+          std::fprintf(stderr, "flyco-sim: --new-surface-hold: expected N (1 to 100 predictions) or N:M (M metres, above 0), got '%s'\n", v.c_str());
+          return false;
+        }
+        o.mission.new_surface_predictions = n;
+        o.mission.new_surface_tolerance_m = m;
+      }
       if (a == "--max-scan" && !number(a, v, 10, 36000, o.mission.mission.max_scan_s)) return false;
       if (a == "--seed") {
         char* end = nullptr;

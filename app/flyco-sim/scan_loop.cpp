@@ -40,7 +40,8 @@ ScanLoop::ScanLoop(ScanLoopConfig config, prediction::PredictionLink& link, perc
                 return builder_.build(in, out);
               }),
       stage_(config_.planner),
-      coverage_(config_.coverage) {
+      coverage_(config_.coverage),
+      hold_(config_.new_surface_hold) {
   if (config_.exploration) explorer_.emplace(*config_.exploration);
 }
 
@@ -111,6 +112,7 @@ void ScanLoop::take_prediction(const prediction::PublishedPrediction& p) {
   planning::thin_samples(targets_.points, kChangeSamples, change_samples_);
   const double change = double(planning::surface_change({&previous_samples_, &previous_bvh_}, {&change_samples_, &bvh_},
                                                         config_.planner.viewpoints.viewing_distance));
+  hold_.push(std::move(previous_bvh_));
   previous_bvh_ = bvh_;
   previous_samples_.swap(change_samples_);
   change_m_.store(change, std::memory_order_relaxed);
@@ -152,7 +154,8 @@ void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::Un
   record_coverage();
   planning::PlannerInput in;
   in.mesh = &mesh_;
-  in.observed = &coverage_;
+  hold_.set_seen(&coverage_);
+  in.observed = &hold_;
   in.obstacles = &obstacles_;
   in.drone = drone;
   in.route_end = route_end();

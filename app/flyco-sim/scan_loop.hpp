@@ -34,6 +34,7 @@
 #include "flyco/planning/clearance_grid_map.hpp"
 #include "flyco/planning/global_planning_stage.hpp"
 #include "flyco/planning/local_planner.hpp"
+#include "flyco/planning/new_surface_hold.hpp"
 #include "flyco/platform/triple_buffer.hpp"
 #include "flyco/prediction/geometric_predictor.hpp"
 #include "flyco/prediction/prediction_client.hpp"
@@ -72,6 +73,8 @@ struct ScanLoopConfig {
   planning::CameraCoverageConfig coverage;
   topics::ClearanceGridConfig obstacle_grid{0.3F, {134, 134, 50}};  // 40 x 40 x 15 m around the drone
   float target_spacing = 0;  // m, coverage targets on the predicted mesh; 0: the planner's
+  // Surface only the newest predictions have waits before it is planned for; off by default.
+  planning::NewSurfaceHoldConfig new_surface_hold{.tolerance = 1.0F, .predictions = 1};
   // m: no viewpoint this close to a place the local planner gave up on. Beyond the local
   // planner's own radius (1 m), so a new viewpoint is not left out there as well.
   float given_up_clearance = 1.5F;
@@ -165,6 +168,7 @@ class ScanLoop {
   planning::CoverageTargets targets_;
   planning::CoverageTargets completion_targets_;  // targets_ less the bottom along the ground
   planning::TriangleBvh previous_bvh_;             // the prediction before mesh_, for its movement
+  planning::NewSurfaceHold hold_;                  // the camera's record less what only the newest predictions have
   std::vector<Eigen::Vector3f> previous_samples_, change_samples_;
   std::vector<perception::SegmentedFrame> coverage_frames_;
   std::uint64_t prediction_id_ = 0, last_frame_ = 0;

@@ -30,6 +30,11 @@ struct ScanMissionOptions {
   bool consistency = true;      // false: consistency off (Algorithm 2's reuse, seeding, matching)
   bool viewpoints_fixed = true; // false: viewpoints as free waypoints in the local planner
   bool synchronous = false;     // true: global planning on the local planner's thread, serially
+  // Variant: surface is planned for once this many successive predictions have it within the
+  // tolerance (planning::NewSurfaceHoldConfig). 1, no hold, is what the benchmark flies: on the
+  // fire station a hold of 2 made seed 1 slower, not faster (issue 8's note, session 27).
+  std::size_t new_surface_predictions = 1;
+  double new_surface_tolerance_m = 1.0;
   // true: over the predicted structure, space below the LiDAR's lower edge that no scan saw
   // free is an obstacle (mapping::UnseenObstacles). Off by default: on the small scene it kept
   // the drone from every roof viewpoint below its height (see issue 8's notes).
