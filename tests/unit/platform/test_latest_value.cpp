@@ -69,7 +69,8 @@ TEST(LatestValue, ConcurrentReadersNeverSeeATornOrOlderValue) {
   constexpr std::uint64_t kWrites = 200'000;
   std::atomic<bool> done{false};
   std::atomic<std::uint64_t> reads{0};
-  auto reader = [&] {
+  std::atomic<int> readers_reading{0};  // readers that have read at least once
+  auto read_until_done = [&](bool& counted) {
     std::uint64_t last_seq = 0;
     std::uint64_t last_version = 0;
     while (!done.load(std::memory_order_acquire)) {
@@ -83,17 +84,33 @@ TEST(LatestValue, ConcurrentReadersNeverSeeATornOrOlderValue) {
       last_seq = p.seq;
       last_version = version;
       reads.fetch_add(1, std::memory_order_relaxed);
+      if (!counted) {
+        counted = true;
+        readers_reading.fetch_add(1, std::memory_order_release);
+      }
     }
+  };
+  auto reader = [&] {
+    bool counted = false;
+    read_until_done(counted);  // returns early on a failed assertion
+    if (!counted) readers_reading.fetch_add(1, std::memory_order_release);  // so the writer does not wait for it
   };
   std::vector<std::thread> readers;
   for (int i = 0; i < 3; ++i) readers.emplace_back(reader);
-  for (std::uint64_t s = 1; s <= kWrites; ++s) channel.publish(make_pose(s));
+  // The writer goes on past kWrites until every reader has read during the writes: on a loaded
+  // machine the readers were not scheduled before 200 000 writes were over, and read nothing.
+  std::uint64_t written = 0;
+  for (std::uint64_t s = 1; s <= kWrites || readers_reading.load(std::memory_order_acquire) < 3; ++s) {
+    channel.publish(make_pose(s));
+    written = s;
+    if (s >= kWrites) std::this_thread::yield();
+  }
   done = true;
   for (auto& r : readers) r.join();
   Pose final_value{};
   ASSERT_TRUE(channel.read(final_value));
-  EXPECT_EQ(final_value.seq, kWrites);
-  EXPECT_GT(reads.load(), 0U);
+  EXPECT_EQ(final_value.seq, written);
+  EXPECT_GE(reads.load(), 3U);
 }
 
 }  // namespace
