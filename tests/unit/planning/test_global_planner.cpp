@@ -15,24 +15,13 @@
 #include "flyco/planning/global_planning_stage.hpp"
 #include "flyco/planning/trajectory_cost.hpp"
 #include "route_consistency.hpp"
+#include "small_planner_config.hpp"
 #include "voxel_solids.hpp"
 
 namespace flyco::planning {
 namespace {
 
-GlobalPlannerConfig small_config() {
-  GlobalPlannerConfig c;
-  c.viewpoints.viewing_distance = 3.0F;
-  c.camera.max_range = 6.0F;
-  c.route.group_radius = 5.0F;
-  c.target_spacing = 0.8F;
-  // The route's searches stop at a kick count or a 20 ms clock, whichever comes first. Under a
-  // sanitizer the clock comes first and the route (and what consistency keeps of it) then
-  // depends on the machine's speed; with the clock out of reach every run searches the same.
-  for (AtspOptions* search : {&c.route.group_order, &c.route.within_group, &c.route.refine})
-    search->time_limit = std::chrono::seconds(60);
-  return c;
-}
+GlobalPlannerConfig small_config() { return test::small_planner_config(); }
 
 PlannerInput input_for(const SurfaceMesh& mesh) {
   PlannerInput in;

@@ -4,10 +4,11 @@
 // for the part both predictions share.
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <algorithm>
 
 #include "flyco/planning/global_planner.hpp"
 #include "flyco/planning/new_surface_hold.hpp"
+#include "small_planner_config.hpp"
 #include "voxel_solids.hpp"
 
 namespace flyco::planning {
@@ -73,17 +74,6 @@ TEST(NewSurfaceHold, WhatTheCameraSawStaysObserved) {
   EXPECT_FALSE(hold.observed({2, 0, 3}, {0, -1, 0}));  // neither
 }
 
-GlobalPlannerConfig small_config() {
-  GlobalPlannerConfig c;
-  c.viewpoints.viewing_distance = 3.0F;
-  c.camera.max_range = 6.0F;
-  c.route.group_radius = 5.0F;
-  c.target_spacing = 0.8F;
-  for (AtspOptions* search : {&c.route.group_order, &c.route.within_group, &c.route.refine})
-    search->time_limit = std::chrono::seconds(60);
-  return c;
-}
-
 float farthest_x(const GlobalPlan& plan) {
   float x = -1e9F;
   for (const Viewpoint& vp : plan.viewpoints) x = std::max(x, vp.position.x());
@@ -100,15 +90,15 @@ TEST(NewSurfaceHold, ThePlannerPlansForTheSecondCubeOnlyOnceTwoPredictionsHaveIt
 
   hold.push(bvh_of(one_cube()));  // the second cube is new in this prediction
   GlobalPlan held_plan;
-  ASSERT_TRUE(GlobalPlanner(small_config()).plan(in, held_plan).is_ok());
+  ASSERT_TRUE(GlobalPlanner(test::small_planner_config()).plan(in, held_plan).is_ok());
   ASSERT_FALSE(held_plan.viewpoints.empty());
   // Only the first cube's surface is planned for: every viewpoint sees it from within the
   // viewing distance, none is placed for the far cube (which starts at x = 12).
-  EXPECT_LT(farthest_x(held_plan), 4 + small_config().viewpoints.viewing_distance + 0.5F);
+  EXPECT_LT(farthest_x(held_plan), 4 + test::small_planner_config().viewpoints.viewing_distance + 0.5F);
 
   hold.push(bvh_of(newest));  // the next prediction kept it
   GlobalPlan plan;
-  ASSERT_TRUE(GlobalPlanner(small_config()).plan(in, plan).is_ok());
+  ASSERT_TRUE(GlobalPlanner(test::small_planner_config()).plan(in, plan).is_ok());
   EXPECT_GT(farthest_x(plan), 12.0F);
   EXPECT_GT(plan.stats.targets, held_plan.stats.targets + held_plan.stats.targets / 2);
 }
