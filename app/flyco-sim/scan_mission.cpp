@@ -40,6 +40,10 @@ namespace fs = std::filesystem;
 constexpr double kReturnHeight = 6.0;
 // The ground station's time per prediction, the middle of the paper's 562-689 ms.
 constexpr platform::Nanos kGroundPredictionTime = 600ms;
+// The global planner's time per cycle on the drone computer, the paper's for the red-brick
+// building (its real-world computation table: 309 ms; 235-458 ms over its four missions). Only
+// the synchronous ablation waits for it (see there).
+constexpr platform::Nanos kGlobalPlanningTime = 309ms;
 // Longer than any kick-bounded search takes: the bound that never ends one.
 constexpr std::chrono::nanoseconds kUnboundedAtspTime = std::chrono::seconds(10);
 
@@ -289,12 +293,17 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   };
   if (opt.synchronous) {
     // The paper's ablation of the asynchronous framework: the local planner waits for each
-    // global cycle (run on its thread, once a second) before it plans again.
+    // global cycle (run on its thread, once a second) before it plans again. Lockstep charges
+    // each cycle a fixed 50 us whatever it computed, so the wait is the Orin's planning time,
+    // slept on the lockstep clock: the trajectory in use is not replanned for that long, which
+    // is what the paper's serial scheme costs (its response latency rose from ~30 ms to
+    // 200-300 ms). Without it, this ablation flew as the asynchronous stack did.
     platform::Nanos next_global{0};
     stack.set_before_local_cycle([&, next_global](platform::Nanos now) mutable {
       if (now < next_global) return;
       next_global = now + 1s;
       global_cycle(now);
+      stack.clock().sleep_until(now + kGlobalPlanningTime);
     });
   } else {
     stack.add_loop("global", 1s, 1s, global_cycle);
