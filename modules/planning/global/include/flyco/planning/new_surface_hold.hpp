@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// Surface that only the newest prediction has is not planned for until the next one has it too.
+// Surface that only the newest predictions have is not planned for until `predictions` successive
+// ones have it.
 //
 // Why it was built: on the fire station the predictor's surface flips from one second to the
 // next between two shapes (about 11 k and 14-19 k triangles; false rises over the roof, halls
@@ -35,8 +36,7 @@ struct NewSurfaceHoldConfig {
   // the size of what a flip adds (metres). Zero: nothing is held.
   float tolerance = 1.0F;
   // How many successive predictions, the newest among them, must have a surface before it is
-  // planned for (1: none is held). On the fire station a flip's large state often lasts two
-  // predictions, and a hold of two let those through.
+  // planned for (1: none is held).
   std::size_t predictions = 2;
 };
 
