@@ -112,7 +112,7 @@ void ScanLoop::take_prediction(const prediction::PublishedPrediction& p) {
   planning::thin_samples(targets_.points, kChangeSamples, change_samples_);
   const double change = double(planning::surface_change({&previous_samples_, &previous_bvh_}, {&change_samples_, &bvh_},
                                                         config_.planner.viewpoints.viewing_distance));
-  hold_.push(std::move(previous_bvh_));
+  hold_.push(previous_bvh_);
   previous_bvh_ = bvh_;
   previous_samples_.swap(change_samples_);
   change_m_.store(change, std::memory_order_relaxed);

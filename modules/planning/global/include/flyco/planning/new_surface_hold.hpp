@@ -45,12 +45,13 @@ class NewSurfaceHold final : public ObservedSurface {
   explicit NewSurfaceHold(NewSurfaceHoldConfig config = {}) : config_(config) {}
 
   // A new prediction replaces the newest: `before_it` is the surface that was newest until
-  // now, kept (the oldest dropped) as one of the predictions the next targets are checked
-  // against. Allocates: the prediction's rate (about 1 Hz) on the global thread.
-  void push(TriangleBvh before_it) {
+  // now, copied (the oldest dropped) as one of the predictions the next targets are checked
+  // against. Off (predictions 1), nothing is copied. Allocates: the prediction's rate (about
+  // 1 Hz) on the global thread.
+  void push(const TriangleBvh& before_it) {
     if (config_.predictions <= 1 || before_it.empty()) return;
     if (earlier_.size() + 1 >= config_.predictions) earlier_.erase(earlier_.begin());
-    earlier_.push_back(std::move(before_it));
+    earlier_.push_back(before_it);
   }
   void reset() { earlier_.clear(); }
   // What the camera saw (may be null; it must outlive the cycles that read this).
