@@ -180,6 +180,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   scan_config.onboard_predictor = predictor_config;
   scan_config.planner.camera = planner_camera(scene.camera, scan_config.planner.camera);
   scan_config.planner.consistency = opt.consistency;
+  scan_config.coverage.planner_reach = opt.observed_reach_cells;
   scan_config.new_surface_hold.predictions = opt.new_surface_predictions;
   scan_config.new_surface_hold.tolerance = float(opt.new_surface_tolerance_m);
   scan_config.route_end = Eigen::Vector3f(0.0F, 0.0F, float(kReturnHeight));  // the runner's way home ends there

@@ -35,6 +35,9 @@ struct ScanMissionOptions {
   // fire station a hold of 2 made seed 1 slower, not faster (issue 8's note, session 27).
   std::size_t new_surface_predictions = 1;
   double new_surface_tolerance_m = 1.0;
+  // Variant: cells either side within which what the camera saw counts as observed for the
+  // planner (planning::CameraCoverageConfig::planner_reach); 1 is what the benchmark flies.
+  int observed_reach_cells = 1;
   // true: over the predicted structure, space below the LiDAR's lower edge that no scan saw
   // free is an obstacle (mapping::UnseenObstacles). Off by default: on the small scene it kept
   // the drone from every roof viewpoint below its height (see issue 8's notes).

@@ -145,13 +145,8 @@ TEST(CameraCoverageRecord, MarksCountForTheNextPredictionsTargetsNearby) {
   EXPECT_EQ(front_seen, front);
 }
 
-TEST(CameraCoverageRecord, CompletionCountsATargetOnlyOnceTwoViewsHaveSeenIt) {
-  // The paper's completeness counts a cell seen by two images; the planner plans for what no
-  // image has seen. One view of the front face satisfies the planner, not the completion measure.
-  const SurfaceMesh box = test::box_block(4, 4, 4);
-  TriangleBvh bvh;
-  bvh.build(box);
-  const CoverageTargets all = sample_surface(box, 0.5F);
+// The targets facing -x (a box's front face as the cameras here see it).
+CoverageTargets front_face_of(const CoverageTargets& all) {
   CoverageTargets front;
   for (std::size_t i = 0; i < all.points.size(); ++i) {
     if (all.normals[i].x() > -0.9F) continue;
@@ -159,6 +154,43 @@ TEST(CameraCoverageRecord, CompletionCountsATargetOnlyOnceTwoViewsHaveSeenIt) {
     front.normals.push_back(all.normals[i]);
     front.areas.push_back(all.areas[i]);
   }
+  return front;
+}
+
+TEST(CameraCoverageRecord, ThePlannersReachWidensObservedAndLeavesTheCompletionMeasure) {
+  // A prediction that moves the front face 0.8 m back (two cells of 0.35 m): the marks of the
+  // old face reach its targets only with planner_reach = 2; the completion measure still looks
+  // one cell either side, so it does not count them.
+  SurfaceMesh moved = test::box_block(4, 4, 4);
+  TriangleBvh seen_bvh;
+  seen_bvh.build(moved);
+  const CoverageTargets seen_targets = sample_surface(moved, 0.5F);
+  for (auto& v : moved.vertices)
+    if (v.x() < 0) v.x() += 0.8F;  // the front face at x = -1.2
+  const CoverageTargets front = front_face_of(sample_surface(moved, 0.5F));
+  ASSERT_FALSE(front.points.empty());
+  CameraCoverageConfig one_view;
+  one_view.completion_views = 1;
+  CameraCoverageConfig wide = one_view;
+  wide.planner_reach = 2;
+  CameraCoverageRecord near_only(one_view), reaching(wide);
+  ASSERT_GT(near_only.add_view(looking_along_x({-7.0, 0.0, 2.0}), seen_targets, seen_bvh), 0U);
+  ASSERT_GT(reaching.add_view(looking_along_x({-7.0, 0.0, 2.0}), seen_targets, seen_bvh), 0U);
+  for (std::size_t i = 0; i < front.points.size(); ++i) {
+    EXPECT_FALSE(near_only.observed(front.points[i], front.normals[i])) << front.points[i].transpose();
+    EXPECT_TRUE(reaching.observed(front.points[i], front.normals[i])) << front.points[i].transpose();
+    EXPECT_EQ(reaching.views_of(front.points[i], front.normals[i]), 0) << front.points[i].transpose();
+  }
+  EXPECT_DOUBLE_EQ(reaching.covered_share(front), 0.0);
+}
+
+TEST(CameraCoverageRecord, CompletionCountsATargetOnlyOnceTwoViewsHaveSeenIt) {
+  // The paper's completeness counts a cell seen by two images; the planner plans for what no
+  // image has seen. One view of the front face satisfies the planner, not the completion measure.
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  TriangleBvh bvh;
+  bvh.build(box);
+  const CoverageTargets front = front_face_of(sample_surface(box, 0.5F));
   ASSERT_FALSE(front.points.empty());
   CameraCoverageRecord record;
   record.add_view(looking_along_x({-7.0, 0.0, 2.0}), front, bvh);

@@ -49,7 +49,7 @@ int CameraCoverageRecord::views_of(const Eigen::Vector3f& p, const Eigen::Vector
 
 bool CameraCoverageRecord::observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {
   bool any = false;
-  cells_.visit_near(p, normal, cos_max_incidence(), [&](const Mark&) { return any = true; });
+  cells_.visit_near(p, normal, cos_max_incidence(), [&](const Mark&) { return any = true; }, c_.planner_reach);
   return any;
 }
 

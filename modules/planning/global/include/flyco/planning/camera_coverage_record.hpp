@@ -36,6 +36,15 @@ struct CameraCoverageConfig {
   float max_range = 8.0F;           // m (the planner's camera range)
   float max_incidence_deg = kPlannedIncidenceDeg;  // between the surface normal and the ray to the camera
   int completion_views = 2;         // views a target needs to count in covered_share
+  // Cells either side of a target's own within which a mark makes it observed for the planner
+  // (observed()); the completion measure always looks one cell either side. A variant
+  // (flyco-sim --observed-reach): a prediction that moves a seen wall 0.5-1 m leaves it outside
+  // one cell's reach, so it reads unseen and is planned for again. With 2, fire station seeds
+  // 1-3 gave 451.2 s / 99.5 %, a return on a planner failure at 75.5 %, and 446.3 s / 96.6 %,
+  // against 427.5 s / 97.0 %, 513.0 s / 99.2 % and 477.3 s / 99.2 % with 1 (issue 8, session 28).
+  // Seeds 2 and 3 with 1 were flown on an AVX2 machine, the rest on AVX-512, where seed 3 with 1
+  // gives 557.6 s / 97.7 %: to be flown again on one machine before it is judged.
+  int planner_reach = 1;
 };
 
 class CameraCoverageRecord final : public ObservedSurface {

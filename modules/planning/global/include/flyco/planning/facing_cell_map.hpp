@@ -19,16 +19,16 @@ class FacingCellMap {
   // The value of the cell and facing `p` with `normal` falls in (value-initialised when new).
   Value& at(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) { return cells_[key(cell_of(p), facing_of(normal))]; }
 
-  // Calls visit(value) for each value in the 27 cells round `p` whose facing is within
-  // acos(cos_max) of `normal`, until it returns true.
+  // Calls visit(value) for each value in the cells within `reach` cells of `p`'s on every axis
+  // (the 27 round it for 1) whose facing is within acos(cos_max) of `normal`, until it returns true.
   template <typename Visit>
-  void visit_near(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, float cos_max, Visit&& visit) const {
+  void visit_near(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, float cos_max, Visit&& visit, int reach = 1) const {
     const Eigen::Vector3i c = cell_of(p);
     for (int f = 0; f < 6; ++f) {
       if (facing_direction(f).dot(normal) < cos_max) continue;
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
+      for (int dz = -reach; dz <= reach; ++dz)
+        for (int dy = -reach; dy <= reach; ++dy)
+          for (int dx = -reach; dx <= reach; ++dx) {
             const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz), f));
             if (it != cells_.end() && visit(it->second)) return;
           }
