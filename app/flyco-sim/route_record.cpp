@@ -24,6 +24,8 @@ void RouteRecord::add(platform::Nanos now, const planning::GlobalPlan& plan, con
   c.coverable_targets = std::uint32_t(plan.stats.coverable);
   c.missed_targets = std::uint32_t(plan.stats.missed);
   c.written_off_cells = std::uint32_t(plan.stats.written_off_cells);
+  c.legs_over_mesh = std::uint32_t(plan.route.legs_over_mesh);
+  c.legs_through_mesh = std::uint32_t(plan.route.legs_through_mesh);
   c.drone = drone;
   if (!plan.route.order.empty()) c.first_viewpoint = plan.viewpoints[plan.route.order.front()].position;
   c.route_time_s = float(plan.route.flight_time);
@@ -50,7 +52,7 @@ RouteRecord::LeadCounts RouteRecord::lead_counts() const {
 platform::Status RouteRecord::write_csv(const std::filesystem::path& file) const {
   std::ofstream out(file);
   out << "t_s,viewpoints,reused,groups,matched,drone_x,drone_y,drone_z,first_viewpoint_x,first_viewpoint_y,first_viewpoint_z,"
-         "route_time_s,previous_first_at,lead,surface_targets,open_targets,coverable_targets,missed_targets,written_off_cells\n";
+         "route_time_s,previous_first_at,lead,surface_targets,open_targets,coverable_targets,missed_targets,written_off_cells,legs_over_mesh,legs_through_mesh\n";
   for (const Cycle& c : cycles_) {
     out << c.t_s << ',' << c.viewpoints << ',' << c.reused << ',' << c.groups << ',' << c.matched << ',' << c.drone.x() << ','
         << c.drone.y() << ',' << c.drone.z() << ',';
@@ -59,7 +61,8 @@ platform::Status RouteRecord::write_csv(const std::filesystem::path& file) const
     else
       out << ",,";
     out << ',' << c.route_time_s << ',' << c.previous_first_at << ',' << planning::to_string(c.lead) << ',' << c.surface_targets << ','
-        << c.open_targets << ',' << c.coverable_targets << ',' << c.missed_targets << ',' << c.written_off_cells << '\n';
+        << c.open_targets << ',' << c.coverable_targets << ',' << c.missed_targets << ',' << c.written_off_cells << ',' << c.legs_over_mesh << ','
+        << c.legs_through_mesh << '\n';
   }
   out.close();
   if (!out) return platform::Status::error("routes record: cannot write " + file.string());

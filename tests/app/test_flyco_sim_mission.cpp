@@ -88,14 +88,16 @@ TEST(FlycoSimMission, FliesTheSmallSceneLandsAndDelivers) {
   std::istringstream routes(read(out / "routes.csv"));
   std::string header, row;
   std::getline(routes, header);
-  EXPECT_NE(header.find(",lead,surface_targets,open_targets,coverable_targets,missed_targets,written_off_cells"), std::string::npos)
+  EXPECT_NE(header.find(",lead,surface_targets,open_targets,coverable_targets,missed_targets,written_off_cells,legs_over_mesh,"
+                        "legs_through_mesh"),
+            std::string::npos)
       << header;
   std::size_t cycles = 0;
   while (std::getline(routes, row)) {
     std::vector<double> column;
     std::istringstream fields(row);
     for (std::string f; std::getline(fields, f, ',');) column.push_back(f.empty() ? -1.0 : std::atof(f.c_str()));
-    ASSERT_EQ(column.size(), 19U) << row;
+    ASSERT_EQ(column.size(), 21U) << row;
     EXPECT_GT(column[14], 0) << row;
     EXPECT_LE(column[15], column[14]) << row;
     EXPECT_LE(column[16], column[15]) << row;

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // The route's way home: with an end given, the route is ordered for its own time plus the leg
-// from its last viewpoint to that end, so a viewpoint on the way home is left for last.
+// from its last viewpoint to that end, so a viewpoint on the way home is left for last. And the
+// way over the mesh where the roadmap knows no way round it.
 #include <gtest/gtest.h>
 
 #include "flyco/planning/route_planning.hpp"
+#include "voxel_solids.hpp"
 
 namespace flyco::planning {
 namespace {
@@ -66,6 +68,55 @@ TEST(RoutePlanning, TheRefinedOrderHeadsForTheEndToo) {
   std::vector<std::uint32_t> free_end{0, 1, 2, 3};
   ASSERT_TRUE(refine_order(s.drone, s.viewpoints, 0, s.bvh, options, nullptr, free_end).is_ok());
   EXPECT_EQ(free_end.front(), 3U);
+}
+
+// The drone at one side of a building and the only viewpoint at the other: no viewpoint sees
+// both, so the roadmap has no way round, and the leg is flown over the roof (2 m above it)
+// instead of through the building.
+TEST(RoutePlanning, ALegTheRoadmapCannotRouteRoundGoesOverTheMesh) {
+  const SurfaceMesh building = test::box_block(4, 4, 4);  // x, y in [-2, 2], z in [0, 4]
+  TriangleBvh bvh;
+  bvh.build(building);
+  Viewpoint drone, beyond;
+  drone.position = Eigen::Vector3f(-6, 0, 2);
+  beyond.position = Eigen::Vector3f(6, 0, 2);
+  ASSERT_TRUE(bvh.segment_blocked(drone.position, beyond.position));
+  const RouteOptions options;
+  GlobalRoute route;
+  ASSERT_TRUE(plan_route(drone, {beyond}, {{{0U}, beyond.position}}, {}, -1, bvh, options, nullptr, nullptr, route).is_ok());
+  EXPECT_EQ(route.legs_over_mesh, 1U);
+  EXPECT_EQ(route.legs_through_mesh, 0U);
+  ASSERT_EQ(route.path.size(), 3U) << "up, across, down onto the viewpoint";
+  EXPECT_EQ(route.path[0].viewpoint, -1);
+  EXPECT_EQ(route.path[1].viewpoint, -1);
+  EXPECT_EQ(route.path[2].viewpoint, 0);
+  EXPECT_NEAR(route.path[0].pose.position.z(), 4.0F + options.over_mesh_clearance, 1e-4F);
+  Eigen::Vector3f at = drone.position;
+  for (const RouteWaypoint& w : route.path) {
+    EXPECT_FALSE(bvh.segment_blocked(at, w.pose.position)) << at.transpose() << " -> " << w.pose.position.transpose();
+    at = w.pose.position;
+  }
+  EXPECT_NEAR(route.length, 4.0 + 12.0 + 4.0, 1e-3);
+}
+
+// Under an overhang the way up is blocked too: the leg stays as it is, counted.
+TEST(RoutePlanning, UnderAnOverhangTheLegThroughTheMeshIsCounted) {
+  SurfaceMesh scene = test::box_block(4, 4, 4);
+  SurfaceMesh roof = test::box_block(20, 4, 1);  // over both ends, 6-7 m up
+  for (auto& v : roof.vertices) v.z() += 6.0F;
+  const auto offset = std::uint32_t(scene.vertices.size());
+  scene.vertices.insert(scene.vertices.end(), roof.vertices.begin(), roof.vertices.end());
+  for (auto t : roof.triangles) scene.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  TriangleBvh bvh;
+  bvh.build(scene);
+  Viewpoint drone, beyond;
+  drone.position = Eigen::Vector3f(-6, 0, 2);
+  beyond.position = Eigen::Vector3f(6, 0, 2);
+  GlobalRoute route;
+  ASSERT_TRUE(plan_route(drone, {beyond}, {{{0U}, beyond.position}}, {}, -1, bvh, RouteOptions{}, nullptr, nullptr, route).is_ok());
+  EXPECT_EQ(route.legs_over_mesh, 0U);
+  EXPECT_EQ(route.legs_through_mesh, 1U);
+  EXPECT_EQ(route.path.size(), 1U);
 }
 
 }  // namespace

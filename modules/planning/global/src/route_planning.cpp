@@ -138,6 +138,24 @@ AtspProblem open_path(std::size_t stops, long start, const Eigen::Vector3f* end,
   return p;
 }
 
+// The way over the mesh for a blocked leg the roadmap knows no way round: straight up to
+// over_mesh_clearance above the mesh's top, across, and down onto b. Without it the leg went
+// through the predicted building, and the local planner, whose map window is 15 m tall and
+// whose search keeps within 3 m of the leg's box, held the drone at the near wall (fire station,
+// synchronous seed 2: the lead 27 m away on the far side, over an 11.4 m roof). Only the path
+// takes it: the order still counts such a leg at 3x its direct time, as before (with the way
+// over as its cost, seed 3 flew 574.2 s against 535.4 s). False when a part of that way is
+// blocked too (an overhang above a or b).
+bool way_over_the_top(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const TriangleBvh& bvh, const RouteOptions& options,
+                      Eigen::Vector3f& climb, Eigen::Vector3f& descend) {
+  const Eigen::AlignedBox3f box = bvh.bounds();
+  if (box.isEmpty()) return false;
+  const float top = box.max().z() + options.over_mesh_clearance;
+  climb = Eigen::Vector3f(a.x(), a.y(), std::max(a.z(), top));
+  descend = Eigen::Vector3f(b.x(), b.y(), std::max(b.z(), top));
+  return !bvh.segment_blocked(a, climb) && !bvh.segment_blocked(climb, descend) && !bvh.segment_blocked(descend, b);
+}
+
 }  // namespace
 
 platform::Status refine_order(const Viewpoint& drone, const std::vector<Viewpoint>& viewpoints, std::size_t keep,
@@ -410,17 +428,27 @@ platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>
   for (std::uint32_t g : fixed_prefix) fixed_count += out.groups[g].members.size();
   if (auto status = refine_order(drone, viewpoints, fixed_count, bvh, options, end, out.order); !status.is_ok()) return status;
 
-  // The path: straight legs, or the roadmap's detour where the straight leg crosses the mesh.
+  // The path: straight legs, or where the straight leg crosses the mesh the roadmap's detour, or
+  // the way over the mesh.
   std::uint32_t at = drone_node;
   for (std::uint32_t v : out.order) {
     if (bvh.segment_blocked(nodes[at].position, nodes[v].position)) {
-      const auto detour = roadmap.path(at, v, nullptr);
-      for (std::size_t k = 1; k + 1 < detour.size(); ++k) {
+      const auto waypoint = [&](const Eigen::Vector3f& p) {
         RouteWaypoint w;
-        w.pose = nodes[detour[k]];
-        w.pose.pitch = viewpoints[v].pitch;  // the gimbal turns towards the next view on the way
-        w.pose.yaw = viewpoints[v].yaw;
+        w.pose = viewpoints[v];  // the gimbal turns towards the next view on the way
+        w.pose.position = p;
         out.path.push_back(w);
+      };
+      const auto detour = roadmap.path(at, v, nullptr);
+      Eigen::Vector3f climb, descend;
+      if (!detour.empty()) {
+        for (std::size_t k = 1; k + 1 < detour.size(); ++k) waypoint(nodes[detour[k]].position);
+      } else if (way_over_the_top(nodes[at].position, nodes[v].position, bvh, options, climb, descend)) {
+        waypoint(climb);
+        waypoint(descend);
+        ++out.legs_over_mesh;
+      } else {
+        ++out.legs_through_mesh;
       }
     }
     out.path.push_back({viewpoints[v], long(v)});

@@ -29,6 +29,9 @@ struct RouteOptions {
   float yaw_rate = float(20.0 * M_PI / 180.0);  // rad/s, the gimbal's heading rate limit
   float pitch_rate = float(20.0 * M_PI / 180.0);  // rad/s
   float roadmap_radius = 16.0F;  // m, longest roadmap edge between mutually visible viewpoints
+  // m above the mesh's top for the way over it (where the roadmap knows no way round): the
+  // viewpoints' safe distance (1 m) and the local planner's clearance (0.85 m) with room.
+  float over_mesh_clearance = 2.0F;
   std::size_t lloyd_iterations = 4;
   // Both levels are small (tens of nodes): a bound on kicks ends the search long before the
   // solver's default 20 ms, at no loss measured on the office building (see bench_global_planner).
@@ -66,6 +69,9 @@ struct GlobalRoute {
   std::vector<RouteWaypoint> path;            // from the drone: viewpoints and waypoints between
   double flight_time = 0;                     // s, by the cost model, from the drone
   double length = 0;                          // m, along `path` from the drone
+  // Legs of `path` the roadmap knows no way round: flown over the mesh's top, or, where that is
+  // blocked too, straight through it (the local planner is left to find a way).
+  std::size_t legs_over_mesh = 0, legs_through_mesh = 0;
 };
 
 // A skeleton of the mesh from its inliers: their minimum spanning tree over edges that stay

@@ -10,6 +10,7 @@
 // the centroids, leaves of up to four triangles; built once per planning cycle, read-only after,
 // so queries are safe from several threads.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <vector>
 
@@ -35,6 +36,10 @@ class TriangleBvh {
   void build(const SurfaceMesh& mesh);
 
   bool empty() const { return nodes_.empty(); }
+  // The box round every triangle (empty when there is none).
+  Eigen::AlignedBox3f bounds() const {
+    return nodes_.empty() ? Eigen::AlignedBox3f() : Eigen::AlignedBox3f(nodes_.front().lo, nodes_.front().hi);
+  }
   std::size_t triangle_count() const { return tri_index_.size(); }
 
   // How many triangles the open segment a -> b crosses (both faces count; the parity says
