@@ -11,6 +11,7 @@ flyco_library(planning_global
     global/src/viewpoint_generation.cpp
     global/src/viewpoint_selection.cpp
     global/src/route_planning.cpp
+    global/src/route_roadmap.cpp
     global/src/global_planner.cpp
     global/src/global_planning_stage.cpp
     global/src/camera_coverage_record.cpp

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "flyco/planning/route_planning.hpp"
 
+#include "route_roadmap.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -63,65 +65,6 @@ bool acceptable(const ViewpointGroup& g, const std::vector<Viewpoint>& vps, cons
   return true;
 }
 
-// Shortest paths over the roadmap of mutually visible viewpoints (and the drone), built on the
-// first blocked leg that needs it.
-class Roadmap {
- public:
-  Roadmap(const std::vector<Viewpoint>& nodes, const TriangleBvh& bvh, float radius)
-      : nodes_(nodes), bvh_(bvh), radius_(radius) {}
-
-  // Node path from a to b (both included), empty when they are not connected.
-  std::vector<std::uint32_t> path(std::uint32_t a, std::uint32_t b, double* length) {
-    build();
-    const std::size_t n = nodes_.size();
-    std::vector<double> dist(n, kInf);
-    std::vector<std::uint32_t> prev(n, std::uint32_t(n));
-    using Item = std::pair<double, std::uint32_t>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-    dist[a] = 0;
-    open.push({0, a});
-    while (!open.empty()) {
-      const auto [d, u] = open.top();
-      open.pop();
-      if (d > dist[u]) continue;
-      if (u == b) break;
-      for (const auto& [v, w] : adjacency_[u])
-        if (d + w < dist[v]) {
-          dist[v] = d + w;
-          prev[v] = u;
-          open.push({dist[v], v});
-        }
-    }
-    std::vector<std::uint32_t> out;
-    if (!std::isfinite(dist[b])) return out;
-    for (std::uint32_t v = b; v != a; v = prev[v]) out.push_back(v);
-    out.push_back(a);
-    std::reverse(out.begin(), out.end());
-    if (length != nullptr) *length = dist[b];
-    return out;
-  }
-
- private:
-  void build() {
-    if (built_) return;
-    built_ = true;
-    adjacency_.assign(nodes_.size(), {});
-    for (std::uint32_t i = 0; i < nodes_.size(); ++i)
-      for (std::uint32_t j = i + 1; j < nodes_.size(); ++j) {
-        const float d = (nodes_[i].position - nodes_[j].position).norm();
-        if (d > radius_ || bvh_.segment_blocked(nodes_[i].position, nodes_[j].position)) continue;
-        adjacency_[i].push_back({j, d});
-        adjacency_[j].push_back({i, d});
-      }
-  }
-
-  const std::vector<Viewpoint>& nodes_;
-  const TriangleBvh& bvh_;
-  float radius_;
-  bool built_ = false;
-  std::vector<std::vector<std::pair<std::uint32_t, double>>> adjacency_;
-};
-
 // An open path over `stops` nodes from `start`, costs still to fill between the stops. With an
 // `end`, one more node stands for it: the path must finish there, and the column into it is
 // each stop's time_to_end(i). Callers drop that node (index `stops`) from the result.
@@ -136,24 +79,6 @@ AtspProblem open_path(std::size_t stops, long start, const Eigen::Vector3f* end,
     for (std::size_t i = 0; i < stops; ++i) p.cost[i * p.n + stops] = time_to_end(i);
   }
   return p;
-}
-
-// The way over the mesh for a blocked leg the roadmap knows no way round: straight up to
-// over_mesh_clearance above the mesh's top, across, and down onto b. Without it the leg went
-// through the predicted building, and the local planner, whose map window is 15 m tall and
-// whose search keeps within 3 m of the leg's box, held the drone at the near wall (fire station,
-// synchronous seed 2: the lead 27 m away on the far side, over an 11.4 m roof). Only the path
-// takes it: the order still counts such a leg at 3x its direct time, as before (with the way
-// over as its cost, seed 3 flew 574.2 s against 535.4 s). False when a part of that way is
-// blocked too (an overhang above a or b).
-bool way_over_the_top(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const TriangleBvh& bvh, const RouteOptions& options,
-                      Eigen::Vector3f& climb, Eigen::Vector3f& descend) {
-  const Eigen::AlignedBox3f box = bvh.bounds();
-  if (box.isEmpty()) return false;
-  const float top = box.max().z() + options.over_mesh_clearance;
-  climb = Eigen::Vector3f(a.x(), a.y(), std::max(a.z(), top));
-  descend = Eigen::Vector3f(b.x(), b.y(), std::max(b.z(), top));
-  return !bvh.segment_blocked(a, climb) && !bvh.segment_blocked(climb, descend) && !bvh.segment_blocked(descend, b);
 }
 
 }  // namespace
@@ -345,7 +270,7 @@ platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>
   std::vector<Viewpoint> nodes = viewpoints;
   nodes.push_back(drone);
   const auto drone_node = std::uint32_t(n);
-  Roadmap roadmap(nodes, bvh, options.roadmap_radius);
+  detail::Roadmap roadmap(nodes, bvh, options.roadmap_radius);
   auto leg_time = [&](std::uint32_t a, std::uint32_t b) {
     const double direct = flight_time(nodes[a], nodes[b], options);
     if (!bvh.segment_blocked(nodes[a].position, nodes[b].position)) return direct;
@@ -429,7 +354,12 @@ platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>
   if (auto status = refine_order(drone, viewpoints, fixed_count, bvh, options, end, out.order); !status.is_ok()) return status;
 
   // The path: straight legs, or where the straight leg crosses the mesh the roadmap's detour, or
-  // the way over the mesh.
+  // where the roadmap knows no way round, the way over the mesh's top. Without that the leg went
+  // through the predicted building, and the local planner, whose map window is 15 m tall and
+  // whose search keeps within 3 m of the leg's box, held the drone at the near wall (fire station,
+  // synchronous seed 2: the lead 27 m away on the far side, over an 11.4 m roof). Only the path
+  // takes the way over: the order still counts such a leg at 3x its direct time (with the way
+  // over as its cost, seed 3 flew 574.2 s against 535.4 s).
   std::uint32_t at = drone_node;
   for (std::uint32_t v : out.order) {
     if (bvh.segment_blocked(nodes[at].position, nodes[v].position)) {
@@ -440,12 +370,10 @@ platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>
         out.path.push_back(w);
       };
       const auto detour = roadmap.path(at, v, nullptr);
-      Eigen::Vector3f climb, descend;
       if (!detour.empty()) {
         for (std::size_t k = 1; k + 1 < detour.size(); ++k) waypoint(nodes[detour[k]].position);
-      } else if (way_over_the_top(nodes[at].position, nodes[v].position, bvh, options, climb, descend)) {
-        waypoint(climb);
-        waypoint(descend);
+      } else if (const auto over = detail::way_over_the_mesh(roadmap, at, v, options.over_mesh_clearance)) {
+        for (const Eigen::Vector3f& p : *over) waypoint(p);
         ++out.legs_over_mesh;
       } else {
         ++out.legs_through_mesh;
