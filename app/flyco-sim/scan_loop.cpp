@@ -137,7 +137,8 @@ void ScanLoop::record_frames() {
   }
 }
 
-void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, Nanos now) {
+void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::LocalStageStats& local, Nanos now) {
+  const planning::UnreachablePoints& given_up = local.unreachable;
   // The newly given up (those the local planner's ring no longer holds are lost: 32 in a second
   // does not happen).
   for (std::uint64_t k = std::max<std::uint64_t>(given_up_.size(), given_up.first_held()); k < given_up.total; ++k)
@@ -159,6 +160,7 @@ void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::Un
   in.obstacles = &obstacles_;
   in.drone = drone;
   in.route_end = route_end();
+  in.lead_passed = config_.release_passed_lead && passed_lead(local);
   if (platform::Status s = stage_.run_cycle(in, now); !s.is_ok()) {
     FLYCO_LOG_WARN("scan", "global planning cycle failed: %s", s.message().c_str());
     return;
@@ -166,6 +168,15 @@ void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::Un
   stage_.output().read(route_);
   routes_.publish(route_);
   viewpoints_left_.store(int(stage_.last_plan().route.order.size()), std::memory_order_relaxed);
+}
+
+bool ScanLoop::passed_lead(const planning::LocalStageStats& local) const {
+  // The lead is the published route's first viewpoint; the local planner's progress counts the
+  // points of the route it follows that it has flown past.
+  if (local.route_cycle != route_.cycle) return false;
+  for (std::uint32_t k = 0; k < route_.count; ++k)
+    if (route_.points[k].viewpoint >= 0) return local.next_point > k;
+  return false;
 }
 
 void ScanLoop::two_stage_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, Nanos now) {

@@ -34,6 +34,7 @@
 #include "flyco/planning/clearance_grid_map.hpp"
 #include "flyco/planning/global_planning_stage.hpp"
 #include "flyco/planning/local_planner.hpp"
+#include "flyco/planning/local_planning_stage.hpp"
 #include "flyco/planning/new_surface_hold.hpp"
 #include "flyco/platform/triple_buffer.hpp"
 #include "flyco/prediction/geometric_predictor.hpp"
@@ -84,6 +85,10 @@ struct ScanLoopConfig {
   std::string text;          // the user's prompt, sent with each request
   std::optional<TwoStageConfig> two_stage;  // set: the two-stage baseline instead of the closed loop
   std::optional<ExplorationConfig> exploration;  // set: the exploration baseline instead
+  // true: a route's first viewpoint counts reached once the local planner has flown past it
+  // (planning::PlannerInput::lead_passed). For the free-viewpoints ablation only: with the
+  // viewpoints fixed the drone flies through each, and the distance alone decides.
+  bool release_passed_lead = false;
 };
 
 class ScanLoop {
@@ -94,9 +99,9 @@ class ScanLoop {
   void after_mapping(const mapping::MappingStage& mapping, const hal::FcTelemetry& t, platform::Nanos now);
   // Prediction thread, ~10 Hz.
   void prediction_cycle(platform::Nanos now);
-  // Global thread, 1 Hz. `drone`: where the aircraft and gimbal are now; `given_up`: the local
-  // planner's unreachable viewpoints (its published statistics).
-  void global_cycle(const planning::Viewpoint& drone, const planning::UnreachablePoints& given_up, platform::Nanos now);
+  // Global thread, 1 Hz. `drone`: where the aircraft and gimbal are now; `local`: the local
+  // planner's published statistics (the viewpoints it gave up, its progress along the route).
+  void global_cycle(const planning::Viewpoint& drone, const planning::LocalStageStats& local, platform::Nanos now);
 
   const platform::LatestValue<planning::GlobalPath>& routes() const { return routes_; }
   ScanFigures figures() const;
@@ -114,6 +119,8 @@ class ScanLoop {
   const std::vector<double>& coverage_history() const { return coverage_history_; }  // per global cycle
 
  private:
+  // Whether the local planner has flown past the first viewpoint of the route last published.
+  bool passed_lead(const planning::LocalStageStats& local) const;
   // The planner's route end (ScanLoopConfig::route_end), or null.
   const Eigen::Vector3f* route_end() const { return config_.route_end ? &*config_.route_end : nullptr; }
   struct TargetSnapshot {

@@ -183,6 +183,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   scan_config.coverage.planner_reach = opt.observed_reach_cells;
   scan_config.new_surface_hold.predictions = opt.new_surface_predictions;
   scan_config.new_surface_hold.tolerance = float(opt.new_surface_tolerance_m);
+  scan_config.release_passed_lead = !opt.viewpoints_fixed;
   scan_config.route_end = Eigen::Vector3f(0.0F, 0.0F, float(kReturnHeight));  // the runner's way home ends there
   // The route's ATSP searches end on their kick bounds, not on the solver's 20 ms wall-clock
   // guard: how far a search got in 20 ms of this host's time would make the route depend on
@@ -289,7 +290,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
     // A cycle that planned (the two-stage and exploration methods seldom do) goes on record.
     const auto planned = [&] { return scan.stage().stats().cycles - scan.stage().stats().failures; };
     const std::uint64_t planned_before = planned();
-    global_latency.time(now, [&] { scan.global_cycle(drone, local_stats.unreachable, now); });
+    global_latency.time(now, [&] { scan.global_cycle(drone, local_stats, now); });
     if (planned() != planned_before) route_record.add(now, scan.stage().last_plan(), drone.position);
   };
   if (opt.synchronous) {

@@ -228,6 +228,24 @@ TEST(GlobalPlannerConsistency, AReachedLeadIsReleased) {
   EXPECT_EQ(second.stats.lead, LeadOutcome::kReached);
 }
 
+// A lead the local planner has flown past is released however far off the drone went by it
+// (viewpoints as free waypoints), and held while it has not.
+TEST(GlobalPlannerConsistency, ALeadFlownPastIsReleasedFarFromIt) {
+  const SurfaceMesh u = test::u_block();
+  const SurfaceMesh u2 = test::nudged(u, 1);
+  for (const bool passed : {false, true}) {
+    GlobalPlanner planner(small_config());
+    GlobalPlan first, second;
+    ASSERT_TRUE(planner.plan(input_for(u), first).is_ok());
+    ASSERT_FALSE(first.route.order.empty());
+    PlannerInput in = input_for(u2);
+    in.drone.position = first.viewpoints[first.route.order.front()].position + Eigen::Vector3f(0, 0, 3.0F);  // 3 m over it
+    in.lead_passed = passed;
+    ASSERT_TRUE(planner.plan(in, second).is_ok());
+    EXPECT_EQ(second.stats.lead, passed ? LeadOutcome::kReached : LeadOutcome::kKept) << "passed " << passed;
+  }
+}
+
 // Once everything the lead saw is observed it is dropped like any other viewpoint.
 TEST(GlobalPlannerConsistency, AnObservedLeadIsDropped) {
   struct All final : ObservedSurface {

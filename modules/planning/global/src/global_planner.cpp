@@ -75,7 +75,7 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
     previous.sigma = std::max(history_.mean_edge, mean_edge);
     const auto lead = std::size_t(previous.lead);
     reached_lead = previous.lead >= 0 && lead < previous.viewpoints.size() &&
-                   (previous.viewpoints[lead].position - input.drone.position).norm() < config_.lead_release_radius;
+                   ((previous.viewpoints[lead].position - input.drone.position).norm() < config_.lead_release_radius || input.lead_passed);
     if (reached_lead) previous.lead = -1;
   }
   ViewpointSet set = generate_viewpoints(problem, config_.viewpoints, with_history ? &previous : nullptr);

@@ -55,6 +55,12 @@ struct PlannerInput {
   // Where the drone goes once the route is flown (the way home), or null: the route is ordered
   // to end where that leg is short (see plan_route).
   const Eigen::Vector3f* route_end = nullptr;
+  // The local planner has flown past the last route's first viewpoint (by its progress along
+  // that route), however far from it: that lead is released as reached. For the ablation whose
+  // optimiser moves the viewpoints (viewpoints as free waypoints), where the drone passes a lead
+  // farther off than lead_release_radius and consistency would otherwise hold it first cycle
+  // after cycle (fire station seed 1 reached it 7 times in 954 cycles, and ran to the scan limit).
+  bool lead_passed = false;
 };
 
 struct CycleStats {
