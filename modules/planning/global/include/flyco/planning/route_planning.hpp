@@ -69,8 +69,9 @@ struct GlobalRoute {
   std::vector<RouteWaypoint> path;            // from the drone: viewpoints and waypoints between
   double flight_time = 0;                     // s, by the cost model, from the drone
   double length = 0;                          // m, along `path` from the drone
-  // Legs of `path` the roadmap knows no way round: flown over the mesh's top, or, where that is
-  // blocked too, straight through it (the local planner is left to find a way).
+  // Legs of `path` the roadmap knows no way round: flown over the mesh's top, or, where one end
+  // is shut in by the mesh (no free column up from it or its side's nodes, nor within 8 m of
+  // it), straight through it (the local planner is left to find a way).
   std::size_t legs_over_mesh = 0, legs_through_mesh = 0;
 };
 
