@@ -180,5 +180,36 @@ TEST(LocalPlanner, ADroneDriftingTowardsAWallInsideTheClearanceStillGetsAwayFrom
   EXPECT_NE(status.message().find("required"), std::string::npos) << status.message();
 }
 
+TEST(LocalPlanner, WithFreeViewpointsTheHorizonEndsAtTheLastViewpointWithinIt) {
+  // The route turns back past the drone: the first viewpoint 4 m ahead, the next 9 m behind
+  // it. Cut at the 10 m horizon, the leg back would end 2 m behind the start, and a free
+  // viewpoint between the start and that end is pulled onto the straight line between them:
+  // the plan would fly backwards and count the viewpoint passed where it never was.
+  GlobalPath path;
+  path.points[path.count++] = {4, 0, 2, 0, 0, 0};
+  path.points[path.count++] = {-5, 0, 2, 0, 0, 1};
+  path.cycle = 1;
+  const BoxWorld open(std::vector<test::Box>{});
+  auto end_of = [](const LocalPlanner& planner) {
+    const MincoSnap& traj = planner.trajectory();
+    const std::size_t last = traj.pieces() - 1;
+    return Eigen::Vector3d(traj.evaluate(last, traj.durations()[Eigen::Index(last)], 0).head(3).transpose());
+  };
+  LocalPlannerConfig config;
+  config.viewpoints_fixed = false;
+  LocalPlanner free_planner(config);
+  const auto status = free_planner.plan(hovering_at_origin(), path, 0, open);
+  ASSERT_TRUE(status.is_ok()) << status.message();
+  EXPECT_EQ(free_planner.points().back().source, 0) << "the horizon ends on the first viewpoint";
+  EXPECT_LT((end_of(free_planner) - Eigen::Vector3d(4, 0, 2)).norm(), 0.05);
+  // With the viewpoints fixed, the first is flown through and the horizon is cut on the leg
+  // back, as before.
+  LocalPlanner fixed_planner;
+  ASSERT_TRUE(fixed_planner.plan(hovering_at_origin(), path, 0, open).is_ok());
+  EXPECT_EQ(fixed_planner.stats().viewpoints, 1U);
+  EXPECT_EQ(fixed_planner.points().back().source, -1);
+  EXPECT_LT((end_of(fixed_planner) - Eigen::Vector3d(-2, 0, 2)).norm(), 0.05);
+}
+
 }  // namespace
 }  // namespace flyco::planning

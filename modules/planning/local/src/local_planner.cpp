@@ -23,6 +23,14 @@ LocalPathPoint make_point(const Eigen::Vector3d& p, double pitch, double yaw, bo
   return out;
 }
 
+// Whether the last point in `points` is one of the route's viewpoints (not an A* corner, an
+// escape move or a cut).
+bool ends_on_viewpoint(const std::vector<LocalPathPoint>& points, const GlobalPath& path) {
+  if (points.empty() || points.back().source < 0) return false;
+  const auto k = std::size_t(points.back().source);
+  return k < path.count && path.points[k].viewpoint >= 0;
+}
+
 // How far a drone moving at `speed` travels before it stops, braking as hard as the limits let
 // it from zero acceleration: the jerk ramps the deceleration up and down again (a triangle while
 // the speed is below a^2/j, a trapezoid above).
@@ -114,6 +122,13 @@ platform::Status LocalPlanner::plan(const LocalState& s, const GlobalPath& path,
     const double leg = (q - at).norm();
     if (leg < 1e-3) continue;  // already there
     if (travelled + leg > config_.horizon) {  // cut at the horizon: a free end point
+      // With the viewpoints free (the ablation), the horizon ends at the last viewpoint within
+      // it instead: the tail state holds it, so the optimiser moves only the intermediate
+      // points (paper, "Viewpoint-constrained trajectory optimization" ablation). Cut mid-leg,
+      // a route that turns back past the drone put the end beside the drone, the free
+      // viewpoint before it collapsed onto the start, and the drone "passed" it in place,
+      // route after route (shed seed 5 hovered 860 s).
+      if (!config_.viewpoints_fixed && ends_on_viewpoint(points_, path)) break;
       // Where the cut falls inside an obstacle (a tree on the leg), it moves back along the leg
       // to free space: the horizon may end short, never inside something.
       double f = (config_.horizon - travelled) / leg;

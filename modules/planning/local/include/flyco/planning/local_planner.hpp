@@ -38,7 +38,9 @@ struct LocalPlannerConfig {
   AstarOptions astar;
   int check_samples_per_piece = 32;
   // false: the paper's ablation "viewpoints as free waypoints" (the optimiser may move them
-  // like any other path point, so the camera no longer passes through them exactly).
+  // like any other path point, so the camera no longer passes through them exactly). The
+  // horizon then ends at the last viewpoint within it, held by the end state: only the points
+  // between the start and that end are free.
   bool viewpoints_fixed = true;
   double given_up_radius = 1.0;  // m: viewpoints this close to a place given up are left out
   // m, contact: a drone that starts inside the clearance moving towards an obstacle may get
