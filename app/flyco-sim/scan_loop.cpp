@@ -27,16 +27,20 @@ ScanLoop::ScanLoop(ScanLoopConfig config, prediction::PredictionLink& link, perc
     : config_(std::move(config)),
       frames_(frames),
       obstacle_grids_(config_.obstacle_grid),
+      seen_free_(config_.seen_free, config_.map_resolution),
       onboard_(config_.onboard_predictor),
       client_(config_.client, link, onboard_,
               [this](std::uint64_t id, prediction::PredictionRequest& out) {
                 if (snapshot_ == nullptr || snapshot_->points.empty()) return platform::Status::error("no target in the map yet");
                 frames_.snapshot(request_frames_);
                 spread_frames_.merge_into(request_frames_);
-                // No free-space grid yet: the occupancy map is the mapping thread's, and a copy of
-                // its window for the request is still to be built.
-                const prediction::RequestInputs in{snapshot_->points, request_frames_, snapshot_->observers, 0.0, &config_.text, {},
-                                                   id, prediction_now_.count()};
+                // The space the map has seen empty, from the snapshot's copy (the occupancy map
+                // itself is the mapping thread's).
+                std::function<bool(const Eigen::Vector3d&)> is_free;
+                if (snapshot_->free_space.anchored())
+                  is_free = [grid = &snapshot_->free_space](const Eigen::Vector3d& p) { return grid->is_free(p); };
+                const prediction::RequestInputs in{snapshot_->points, request_frames_, snapshot_->observers, 0.0, &config_.text,
+                                                   std::move(is_free), id, prediction_now_.count()};
                 return builder_.build(in, out);
               }),
       stage_(config_.planner),
@@ -60,8 +64,16 @@ void ScanLoop::after_mapping(const mapping::MappingStage& mapping, const hal::Fc
     mapping.targets().export_voxels(voxels_);
     TargetSnapshot& s = snapshots_.back();
     s.points.clear();
-    for (const auto& v : voxels_) s.points.push_back(v.centre);
+    Eigen::AlignedBox3f target;
+    for (const auto& v : voxels_) {
+      s.points.push_back(v.centre);
+      target.extend(v.centre);
+    }
     s.observers = observers_;
+    if (wants_seen_free(mapping.map())) {
+      update_seen_free(mapping.map(), target, drone);
+      s.free_space = seen_free_;
+    }
     s.version = version;
     snapshots_.publish();
     target_voxels_.store(voxels_.size(), std::memory_order_relaxed);
@@ -69,6 +81,23 @@ void ScanLoop::after_mapping(const mapping::MappingStage& mapping, const hal::Fc
   topics::ClearanceGrid& grid = obstacle_grids_.back();
   mapping::export_clearance(mapping.map(), mapping.field(), drone, grid);
   obstacle_grids_.publish();
+}
+
+bool ScanLoop::wants_seen_free(const mapping::OccupancyMap& map) const {
+  if (!config_.map_free_space || config_.two_stage || config_.exploration) return false;  // no requests
+  return std::abs(map.resolution() - config_.map_resolution) < 1e-9;  // the grid's cells are whole voxels of it
+}
+
+void ScanLoop::update_seen_free(const mapping::OccupancyMap& map, const Eigen::AlignedBox3f& target, const Eigen::Vector3f& drone) {
+  if (target.isEmpty()) return;
+  if (!seen_free_.anchored()) seen_free_.anchor(target.center());
+  // The rays carve free space only so far from the sensor, so only the cells near the drone can
+  // have changed since the last second (a cell turns back only on a hit, and hits beyond that
+  // reach land on surface that was never all free).
+  const float reach = map.config().max_clear_range + 1.0F;
+  Eigen::AlignedBox3f region(target.min().array() - config_.seen_free_margin, target.max().array() + config_.seen_free_margin);
+  region = region.intersection(Eigen::AlignedBox3f(drone.array() - reach, drone.array() + reach));
+  seen_free_.update(map, region);
 }
 
 void ScanLoop::prediction_cycle(Nanos now) {

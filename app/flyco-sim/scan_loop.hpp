@@ -29,6 +29,7 @@
 
 #include "flyco/hal/flight_controller.hpp"
 #include "flyco/mapping/mapping_stage.hpp"
+#include "flyco/mapping/seen_free_grid.hpp"
 #include "flyco/perception/segmented_frame_buffer.hpp"
 #include "flyco/planning/camera_coverage_record.hpp"
 #include "flyco/planning/clearance_grid_map.hpp"
@@ -89,6 +90,12 @@ struct ScanLoopConfig {
   // (planning::PlannerInput::lead_passed). For the free-viewpoints ablation only: with the
   // viewpoints fixed the drone flies through each, and the distance alone decides.
   bool release_passed_lead = false;
+  // The space around the target the LiDAR has seen empty goes with each prediction request
+  // (mapping::SeenFreeGrid), and the predictor carves it. false: requests carry none.
+  bool map_free_space = true;
+  mapping::SeenFreeGridConfig seen_free;
+  double map_resolution = mapping::OccupancyMapConfig{}.resolution;  // m, the mapping stage's
+  float seen_free_margin = 6.0F;  // m around the target's voxels (the request's box reaches ~0.3 of its radius past them)
 };
 
 class ScanLoop {
@@ -126,6 +133,7 @@ class ScanLoop {
   struct TargetSnapshot {
     std::vector<Eigen::Vector3f> points;     // m, world: target voxel centres
     std::vector<Eigen::Vector3f> observers;  // m, world: where the LiDAR was when it saw new target
+    mapping::SeenFreeGrid free_space;        // a copy of seen_free_ (not anchored: none)
     std::uint64_t version = 0;
   };
   class GridObstacles final : public planning::ObstacleField {
@@ -142,6 +150,9 @@ class ScanLoop {
       return grid != nullptr && grid->known(p) ? grid->clearance(p) : 5.0F;
     }
   };
+  // Mapping thread: whether requests carry the seen-free space, and its update around the target.
+  bool wants_seen_free(const mapping::OccupancyMap& map) const;
+  void update_seen_free(const mapping::OccupancyMap& map, const Eigen::AlignedBox3f& target, const Eigen::Vector3f& drone);
   void take_prediction(const prediction::PublishedPrediction& p);
   void take_mesh(planning::SurfaceMesh mesh);
   void record_frames();
@@ -157,6 +168,7 @@ class ScanLoop {
   platform::TripleBuffer<topics::ClearanceGrid> obstacle_grids_;
   std::vector<mapping::TargetVoxel> voxels_;
   std::vector<Eigen::Vector3f> observers_;
+  mapping::SeenFreeGrid seen_free_;
   platform::Nanos next_snapshot_{0};
   std::uint64_t last_version_ = 0;
   // Prediction thread.

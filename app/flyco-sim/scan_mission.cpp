@@ -177,6 +177,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   if (opt.onboard_only) link.add_outage(0ns, seconds(1e9));
   ScanLoopConfig scan_config;
   scan_config.text = prompt.text;
+  scan_config.map_resolution = stack.mapping()->map().resolution();
   scan_config.onboard_predictor = predictor_config;
   scan_config.planner.camera = planner_camera(scene.camera, scan_config.planner.camera);
   scan_config.planner.consistency = opt.consistency;

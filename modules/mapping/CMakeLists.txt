@@ -12,6 +12,7 @@ flyco_library(mapping
     src/mapping_stage.cpp
     src/clearance_export.cpp
     src/unseen_obstacles.cpp
+    src/seen_free_grid.cpp
   DEPS Eigen3::Eigen flyco::platform flyco::hal flyco::common_topics)
 # Voxel loops over Eigen types are ~100x slower unoptimised; build them with -O1 even in Debug
 # (as ASan recommends anyway) so the tests, sanitizer runs and qemu runs stay quick.

@@ -20,6 +20,7 @@
 #include "flyco/mapping/unseen_obstacles.hpp"
 #include "flyco/mapping/distance_field.hpp"
 #include "flyco/mapping/occupancy_map.hpp"
+#include "flyco/mapping/seen_free_grid.hpp"
 #include "pcd_points.hpp"
 
 namespace {
@@ -338,5 +339,35 @@ void BM_UnseenObstacles(benchmark::State& state) {
   state.SetLabel(floor ? "predicted roof and blind floor" : "predicted roof");
 }
 BENCHMARK(BM_UnseenObstacles)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The scan mission's once-a-second update of the seen-free grid (0.5 m cells) on the mapping
+// thread: the cells within the rays' reach of the drone (max_clear_range + 1 m, the whole
+// window's height), the steady-state map of the simulated scans. Arg 1: the same region again,
+// every cell already free or not (the steady state after the first pass). Once a second, next
+// to the 10 Hz scan integration.
+void BM_SeenFreeUpdate(benchmark::State& state) {
+  SteadyMap m;
+  if (!steady_map(state, m)) return;
+  const Eigen::Vector3f drone = simulated_scans().front().origin;
+  mapping::SeenFreeGrid grid({}, m.map->resolution());
+  grid.anchor(drone);
+  const float reach = m.map->config().max_clear_range + 1.0F;
+  const Eigen::AlignedBox3f region(drone.array() - reach, drone.array() + reach);
+  if (state.range(0) == 1) grid.update(*m.map, region);
+  mapping::SeenFreeUpdate u;
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      state.PauseTiming();
+      grid.anchor(drone);
+      state.ResumeTiming();
+    }
+    u = grid.update(*m.map, region);
+    benchmark::DoNotOptimize(u);
+  }
+  state.counters["cells"] = double(u.cells_visited);
+  state.counters["free_cells"] = double(grid.free_cells());
+  state.SetLabel(state.range(0) == 0 ? "first pass" : "again");
+}
+BENCHMARK(BM_SeenFreeUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 BENCHMARK_MAIN();
