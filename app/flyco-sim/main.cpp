@@ -37,7 +37,7 @@ const char* kUsage =
     "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--box X0,Y0,X1,Y1]\n"
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
-    "                 [--observed-reach N]\n"
+    "                 [--observed-reach N] [--map-free-space] [--depth-consensus]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
@@ -54,6 +54,8 @@ const char* kUsage =
     "  --lidar-mount M       the Mid-360 upright on top (blind below -7 degrees) or inverted under the body (blind above +7); default: the scene's\n"
     "  --new-surface-hold N[:M] surface is planned for once N successive predictions have it within M m (default 1: every prediction whole; M default 1)\n"
     "  --observed-reach N      the planner counts a target observed with a camera mark within N cells (0.35 m) of it (default 1)\n"
+    "  --map-free-space      variant: prediction requests carry the space around the target the map has seen empty\n"
+    "  --depth-consensus     variant: the predictors carve hidden depth only where no view keeps it\n"
     "  --two-stage           baseline (Plan3D paradigm): lawnmower over the target's area, then one offline coverage plan\n"
     "  --explore z1|z2       baseline (Star-Searcher paradigm): frontier exploration of a box 5 m (z1) or 15 m (z2) around the target\n"
     "  --hover S             fly the systems check (take-off, S s hover with a gimbal sweep, landing)\n";
@@ -83,6 +85,10 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.two_stage = true;
     } else if (a == "--blind-floor") {
       o.mission.blind_floor = true;
+    } else if (a == "--map-free-space") {
+      o.mission.map_free_space = true;
+    } else if (a == "--depth-consensus") {
+      o.mission.depth_consensus = true;
     } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount" || a == "--new-surface-hold" || a == "--observed-reach") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;

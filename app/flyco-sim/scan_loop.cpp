@@ -27,7 +27,7 @@ ScanLoop::ScanLoop(ScanLoopConfig config, prediction::PredictionLink& link, perc
     : config_(std::move(config)),
       frames_(frames),
       obstacle_grids_(config_.obstacle_grid),
-      seen_free_(config_.seen_free, config_.map_resolution),
+      seen_free_(config_.map_free_space ? mapping::SeenFreeGrid(config_.seen_free, config_.map_resolution) : mapping::SeenFreeGrid()),
       onboard_(config_.onboard_predictor),
       client_(config_.client, link, onboard_,
               [this](std::uint64_t id, prediction::PredictionRequest& out) {

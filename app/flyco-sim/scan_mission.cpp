@@ -117,6 +117,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   prediction::GeometricPredictorConfig predictor_config;
   predictor_config.observer_min_elevation_deg = lidar_band.min_deg;
   predictor_config.observer_max_elevation_deg = lidar_band.max_deg;
+  predictor_config.depth_by_consensus = opt.depth_consensus;
   LockstepStack stack(world, simulator_config(scene));
   if (opt.seed != 0) {
     // The user draws the box on the first frame the drone sends from where it stands.
@@ -178,6 +179,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   ScanLoopConfig scan_config;
   scan_config.text = prompt.text;
   scan_config.map_resolution = stack.mapping()->map().resolution();
+  scan_config.map_free_space = opt.map_free_space;
   scan_config.onboard_predictor = predictor_config;
   scan_config.planner.camera = planner_camera(scene.camera, scan_config.planner.camera);
   scan_config.planner.consistency = opt.consistency;

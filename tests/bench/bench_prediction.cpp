@@ -5,9 +5,10 @@
 // 1-8 of 32 views. Baselines in the same run: the observed points alone and their convex hull.
 // Also the request's size, encode + decode time, and the ground-side prediction time.
 //
-//   ./build/host-release/tests/bench/bench_prediction [--trials N] [--only NAME] [--no-mask-rise]
+//   ./build/host-release/tests/bench/bench_prediction [--trials N] [--only NAME] [--no-mask-rise] [--depth-consensus]
 //
 // --no-mask-rise: the prior stops at the observed top (GeometricPredictorConfig::rise_to_masks).
+// --depth-consensus: hidden depth carved only where no view keeps it (depth_by_consensus).
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -67,7 +68,7 @@ struct Row {
 int main(int argc, char** argv) {
   int meshes_refused = 0;
   int trials = 8;
-  bool verbose = false, mask_rise = true;
+  bool verbose = false, mask_rise = true, depth_consensus = false;
   const char* only = nullptr;
   const char* dump = nullptr;
   for (int i = 1; i < argc; ++i) {
@@ -75,6 +76,7 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
     else if (std::strcmp(argv[i], "--verbose") == 0) verbose = true;
     else if (std::strcmp(argv[i], "--no-mask-rise") == 0) mask_rise = false;
+    else if (std::strcmp(argv[i], "--depth-consensus") == 0) depth_consensus = true;
     else if (std::strcmp(argv[i], "--dump") == 0 && i + 1 < argc) dump = argv[++i];
   }
   const std::string data = std::string(FLYCO_SOURCE_DIR) + "/../shared/data/structures/";
@@ -106,6 +108,7 @@ int main(int argc, char** argv) {
     predictor_config.observer_min_elevation_deg = -90;
     predictor_config.observer_max_elevation_deg = 90;
     predictor_config.rise_to_masks = mask_rise;
+    predictor_config.depth_by_consensus = depth_consensus;
     prediction::GeometricPredictor predictor(predictor_config);
     for (int trial = 0; trial < trials; ++trial) {
       std::vector<int> order(views.views.size());

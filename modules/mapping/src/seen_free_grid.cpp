@@ -21,6 +21,7 @@ SeenFreeGrid::SeenFreeGrid(SeenFreeGridConfig config, double map_resolution)
 }
 
 void SeenFreeGrid::anchor(const Eigen::Vector3f& centre) {
+  if (free_.empty()) return;
   const Eigen::Vector3i centre_voxel = (centre.cast<double>() / resolution_).array().floor().cast<int>();
   origin_voxel_ = centre_voxel - voxels_per_cell_ * (config_.size_cells / 2);
   std::fill(free_.begin(), free_.end(), std::uint8_t{0});

@@ -23,6 +23,8 @@ constexpr float kBoxLimit = 3.0F;  // normalised; the response codec's range is 
 constexpr double kClosureMemoryCell = 0.25;
 // Between the levels masked_top looks at (normalised: a fortieth of the target's radius).
 constexpr float kMaskedTopStep = 0.025F;
+// GeometricPredictorConfig::depth_by_consensus: what the views said of a cell's hidden depth.
+constexpr std::uint8_t kTooDeep = 1, kNotTooDeep = 2;
 
 // Entry parameter of the segment a + t (b - a), t in [0, 1], into the box; false if it misses.
 bool clip_to_box(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
@@ -226,7 +228,11 @@ void GeometricPredictor::carve_silhouette(const PredictionRequest& r, const Requ
         const float z_front = front(y, x);
         if (!std::isfinite(z_front)) continue;
         const double width = 2.0 * double(half_width(y, x)) / px_per_unit;
-        if (c.z() - z_front > config_.depth_per_width * width + solid_.cell) {
+        const bool too_deep = c.z() - z_front > config_.depth_per_width * width + solid_.cell;
+        if (config_.depth_by_consensus) {
+          // Voted on: carved after every view, if some view found it too deep and none did not.
+          depth_vote_.at(i, j, kk) |= too_deep ? kTooDeep : kNotTooDeep;
+        } else if (too_deep) {
           s = 0;
           ++stats_.depth_carved;
         }
@@ -489,8 +495,17 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
     }
   }
   carve_mapped_free_space(r.free_space);
+  if (config_.depth_by_consensus) depth_vote_.reset(solid_.origin, solid_.cell, solid_.nx, solid_.ny, solid_.nz);
   carve_silhouette(r, r.camera, r.mask, spacing);
   for (const auto& v : r.silhouettes) carve_silhouette(r, v.camera, v.mask, spacing);
+  if (config_.depth_by_consensus) {
+    for (std::size_t i = 0; i < solid_.value.size(); ++i) {
+      if (solid_.value[i] != 0 && depth_vote_.value[i] == kTooDeep) {
+        solid_.value[i] = 0;
+        ++stats_.depth_carved;
+      }
+    }
+  }
   for (std::size_t i = 0; i < solid_.value.size(); ++i) solid_.value[i] = (solid_.value[i] | observed_.value[i]) != 0 ? 1 : 0;
   stats_.ms_silhouettes = lap();
   remove_floaters();

@@ -92,6 +92,11 @@ TEST(SeenFreeGrid, BeforeAnchoringBeyondItsEdgeAndForNonFinitePointsNothingIsFre
   EXPECT_FALSE(grid.is_free({2.25, 0.25, 0.75})) << "free in the map, but beyond the grid";
   EXPECT_FALSE(grid.is_free({std::numeric_limits<double>::quiet_NaN(), 0, 0}));
   EXPECT_EQ(grid.cell(), 0.5F);
+  SeenFreeGrid none;  // no cells (a request without the map's free space)
+  none.anchor({0, 0, 1});
+  EXPECT_FALSE(none.anchored());
+  EXPECT_EQ(none.update(map, kEverywhere).cells_visited, 0U);
+  EXPECT_FALSE(none.is_free({1.75, 0.25, 0.75}));
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include <random>
 #include <string>
 
+#include <opencv2/imgproc.hpp>
+
 #include "box_target.hpp"
 #include "flyco/planning/surface_mesh.hpp"
 #include "flyco/prediction/geometric_predictor.hpp"
@@ -133,6 +135,90 @@ TEST(GeometricPredictor, ARecordedRequestWhoseSnappingNeedsManyRoundsGivesAMeshT
   for (auto& v : world.vertices) v = r.normalisation.to_world(v).cast<float>();
   const auto check = planning::check_mesh(world);
   EXPECT_TRUE(check.is_ok()) << check.message();
+}
+
+// The block of box_target.hpp seen on its front and the near halves of its ends (no roof), so
+// that the volume behind the front is hidden, with two frames: one broadside (-y) and one
+// end-on (-x). End-on, the silhouette is 10 m thick (the block's height) while the block runs
+// 20 m away from the camera, so that view alone limits the hidden depth to about 15 m and
+// carves the far end's interior; broadside, the depth is 6 m against a 20 m wide silhouette.
+struct TwoViewBlock {
+  PredictionRequest request;
+  planning::SurfaceMesh predicted(const GeometricPredictorConfig& c, GeometricPredictionStats& stats) const {
+    GeometricPredictor predictor(c);
+    PredictedSurface out;
+    EXPECT_TRUE(predictor.predict(request, out).is_ok());
+    stats = predictor.last_stats();
+    planning::SurfaceMesh world = as_planner_mesh(out.vertices, out.triangles);
+    for (auto& v : world.vertices) v = request.normalisation.to_world(v).cast<float>();
+    return world;
+  }
+};
+
+TwoViewBlock two_view_block() {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(0, 1);
+  std::vector<Eigen::Vector3f> seen;
+  for (int i = 0; i < 4000; ++i) {
+    const float a = u(rng), b = u(rng);
+    if (i % 2 == 0) seen.emplace_back(-10 + a * 20, -6, b * 10);                   // front
+    else seen.emplace_back(b < 0.5F ? -10.0F : 10.0F, -6 + a * 6, u(rng) * 10);  // ends, near half
+  }
+  TwoViewBlock t;
+  PredictionRequest& r = t.request;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : seen) c += p.cast<double>();
+  c /= double(seen.size());
+  double radius = 0;
+  for (const auto& p : seen) radius = std::max(radius, (p.cast<double>() - c).norm());
+  r.normalisation = {c, radius};
+  for (const auto& p : seen) r.points.push_back(r.normalisation.to_local(p.cast<double>()));
+  for (const Eigen::Vector3d& o : {Eigen::Vector3d(0, -30, 5), Eigen::Vector3d(-30, -3, 5)})
+    r.observers.push_back(r.normalisation.to_local(o));
+  r.ground_z = float((0 - c.z()) / radius);
+  // A pinhole at `at` (world) with its optical axis `forward` and image down along -z; the
+  // mask is the true block's silhouette (the convex hull of its projected corners).
+  const auto frame = [&](const Eigen::Vector3d& at, const Eigen::Vector3d& forward, RequestCamera& camera, cv::Mat1b& mask) {
+    Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
+    const Eigen::Vector3d down(0, 0, -1), right = down.cross(forward);
+    world_from_camera.linear().col(0) = right;
+    world_from_camera.linear().col(1) = down;
+    world_from_camera.linear().col(2) = forward;
+    world_from_camera.translation() = at;
+    camera.intrinsics = {160, 120, 100, 100, 80, 60};
+    camera.local_from_camera = r.normalisation.to_local(world_from_camera);
+    std::vector<cv::Point> corners;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d w((k & 1) ? 10 : -10, (k & 2) ? 6 : -6, (k & 4) ? 10 : 0);
+      const Eigen::Vector3d p = world_from_camera.inverse() * w;
+      corners.emplace_back(int(std::lround(100 * p.x() / p.z() + 80)), int(std::lround(100 * p.y() / p.z() + 60)));
+    }
+    std::vector<cv::Point> hull;
+    cv::convexHull(corners, hull);
+    mask = cv::Mat1b(120, 160, std::uint8_t{0});
+    cv::fillConvexPoly(mask, hull, cv::Scalar(255));
+  };
+  frame({0, -40, 5}, {0, 1, 0}, r.camera, r.mask);
+  r.image = cv::Mat3b(r.mask.size(), cv::Vec3b(0, 0, 0));
+  r.silhouettes.emplace_back();
+  frame({-45, -3, 5}, {1, 0, 0}, r.silhouettes.back().camera, r.silhouettes.back().mask);
+  return t;
+}
+
+TEST(GeometricPredictor, ByConsensusTheWidestViewKeepsHiddenDepthThatANarrowOneWouldCarve) {
+  const TwoViewBlock block = two_view_block();
+  GeometricPredictorConfig any_view, consensus;
+  any_view.depth_by_consensus = false;
+  consensus.depth_by_consensus = true;
+  GeometricPredictionStats any_stats, consensus_stats;
+  planning::MeshCheck any_report, consensus_report;
+  ASSERT_TRUE(planning::check_mesh(block.predicted(any_view, any_stats), &any_report).is_ok());
+  ASSERT_TRUE(planning::check_mesh(block.predicted(consensus, consensus_stats), &consensus_report).is_ok());
+  EXPECT_GT(any_stats.depth_carved, 0U) << "the end-on view carves the far end's interior";
+  EXPECT_LT(consensus_stats.depth_carved, any_stats.depth_carved / 4);
+  // The hidden half of the block (20 x 6 x 10 m behind the front's near half) stays whole.
+  EXPECT_GT(consensus_report.volume, any_report.volume);
+  EXPECT_GT(consensus_report.volume, 0.8 * 20 * 6 * 10);
 }
 
 TEST(GeometricPredictor, RefusesARequestWithTooFewPoints) {

@@ -32,10 +32,13 @@ struct SeenFreeUpdate {
 
 class SeenFreeGrid {
  public:
+  // No cells: never anchored, nothing free (what a snapshot holds before its first copy).
+  SeenFreeGrid() = default;
   // `map_resolution`: the occupancy map's voxel size (m).
-  explicit SeenFreeGrid(SeenFreeGridConfig config = {}, double map_resolution = 0.1);
+  SeenFreeGrid(SeenFreeGridConfig config, double map_resolution);
 
-  // Centres the grid on `centre` (m, world) and forgets every cell.
+  // Centres the grid on `centre` (m, world) and forgets every cell (a grid without cells stays
+  // unanchored).
   void anchor(const Eigen::Vector3f& centre);
   bool anchored() const { return anchored_; }
 

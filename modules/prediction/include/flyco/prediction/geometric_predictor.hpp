@@ -14,7 +14,10 @@
 //     visual hull from the image crop and the further frames' masks). Behind the observed
 //     surface the hidden volume reaches at most depth_per_width times the silhouette's local
 //     thickness there, so a wall seen from the front keeps a body and a blade or truss
-//     member stays thin (1.5 was best of 0.5-4 on tests/bench/bench_prediction).
+//     member stays thin (1.5 was best of 0.5-4 on tests/bench/bench_prediction). The widest
+//     view decides (depth_by_consensus): seen end-on a long block looks as thin as it is wide,
+//     and with any one view carving, which views a request held swung the solid by a quarter
+//     from one prediction to the next (fire station, seed 3).
 //  4. Observed cells are always kept (paper: partial-surface consistency, observed parts must
 //     not move); pieces of the prior left with no observed cell and under a small share of
 //     the volume are dropped as floaters, and enclosed cavities are filled.
@@ -53,6 +56,12 @@ struct GeometricPredictorConfig {
   float box_margin = 0.15F;         // normalised, around the observed points
   float silhouette_margin_px = 1;   // mask slack for segmentation error (px of a 252 px crop)
   double depth_per_width = 1.5;     // hidden depth behind a surface per unit of its seen width
+  // true: a cell goes for its depth only when no view that judged it found it within depth (the
+  // widest view decides); false: any one view carves it. Replaying the fire station's seed 3
+  // requests (60-202 s), 3 of 142 successive predictions changed the solid by more than 10 %
+  // against 10 with false, and tests/bench/bench_prediction scores both alike; yet the fire
+  // station's missions were not faster with it (issue 8's note, session 31), so it is off.
+  bool depth_by_consensus = false;
   double floater_share = 0.02;      // of the solid; smaller pieces without observations go
   std::size_t max_mesh_triangles = 20000;  // for the planner
   // m: the planner's mesh is closed over openings narrower than this (close_narrow_openings),
@@ -123,7 +132,7 @@ class GeometricPredictor final : public Predictor {
 
   GeometricPredictorConfig config_;
   GeometricPredictionStats stats_;
-  VoxelGrid solid_, observed_, occluder_, free_, near_observed_;
+  VoxelGrid solid_, observed_, occluder_, free_, near_observed_, depth_vote_;
   SolidMesh mesh_;
   SolidMesherScratch mesher_;
   std::vector<std::int32_t> label_;
