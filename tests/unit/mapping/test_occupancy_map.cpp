@@ -5,15 +5,12 @@
 #include <limits>
 
 #include "flyco/mapping/occupancy_map.hpp"
+#include "small_window.hpp"
 
 namespace flyco::mapping {
 namespace {
 
-OccupancyMapConfig small() {
-  OccupancyMapConfig c;
-  c.size_voxels = {128, 128, 64};  // 12.8 x 12.8 x 6.4 m
-  return c;
-}
+OccupancyMapConfig small() { return test::small_window(); }
 
 // A wall of points at x = 3 m, seen from the origin.
 std::vector<LabeledPoint> wall(float x, PointLabel label) {

@@ -4,15 +4,11 @@
 #include <limits>
 
 #include "flyco/mapping/seen_free_grid.hpp"
+#include "small_window.hpp"
 
 namespace flyco::mapping {
 namespace {
 
-OccupancyMapConfig small() {
-  OccupancyMapConfig c;
-  c.size_voxels = {128, 128, 64};  // 12.8 x 12.8 x 6.4 m
-  return c;
-}
 
 // A wall at x = `x` (m), 2 m wide and 1.3 m tall, seen from `origin`, several scans so that
 // the space in front is firmly free.
@@ -25,11 +21,22 @@ void see_wall(OccupancyMap& map, float x, const Eigen::Vector3f& origin) {
 
 const Eigen::AlignedBox3f kEverywhere(Eigen::Vector3f::Constant(-100), Eigen::Vector3f::Constant(100));
 
+// The wall at x = 3 m seen from the origin, and a grid anchored beside the sensor; `updated`:
+// the grid has looked at the map once.
+struct SeenWall {
+  OccupancyMap map{test::small_window()};
+  SeenFreeGrid grid{{}, map.resolution()};
+  explicit SeenWall(bool updated = false) {
+    grid.anchor({0, 0, 1});
+    see_wall(map, 3.0F, {0, 0, 0.85F});
+    if (updated) grid.update(map, kEverywhere);
+  }
+};
+const Eigen::Vector3d kInFront(1.75, 0.25, 0.75);  // a cell between the sensor and the wall
+
 TEST(SeenFreeGrid, SpaceTheRaysCrossedIsFreeAndTheWallAndWhatLiesBehindAreNot) {
-  OccupancyMap map(small());
-  SeenFreeGrid grid({}, map.resolution());
-  grid.anchor({0, 0, 1});
-  see_wall(map, 3.0F, {0, 0, 0.85F});
+  SeenWall s;
+  auto& [map, grid] = s;
   const SeenFreeUpdate u = grid.update(map, kEverywhere);
   EXPECT_GT(u.became_free, 0U);
   EXPECT_TRUE(grid.is_free({1.75, 0.25, 0.75})) << "between the sensor and the wall";
@@ -39,12 +46,9 @@ TEST(SeenFreeGrid, SpaceTheRaysCrossedIsFreeAndTheWallAndWhatLiesBehindAreNot) {
 }
 
 TEST(SeenFreeGrid, KeepsWhatScrolledOutOfTheWindowAndForgetsNothingThatScrollsBackInUnknown) {
-  OccupancyMap map(small());
-  SeenFreeGrid grid({}, map.resolution());
-  grid.anchor({0, 0, 1});
-  see_wall(map, 3.0F, {0, 0, 0.85F});
-  grid.update(map, kEverywhere);
-  ASSERT_TRUE(grid.is_free({1.75, 0.25, 0.75}));
+  SeenWall s(true);
+  auto& [map, grid] = s;
+  ASSERT_TRUE(grid.is_free(kInFront));
   map.recenter({30, 0, 1});  // the seen space leaves the window
   ASSERT_FALSE(map.in_window({1.75F, 0.25F, 0.75F}));
   grid.update(map, kEverywhere);
@@ -55,12 +59,9 @@ TEST(SeenFreeGrid, KeepsWhatScrolledOutOfTheWindowAndForgetsNothingThatScrollsBa
 }
 
 TEST(SeenFreeGrid, ACellTurnsBackWhenAnyOfItsVoxelsIsSeenOccupied) {
-  OccupancyMap map(small());
-  SeenFreeGrid grid({}, map.resolution());
-  grid.anchor({0, 0, 1});
-  see_wall(map, 3.0F, {0, 0, 0.85F});
-  grid.update(map, kEverywhere);
-  ASSERT_TRUE(grid.is_free({1.75, 0.25, 0.75}));
+  SeenWall s(true);
+  auto& [map, grid] = s;
+  ASSERT_TRUE(grid.is_free(kInFront));
   see_wall(map, 1.72F, {0, 0, 0.85F});  // a nearer surface inside that cell
   const SeenFreeUpdate u = grid.update(map, kEverywhere);
   EXPECT_GT(u.became_not_free, 0U);
@@ -68,10 +69,8 @@ TEST(SeenFreeGrid, ACellTurnsBackWhenAnyOfItsVoxelsIsSeenOccupied) {
 }
 
 TEST(SeenFreeGrid, OnlyCellsWhollyInsideTheRegionAreUpdated) {
-  OccupancyMap map(small());
-  SeenFreeGrid grid({}, map.resolution());
-  grid.anchor({0, 0, 1});
-  see_wall(map, 3.0F, {0, 0, 0.85F});
+  SeenWall s;
+  auto& [map, grid] = s;
   // x from 1.5 to 2.1 m holds one whole 0.5 m cell (1.5-2.0); the one from 2.0 m sticks out.
   grid.update(map, Eigen::AlignedBox3f(Eigen::Vector3f(1.5F, -1, 0), Eigen::Vector3f(2.1F, 1, 1.5F)));
   EXPECT_TRUE(grid.is_free({1.75, 0.25, 0.75}));
@@ -81,7 +80,7 @@ TEST(SeenFreeGrid, OnlyCellsWhollyInsideTheRegionAreUpdated) {
 }
 
 TEST(SeenFreeGrid, BeforeAnchoringBeyondItsEdgeAndForNonFinitePointsNothingIsFree) {
-  OccupancyMap map(small());
+  OccupancyMap map(test::small_window());
   SeenFreeGrid grid({.cell = 0.5F, .size_cells = {8, 8, 8}}, map.resolution());
   see_wall(map, 3.0F, {0, 0, 0.85F});
   EXPECT_EQ(grid.update(map, kEverywhere).cells_visited, 0U);
