@@ -14,10 +14,10 @@
 //     visual hull from the image crop and the further frames' masks). Behind the observed
 //     surface the hidden volume reaches at most depth_per_width times the silhouette's local
 //     thickness there, so a wall seen from the front keeps a body and a blade or truss
-//     member stays thin (1.5 was best of 0.5-4 on tests/bench/bench_prediction). The widest
-//     view decides (depth_by_consensus): seen end-on a long block looks as thin as it is wide,
-//     and with any one view carving, which views a request held swung the solid by a quarter
-//     from one prediction to the next (fire station, seed 3).
+//     member stays thin (1.5 was best of 0.5-4 on tests/bench/bench_prediction). Any one
+//     view carves; seen end-on a long block looks as thin as it is wide, so which views a
+//     request holds swung the solid by a quarter from one prediction to the next (fire
+//     station, seed 3). The variant depth_by_consensus lets the widest view decide.
 //  4. Observed cells are always kept (paper: partial-surface consistency, observed parts must
 //     not move); pieces of the prior left with no observed cell and under a small share of
 //     the volume are dropped as floaters, and enclosed cavities are filled.
