@@ -37,7 +37,7 @@ const char* kUsage =
     "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--box X0,Y0,X1,Y1]\n"
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
-    "                 [--observed-reach N] [--map-free-space] [--depth-consensus]\n"
+    "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--record-requests DIR]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
@@ -56,6 +56,7 @@ const char* kUsage =
     "  --observed-reach N      the planner counts a target observed with a camera mark within N cells (0.35 m) of it (default 1)\n"
     "  --map-free-space      variant: prediction requests carry the space around the target the map has seen empty\n"
     "  --depth-consensus     variant: the predictors carve hidden depth only where no view keeps it\n"
+    "  --record-requests DIR every prediction request sent to the ground is also written to DIR (for bench_prediction --replay)\n"
     "  --two-stage           baseline (Plan3D paradigm): lawnmower over the target's area, then one offline coverage plan\n"
     "  --explore z1|z2       baseline (Star-Searcher paradigm): frontier exploration of a box 5 m (z1) or 15 m (z2) around the target\n"
     "  --hover S             fly the systems check (take-off, S s hover with a gimbal sweep, landing)\n";
@@ -89,11 +90,12 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.map_free_space = true;
     } else if (a == "--depth-consensus") {
       o.mission.depth_consensus = true;
-    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount" || a == "--new-surface-hold" || a == "--observed-reach") && i + 1 < argc) {
+    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount" || a == "--new-surface-hold" || a == "--observed-reach" || a == "--record-requests") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;
       if (a == "--out") o.out = v;
       if (a == "--true-mesh") o.mission.true_mesh = v;
+      if (a == "--record-requests") o.mission.record_requests = v;
       if (a == "--explore") {
         if (v != "z1" && v != "z2") {
           std::fprintf(stderr, "flyco-sim: --explore: expected z1 (the tight box) or z2 (the loose one), got '%s'\n", v.c_str());

@@ -176,6 +176,16 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   SimGroundLink link(stack.clock(), ground_predictor, 300ms, kGroundPredictionTime);
   for (const auto& [from, to] : opt.link_outages) link.add_outage(seconds(from), seconds(to));
   if (opt.onboard_only) link.add_outage(0ns, seconds(1e9));
+  if (!opt.record_requests.empty()) {
+    std::error_code made;
+    std::filesystem::create_directories(opt.record_requests, made);
+    if (made || !std::filesystem::is_directory(opt.record_requests)) {
+      std::fprintf(stderr, "flyco-sim: --record-requests: cannot make the folder %s%s%s\n", opt.record_requests.c_str(),
+                   made ? ": " : "", made ? made.message().c_str() : "");
+      return 2;
+    }
+    link.record_requests(opt.record_requests);
+  }
   ScanLoopConfig scan_config;
   scan_config.text = prompt.text;
   scan_config.map_resolution = stack.mapping()->map().resolution();

@@ -45,6 +45,9 @@ struct ScanMissionOptions {
   // (prediction::GeometricPredictorConfig::depth_by_consensus).
   bool map_free_space = false;
   bool depth_consensus = false;
+  // Not empty: every prediction request sent to the ground is also written there (wire bytes,
+  // request-<id>.req) for bench_prediction --replay.
+  std::string record_requests;
   // true: over the predicted structure, space below the LiDAR's lower edge that no scan saw
   // free is an obstacle (mapping::UnseenObstacles). Off by default: on the small scene it kept
   // the drone from every roof viewpoint below its height (see issue 8's notes).

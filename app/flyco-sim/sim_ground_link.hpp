@@ -10,11 +10,16 @@
 // sent or due inside them, as a dead 4G link would. Called from the prediction thread only.
 #include <chrono>
 #include <deque>
+#include <filesystem>
+#include <fstream>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "flyco/platform/clock.hpp"
+#include "flyco/platform/log.hpp"
 #include "flyco/prediction/prediction_link.hpp"
+#include "flyco/prediction/wire_codec.hpp"
 #include "request_responder.hpp"
 
 namespace flyco::sim_app {
@@ -28,8 +33,13 @@ class SimGroundLink final : public prediction::PredictionLink {
 
   // Before the run: the link is down from `from` to `to` (stack clock).
   void add_outage(platform::Nanos from, platform::Nanos to) { outages_.emplace_back(from, to); }
+  // Before the run: every request sent is also written, as its wire bytes, to
+  // `dir`/request-<id>.req (an existing folder), for replaying offline (bench_prediction
+  // --replay). A failed write is logged and ends the recording; the flight goes on.
+  void record_requests(std::filesystem::path dir) { record_dir_ = std::move(dir); }
 
   platform::Status send_request(std::span<const std::uint8_t> message) override {
+    if (!record_dir_.empty()) record(message);
     const platform::Nanos now = clock_.now();
     if (down_at(now)) {
       ++lost_;
@@ -70,6 +80,17 @@ class SimGroundLink final : public prediction::PredictionLink {
     platform::Nanos due{0};
     std::vector<std::uint8_t> bytes;
   };
+  void record(std::span<const std::uint8_t> message) {
+    std::uint64_t id = 0;
+    prediction::peek_message(message, id);
+    const std::filesystem::path path = record_dir_ / ("request-" + std::to_string(id) + ".req");
+    std::ofstream file(path, std::ios::binary);
+    file.write(reinterpret_cast<const char*>(message.data()), std::streamsize(message.size()));
+    if (!file.good()) {
+      FLYCO_LOG_WARN("ground", "recording requests stopped: %s could not be written", path.c_str());
+      record_dir_.clear();
+    }
+  }
   bool down_at(platform::Nanos t) const {
     for (const auto& [from, to] : outages_)
       if (t >= from && t < to) return true;
@@ -82,6 +103,7 @@ class SimGroundLink final : public prediction::PredictionLink {
   platform::Nanos compute_model_;
   std::vector<std::pair<platform::Nanos, platform::Nanos>> outages_;
   std::deque<Answer> answers_;
+  std::filesystem::path record_dir_;
   std::uint64_t packets_ = 0, lost_ = 0;
 };
 

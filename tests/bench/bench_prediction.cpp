@@ -6,18 +6,30 @@
 // Also the request's size, encode + decode time, and the ground-side prediction time.
 //
 //   ./build/host-release/tests/bench/bench_prediction [--trials N] [--only NAME] [--no-mask-rise] [--depth-consensus]
+//   ./build/host-release/tests/bench/bench_prediction --replay DIR [--lidar-mount upright|inverted] [--depth-consensus]
 //
+// --replay DIR: instead, the requests a flight recorded (flyco-sim --record-requests DIR), in
+// order, each through a fresh predictor as the ground station answered it (it keeps nothing
+// between requests while closure_hold is 0), one line of GeometricPredictionStats per request,
+// then how often the solid changed by more than 10 % from one prediction to the next.
+// --lidar-mount: the observers' elevation band (default inverted, the default scene's).
 // --no-mask-rise: the prior stops at the observed top (GeometricPredictorConfig::rise_to_masks).
 // --depth-consensus: hidden depth carved only where no view keeps it (depth_by_consensus).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <string>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "convex_hull.hpp"
+#include "flyco/hal/lidar.hpp"
 #include "flyco/planning/surface_mesh.hpp"
 #include "flyco/prediction/geometric_predictor.hpp"
 #include "flyco/prediction/request_builder.hpp"
@@ -63,6 +75,53 @@ struct Row {
   int ours_beats_both_cd = 0, trials = 0;
 };
 
+// --replay: see the header.
+int replay(const std::string& dir, prediction::GeometricPredictorConfig config) {
+  std::map<std::uint64_t, std::filesystem::path> files;
+  std::error_code listed;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, listed)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("request-", 0) != 0 || entry.path().extension() != ".req") continue;
+    files.emplace(std::strtoull(name.c_str() + 8, nullptr, 10), entry.path());
+  }
+  if (listed || files.empty()) {
+    std::fprintf(stderr, "bench_prediction: --replay: no request-<id>.req files in %s%s%s\n", dir.c_str(), listed ? ": " : "",
+                 listed ? listed.message().c_str() : "");
+    return 1;
+  }
+  std::printf("%-7s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s\n", "request", "prior", "rays", "map_free", "silhouet",
+              "depth", "solid", "opening", "seen_mt", "points", "triangles");
+  std::size_t replayed = 0, swings = 0, failed = 0;
+  double previous_solid = 0;
+  for (const auto& [id, path] : files) {
+    std::ifstream in(path, std::ios::binary);
+    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    prediction::PredictionRequest request;
+    if (auto s = prediction::decode_request(bytes, request); !s.is_ok()) {
+      std::printf("%-7llu not decoded: %s\n", static_cast<unsigned long long>(id), s.message().c_str());
+      ++failed;
+      continue;
+    }
+    prediction::GeometricPredictor predictor(config);
+    prediction::PredictedSurface out;
+    if (auto s = predictor.predict(request, out); !s.is_ok()) {
+      std::printf("%-7llu failed: %s\n", static_cast<unsigned long long>(id), s.message().c_str());
+      ++failed;
+      continue;
+    }
+    const prediction::GeometricPredictionStats& st = predictor.last_stats();
+    std::printf("%-7llu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu\n", static_cast<unsigned long long>(id),
+                st.prior_cells, st.free_carved, st.map_free_carved, st.silhouette_carved, st.depth_carved, st.solid_cells,
+                st.opening_filled, st.seen_but_empty, out.points.size(), out.triangles.size());
+    if (replayed > 0 && std::abs(double(st.solid_cells) - previous_solid) > 0.1 * previous_solid) ++swings;
+    previous_solid = double(st.solid_cells);
+    ++replayed;
+  }
+  std::printf("replayed %zu requests (%zu failed); the solid changed by more than 10 %% from one to the next %zu times\n", replayed,
+              failed, swings);
+  return failed == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -71,6 +130,8 @@ int main(int argc, char** argv) {
   bool verbose = false, mask_rise = true, depth_consensus = false;
   const char* only = nullptr;
   const char* dump = nullptr;
+  const char* replay_dir = nullptr;
+  const char* mount = "inverted";
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--trials") == 0 && i + 1 < argc) trials = std::atoi(argv[++i]);
     else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
@@ -78,6 +139,22 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--no-mask-rise") == 0) mask_rise = false;
     else if (std::strcmp(argv[i], "--depth-consensus") == 0) depth_consensus = true;
     else if (std::strcmp(argv[i], "--dump") == 0 && i + 1 < argc) dump = argv[++i];
+    else if (std::strcmp(argv[i], "--replay") == 0 && i + 1 < argc) replay_dir = argv[++i];
+    else if (std::strcmp(argv[i], "--lidar-mount") == 0 && i + 1 < argc) mount = argv[++i];
+  }
+  if (replay_dir != nullptr) {
+    hal::LidarMount m{};
+    if (!hal::lidar_mount_from_name(mount, m)) {
+      std::fprintf(stderr, "bench_prediction: --lidar-mount: expected upright or inverted, got '%s'\n", mount);
+      return 1;
+    }
+    // As flyco-sim configures the ground's predictor for the mount.
+    const hal::ElevationBand band = hal::body_elevation_band(m);
+    prediction::GeometricPredictorConfig config;
+    config.observer_min_elevation_deg = band.min_deg;
+    config.observer_max_elevation_deg = band.max_deg;
+    config.depth_by_consensus = depth_consensus;
+    return replay(replay_dir, config);
   }
   const std::string data = std::string(FLYCO_SOURCE_DIR) + "/../shared/data/structures/";
   std::printf("%-16s | %-15s | %-15s | %-15s | %-8s | %-9s %-9s %-9s %-9s\n", "structure", "ours CD / F", "observed CD / F",
