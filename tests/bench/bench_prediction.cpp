@@ -6,11 +6,12 @@
 // Also the request's size, encode + decode time, and the ground-side prediction time.
 //
 //   ./build/host-release/tests/bench/bench_prediction [--trials N] [--only NAME] [--no-mask-rise] [--depth-consensus]
-//   ./build/host-release/tests/bench/bench_prediction --replay DIR [--lidar-mount upright|inverted] [--depth-consensus]
+//   ./build/host-release/tests/bench/bench_prediction --replay DIR [--lidar-mount upright|inverted] [--depth-consensus] [--no-mask-rise]
 //
 // --replay DIR: instead, the requests a flight recorded (flyco-sim --record-requests DIR), in
 // order, each through a fresh predictor as the ground station answered it (it keeps nothing
-// between requests while closure_hold is 0), one line of GeometricPredictionStats per request,
+// between requests while closure_hold is 0), one line of GeometricPredictionStats per request
+// (the working grid's cells, how far the masks raised the prior, the cells each step carved),
 // then how often the solid changed by more than 10 % from one prediction to the next.
 // --lidar-mount: the observers' elevation band (default inverted, the default scene's).
 // --no-mask-rise: the prior stops at the observed top (GeometricPredictorConfig::rise_to_masks).
@@ -89,8 +90,8 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config) 
                  listed ? listed.message().c_str() : "");
     return 1;
   }
-  std::printf("%-7s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s\n", "request", "prior", "rays", "map_free", "silhouet",
-              "depth", "solid", "opening", "seen_mt", "points", "triangles");
+  std::printf("%-7s %-12s %-6s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s\n", "request", "cells", "rise", "prior", "rays",
+              "map_free", "silhouet", "depth", "solid", "opening", "seen_mt", "points", "triangles");
   std::size_t replayed = 0, swings = 0, failed = 0;
   double previous_solid = 0;
   for (const auto& [id, path] : files) {
@@ -110,9 +111,10 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config) 
       continue;
     }
     const prediction::GeometricPredictionStats& st = predictor.last_stats();
-    std::printf("%-7llu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu\n", static_cast<unsigned long long>(id),
-                st.prior_cells, st.free_carved, st.map_free_carved, st.silhouette_carved, st.depth_carved, st.solid_cells,
-                st.opening_filled, st.seen_but_empty, out.points.size(), out.triangles.size());
+    const std::string cells = std::to_string(st.cells[0]) + "x" + std::to_string(st.cells[1]) + "x" + std::to_string(st.cells[2]);
+    std::printf("%-7llu %-12s %-6.3f %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu\n", static_cast<unsigned long long>(id),
+                cells.c_str(), st.masked_rise, st.prior_cells, st.free_carved, st.map_free_carved, st.silhouette_carved,
+                st.depth_carved, st.solid_cells, st.opening_filled, st.seen_but_empty, out.points.size(), out.triangles.size());
     if (replayed > 0 && std::abs(double(st.solid_cells) - previous_solid) > 0.1 * previous_solid) ++swings;
     previous_solid = double(st.solid_cells);
     ++replayed;
@@ -154,6 +156,7 @@ int main(int argc, char** argv) {
     config.observer_min_elevation_deg = band.min_deg;
     config.observer_max_elevation_deg = band.max_deg;
     config.depth_by_consensus = depth_consensus;
+    config.rise_to_masks = mask_rise;
     return replay(replay_dir, config);
   }
   const std::string data = std::string(FLYCO_SOURCE_DIR) + "/../shared/data/structures/";
