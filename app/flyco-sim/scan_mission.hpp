@@ -38,11 +38,11 @@ struct ScanMissionOptions {
   // Variant: cells either side within which what the camera saw counts as observed for the
   // planner (planning::CameraCoverageConfig::planner_reach); 1 is what the benchmark flies.
   int observed_reach_cells = 1;
-  // Variants of the prediction, off in the benchmark: fire station, ours, 5 seeds each, neither
-  // was faster than without (issue 8's note, session 31). map_free_space: the requests carry the
-  // space around the target the map has seen empty (ScanLoopConfig::map_free_space);
-  // depth_consensus: both predictors carve hidden depth only where no view keeps it
-  // (prediction::GeometricPredictorConfig::depth_by_consensus).
+  // Variants of the prediction, off in the benchmark: on the fire station's ours row neither was
+  // faster than without (issue 8's note, session 31). map_free_space (5 seeds): the requests
+  // carry the space around the target the map has seen empty (ScanLoopConfig::map_free_space);
+  // depth_consensus (seeds 1-2, both slower): both predictors carve hidden depth only where no
+  // view keeps it (prediction::GeometricPredictorConfig::depth_by_consensus).
   bool map_free_space = false;
   bool depth_consensus = false;
   // Not empty: every prediction request sent to the ground is also written there (wire bytes,

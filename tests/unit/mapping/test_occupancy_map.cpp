@@ -10,7 +10,6 @@
 namespace flyco::mapping {
 namespace {
 
-OccupancyMapConfig small() { return test::small_window(); }
 
 // A wall of points at x = 3 m, seen from the origin.
 std::vector<LabeledPoint> wall(float x, PointLabel label) {
@@ -21,7 +20,7 @@ std::vector<LabeledPoint> wall(float x, PointLabel label) {
 }
 
 TEST(OccupancyMap, HitsAreOccupiedAndRaysClearSpace) {
-  OccupancyMap map(small());
+  OccupancyMap map(test::small_window());
   const Eigen::Vector3f origin(0, 0, 1);
   EXPECT_EQ(map.state({1.5F, 0, 1}), VoxelState::kUnknown);
   const IntegrationStats s = map.integrate(wall(3.0F, PointLabel::kTarget), origin);
@@ -36,7 +35,7 @@ TEST(OccupancyMap, HitsAreOccupiedAndRaysClearSpace) {
 }
 
 TEST(OccupancyMap, EachVoxelUpdatesOncePerScanAndHitsWin) {
-  OccupancyMap map(small());
+  OccupancyMap map(test::small_window());
   // Many points in the same voxel, and a ray through a voxel another point hit.
   std::vector<LabeledPoint> pts(50, LabeledPoint{{2.05F, 0.05F, 1.05F}, PointLabel::kNonTarget});
   pts.push_back({{4.05F, 0.05F, 1.05F}, PointLabel::kNonTarget});  // its ray passes (2.05, .05, 1.05)
@@ -47,7 +46,7 @@ TEST(OccupancyMap, EachVoxelUpdatesOncePerScanAndHitsWin) {
 }
 
 TEST(OccupancyMap, RepeatedFreeObservationsClearAnOccupiedVoxel) {
-  OccupancyMap map(small());
+  OccupancyMap map(test::small_window());
   const Eigen::Vector3f origin(0, 0, 1);
   map.integrate(wall(2.0F, PointLabel::kUnlabeled), origin);
   ASSERT_EQ(map.state({2.02F, 0.02F, 1.02F}), VoxelState::kOccupied);
@@ -59,7 +58,7 @@ TEST(OccupancyMap, RepeatedFreeObservationsClearAnOccupiedVoxel) {
 }
 
 TEST(OccupancyMap, NonFinitePointsAreCountedAndSkipped) {
-  OccupancyMap map(small());
+  OccupancyMap map(test::small_window());
   std::vector<LabeledPoint> pts = wall(3.0F, PointLabel::kTarget);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   pts.push_back({{nan, 0, 0}, PointLabel::kTarget});
@@ -70,7 +69,7 @@ TEST(OccupancyMap, NonFinitePointsAreCountedAndSkipped) {
 }
 
 TEST(OccupancyMap, RaysClearOnlyUpToTheClearRangeAndHitsCountUpToTheHitRange) {
-  OccupancyMapConfig c = small();
+  OccupancyMapConfig c = test::small_window();
   c.max_clear_range = 2.0F;
   c.max_hit_range = 4.0F;
   OccupancyMap map(c);
@@ -84,7 +83,7 @@ TEST(OccupancyMap, RaysClearOnlyUpToTheClearRangeAndHitsCountUpToTheHitRange) {
 }
 
 TEST(OccupancyMap, RecenteringForgetsWhatScrollsOutAndKeepsTheRest) {
-  OccupancyMap map(small());
+  OccupancyMap map(test::small_window());
   map.integrate(wall(3.0F, PointLabel::kTarget), {0, 0, 1});
   map.integrate(wall(-3.0F, PointLabel::kTarget), {0, 0, 1});
   ASSERT_EQ(map.state({-2.98F, 0.02F, 1.02F}), VoxelState::kOccupied);
