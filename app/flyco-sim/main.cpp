@@ -37,7 +37,7 @@ const char* kUsage =
     "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--box X0,Y0,X1,Y1]\n"
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
-    "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--record-requests DIR]\n"
+    "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--record-requests DIR]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
@@ -56,6 +56,7 @@ const char* kUsage =
     "  --observed-reach N      the planner counts a target observed with a camera mark within N cells (0.35 m) of it (default 1)\n"
     "  --map-free-space      variant: prediction requests carry the space around the target the map has seen empty\n"
     "  --depth-consensus     variant: the predictors carve hidden depth only where no view keeps it\n"
+    "  --rise-persistence N  the prior rises above the observed top only as far as the masks of N successive requests all show (default 1)\n"
     "  --record-requests DIR every prediction request sent to the ground is also written to DIR (for bench_prediction --replay)\n"
     "  --two-stage           baseline (Plan3D paradigm): lawnmower over the target's area, then one offline coverage plan\n"
     "  --explore z1|z2       baseline (Star-Searcher paradigm): frontier exploration of a box 5 m (z1) or 15 m (z2) around the target\n"
@@ -90,7 +91,7 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.map_free_space = true;
     } else if (a == "--depth-consensus") {
       o.mission.depth_consensus = true;
-    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount" || a == "--new-surface-hold" || a == "--observed-reach" || a == "--record-requests") && i + 1 < argc) {
+    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount" || a == "--new-surface-hold" || a == "--observed-reach" || a == "--record-requests" || a == "--rise-persistence") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;
       if (a == "--out") o.out = v;
@@ -143,6 +144,15 @@ bool parse(int argc, char** argv, Options& o) {
           return false;
         }
         o.mission.observed_reach_cells = reach;
+      }
+      if (a == "--rise-persistence") {
+        int n = 0;
+        char tail = 0;
+        if (std::sscanf(v.c_str(), "%d%c", &n, &tail) != 1 || n < 1 || n > 8) {
+          std::fprintf(stderr, "flyco-sim: --rise-persistence: expected a whole number of requests from 1 to 8, got '%s'\n", v.c_str());
+          return false;
+        }
+        o.mission.rise_persistence = n;
       }
       if (a == "--max-scan" && !number(a, v, 10, 36000, o.mission.mission.max_scan_s)) return false;
       if (a == "--seed") {

@@ -12,6 +12,7 @@ if(TARGET flyco_perception AND TARGET flyco::zstd AND TARGET flyco::opencv_imgco
       src/geometric_predictor.cpp
       src/masked_top.cpp
       src/closure_memory.cpp
+      src/rise_persistence.cpp
       src/view_spread_frames.cpp
       src/point_surface.cpp
       src/prediction_client.cpp

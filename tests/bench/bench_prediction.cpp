@@ -7,15 +7,17 @@
 //
 //   ./build/host-release/tests/bench/bench_prediction [--trials N] [--only NAME] [--no-mask-rise] [--depth-consensus]
 //   ./build/host-release/tests/bench/bench_prediction --replay DIR [--lidar-mount upright|inverted] [--depth-consensus] [--no-mask-rise]
+//                                                   [--rise-persistence N]
 //
 // --replay DIR: instead, the requests a flight recorded (flyco-sim --record-requests DIR), in
-// order, each through a fresh predictor as the ground station answered it (it keeps nothing
-// between requests while closure_hold is 0), one line of GeometricPredictionStats per request
-// (the working grid's cells, how far the masks raised the prior, the cells each step carved),
-// then how often the solid changed by more than 10 % from one prediction to the next.
+// order, through one predictor as the ground station answered them, one line of
+// GeometricPredictionStats per request (the working grid's cells, how far the masks raised the
+// prior and how much further they showed but persistence held back, the cells each step
+// carved), then how often the solid changed by more than 10 % from one prediction to the next.
 // --lidar-mount: the observers' elevation band (default inverted, the default scene's).
 // --no-mask-rise: the prior stops at the observed top (GeometricPredictorConfig::rise_to_masks).
 // --depth-consensus: hidden depth carved only where no view keeps it (depth_by_consensus).
+// --rise-persistence N: the masks of N successive requests must show the rise (rise_persistence).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -90,10 +92,11 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config) 
                  listed ? listed.message().c_str() : "");
     return 1;
   }
-  std::printf("%-7s %-12s %-6s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s\n", "request", "cells", "rise", "prior", "rays",
+  std::printf("%-7s %-12s %-6s %-6s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s\n", "request", "cells", "rise", "held", "prior", "rays",
               "map_free", "silhouet", "depth", "solid", "opening", "seen_mt", "points", "triangles");
   std::size_t replayed = 0, swings = 0, failed = 0;
   double previous_solid = 0;
+  prediction::GeometricPredictor predictor(config);
   for (const auto& [id, path] : files) {
     std::ifstream in(path, std::ios::binary);
     const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -103,7 +106,6 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config) 
       ++failed;
       continue;
     }
-    prediction::GeometricPredictor predictor(config);
     prediction::PredictedSurface out;
     if (auto s = predictor.predict(request, out); !s.is_ok()) {
       std::printf("%-7llu failed: %s\n", static_cast<unsigned long long>(id), s.message().c_str());
@@ -112,8 +114,8 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config) 
     }
     const prediction::GeometricPredictionStats& st = predictor.last_stats();
     const std::string cells = std::to_string(st.cells[0]) + "x" + std::to_string(st.cells[1]) + "x" + std::to_string(st.cells[2]);
-    std::printf("%-7llu %-12s %-6.3f %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu\n", static_cast<unsigned long long>(id),
-                cells.c_str(), st.masked_rise, st.prior_cells, st.free_carved, st.map_free_carved, st.silhouette_carved,
+    std::printf("%-7llu %-12s %-6.3f %-6.3f %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu\n", static_cast<unsigned long long>(id),
+                cells.c_str(), st.masked_rise, st.masked_rise_held, st.prior_cells, st.free_carved, st.map_free_carved, st.silhouette_carved,
                 st.depth_carved, st.solid_cells, st.opening_filled, st.seen_but_empty, out.points.size(), out.triangles.size());
     if (replayed > 0 && std::abs(double(st.solid_cells) - previous_solid) > 0.1 * previous_solid) ++swings;
     previous_solid = double(st.solid_cells);
@@ -130,6 +132,7 @@ int main(int argc, char** argv) {
   int meshes_refused = 0;
   int trials = 8;
   bool verbose = false, mask_rise = true, depth_consensus = false;
+  int rise_persistence = 1;
   const char* only = nullptr;
   const char* dump = nullptr;
   const char* replay_dir = nullptr;
@@ -140,6 +143,7 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--verbose") == 0) verbose = true;
     else if (std::strcmp(argv[i], "--no-mask-rise") == 0) mask_rise = false;
     else if (std::strcmp(argv[i], "--depth-consensus") == 0) depth_consensus = true;
+    else if (std::strcmp(argv[i], "--rise-persistence") == 0 && i + 1 < argc) rise_persistence = std::atoi(argv[++i]);
     else if (std::strcmp(argv[i], "--dump") == 0 && i + 1 < argc) dump = argv[++i];
     else if (std::strcmp(argv[i], "--replay") == 0 && i + 1 < argc) replay_dir = argv[++i];
     else if (std::strcmp(argv[i], "--lidar-mount") == 0 && i + 1 < argc) mount = argv[++i];
@@ -157,6 +161,7 @@ int main(int argc, char** argv) {
     config.observer_max_elevation_deg = band.max_deg;
     config.depth_by_consensus = depth_consensus;
     config.rise_to_masks = mask_rise;
+    config.rise_persistence = rise_persistence;
     return replay(replay_dir, config);
   }
   const std::string data = std::string(FLYCO_SOURCE_DIR) + "/../shared/data/structures/";

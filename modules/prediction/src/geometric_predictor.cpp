@@ -85,7 +85,8 @@ cv::Mat1f local_thickness(const cv::Mat1b& mask) {
 }  // namespace
 
 GeometricPredictor::GeometricPredictor(GeometricPredictorConfig config)
-    : config_(config), closure_memory_(kClosureMemoryCell, config.closure_hold) {}
+    : config_(config), closure_memory_(kClosureMemoryCell, config.closure_hold),
+      rise_persistence_(config.rise_persistence) {}
 
 GeometricPredictor::Footprint GeometricPredictor::footprint(const PredictionRequest& r) {
   Footprint f;
@@ -445,8 +446,14 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
     o.limit = kBoxLimit - config_.box_margin;
     o.step = kMaskedTopStep;
     o.margin_px = config_.silhouette_margin_px;
-    prior.top = masked_top(frames, prior.hull, r.points, o);
+    const float shown = masked_top(frames, prior.hull, r.points, o);
+    // In world heights: each request has its own normalisation.
+    const auto world_z = [&](float z) { return double(z) * r.normalisation.scale + r.normalisation.centroid.z(); };
+    const double admitted = rise_persistence_.admit(r.request_id, world_z(prior.top), world_z(shown));
+    const float observed_top = prior.top;
+    prior.top = std::max(observed_top, std::min(shown, float((admitted - r.normalisation.centroid.z()) / r.normalisation.scale)));
     stats_.masked_rise = prior.top - hi.z();
+    stats_.masked_rise_held = shown - prior.top;
     hi.z() = std::max(hi.z(), prior.top);
   }
   lo.array() -= config_.box_margin;

@@ -101,6 +101,26 @@ TEST(MaskedTop, ThePriorRisesToTheTopAFrameFromBelowShows) {
   EXPECT_LT(predicted_top(flat, r), 5.0);
 }
 
+TEST(MaskedTop, WithPersistenceTheRiseWaitsForSuccessiveRequestsThatShowIt) {
+  PredictionRequest tall = lower_part_seen(4.0);
+  tall.silhouettes = {block_view(tall, {0, -30, 3}, {0, 0, 5}, 10.0), block_view(tall, {-30, -3, 3}, {0, 0, 5}, 10.0)};
+  PredictionRequest flat = lower_part_seen(4.0);
+  flat.silhouettes = {block_view(flat, {0, -30, 3}, {0, 0, 2}, 4.0)};
+  GeometricPredictorConfig config;
+  config.rise_persistence = 2;
+  GeometricPredictor predictor(config);
+  // One request alone shows the block 10 m tall: held back.
+  flat.request_id = 1;
+  EXPECT_LT(predicted_top(predictor, flat), 5.0);
+  tall.request_id = 2;
+  EXPECT_LT(predicted_top(predictor, tall), 5.0);
+  EXPECT_GT(predictor.last_stats().masked_rise_held * tall.normalisation.scale, 5.0) << "what the masks showed, held back";
+  // The next request shows it too: the prior rises to the roof.
+  tall.request_id = 3;
+  EXPECT_GT(predicted_top(predictor, tall), 9.0);
+  EXPECT_LT(predictor.last_stats().masked_rise_held * tall.normalisation.scale, 0.5);
+}
+
 TEST(MaskedTop, AMaskThatEndsAtTheObservedTopRaisesNothing) {
   PredictionRequest r = lower_part_seen(4.0);
   r.silhouettes = {block_view(r, {0, -30, 3}, {0, 0, 2}, 4.0)};

@@ -41,6 +41,7 @@
 
 #include "flyco/prediction/closure_memory.hpp"
 #include "flyco/prediction/predictor.hpp"
+#include "flyco/prediction/rise_persistence.hpp"
 #include "flyco/prediction/solid_mesher.hpp"
 #include "flyco/prediction/voxel_grid.hpp"
 
@@ -79,6 +80,9 @@ struct GeometricPredictorConfig {
   // The prior rises above the observed top as far as the frames' masks show the target there
   // from level or below (masked_top.hpp); false: the prior stops at the observed top.
   bool rise_to_masks = true;
+  // Consecutive requests whose masks must all show the rise before the prior takes it (the
+  // lowest of their masked tops; rise_persistence.hpp). 1: each request's own masks decide.
+  int rise_persistence = 1;
   float snap_radius_spacings = 5;   // plane fits for snapping span this many observed spacings
   // Where an observer could see (Livox Mid-360: 360 degrees around, -7 to +52 degrees up).
   double observer_range = 40.0;             // m
@@ -93,6 +97,7 @@ struct GeometricPredictionStats {
   std::size_t rays = 0, rays_blocked = 0, floaters_removed = 0, cavity_filled = 0, opening_filled = 0, opening_held = 0, solid_cells = 0, seen_but_empty = 0, visibility_carved = 0;
   int mesh_pooling = 1;
   float masked_rise = 0;         // normalised: how far the masks raised the prior over the observed top
+  float masked_rise_held = 0;    // normalised: how much more this request's masks showed (rise_persistence)
   float ms_prior = 0, ms_free_space = 0, ms_silhouettes = 0, ms_cleanup = 0, ms_mesh_and_visibility = 0, ms_densify = 0;
 };
 
@@ -138,6 +143,7 @@ class GeometricPredictor final : public Predictor {
   std::vector<std::int32_t> label_;
   std::vector<std::uint8_t> reached_, near_, before_closure_;
   ClosureMemory closure_memory_;
+  RisePersistence rise_persistence_;
   std::vector<std::size_t> stack_;
 };
 
