@@ -56,7 +56,7 @@ const char* kUsage =
     "  --observed-reach N      the planner counts a target observed with a camera mark within N cells (0.35 m) of it (default 1)\n"
     "  --map-free-space      variant: prediction requests carry the space around the target the map has seen empty\n"
     "  --depth-consensus     variant: the predictors carve hidden depth only where no view keeps it\n"
-    "  --rise-persistence N  the prior rises above the observed top only as far as the masks of N successive requests all show (default 1)\n"
+    "  --rise-persistence N  the prior rises above the observed top only as far as the masks of N successive requests all show (default 3)\n"
     "  --record-requests DIR every prediction request sent to the ground is also written to DIR (for bench_prediction --replay)\n"
     "  --two-stage           baseline (Plan3D paradigm): lawnmower over the target's area, then one offline coverage plan\n"
     "  --explore z1|z2       baseline (Star-Searcher paradigm): frontier exploration of a box 5 m (z1) or 15 m (z2) around the target\n"

@@ -46,8 +46,9 @@ struct ScanMissionOptions {
   bool map_free_space = false;
   bool depth_consensus = false;
   // Consecutive requests whose frames' masks must all show the prior's rise above the observed
-  // top before both predictors take it (GeometricPredictorConfig::rise_persistence).
-  int rise_persistence = 1;
+  // top before both predictors take it (GeometricPredictorConfig::rise_persistence); unset:
+  // the predictor's default.
+  std::optional<int> rise_persistence;
   // Not empty: every prediction request sent to the ground is also written there (wire bytes,
   // request-<id>.req) for bench_prediction --replay.
   std::string record_requests;

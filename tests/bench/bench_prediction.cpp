@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
   int meshes_refused = 0;
   int trials = 8;
   bool verbose = false, mask_rise = true, depth_consensus = false;
-  int rise_persistence = 1;
+  int rise_persistence = prediction::GeometricPredictorConfig{}.rise_persistence;
   const char* only = nullptr;
   const char* dump = nullptr;
   const char* replay_dir = nullptr;
@@ -194,6 +194,8 @@ int main(int argc, char** argv) {
     predictor_config.observer_max_elevation_deg = 90;
     predictor_config.rise_to_masks = mask_rise;
     predictor_config.depth_by_consensus = depth_consensus;
+    // The trials are unrelated requests, not a flight's sequence: each one's masks decide.
+    predictor_config.rise_persistence = 1;
     prediction::GeometricPredictor predictor(predictor_config);
     for (int trial = 0; trial < trials; ++trial) {
       std::vector<int> order(views.views.size());

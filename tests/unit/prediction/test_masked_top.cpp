@@ -66,6 +66,14 @@ SilhouetteView block_view(const PredictionRequest& r, const Eigen::Vector3d& eye
   return v;
 }
 
+// These tests judge one request's masks; by default the rise must persist over three requests
+// (rise_persistence.hpp, tested on its own and below).
+GeometricPredictorConfig one_request() {
+  GeometricPredictorConfig c;
+  c.rise_persistence = 1;
+  return c;
+}
+
 // Highest predicted point, metres above the ground.
 double predicted_top(GeometricPredictor& predictor, const PredictionRequest& r) {
   PredictedSurface out;
@@ -78,7 +86,7 @@ double predicted_top(GeometricPredictor& predictor, const PredictionRequest& r) 
 
 // The prediction stays below `ceiling` metres and the masks raised the prior by under 0.5 m.
 void expect_no_rise(const PredictionRequest& r, double ceiling) {
-  GeometricPredictor predictor;
+  GeometricPredictor predictor(one_request());
   EXPECT_LT(predicted_top(predictor, r), ceiling);
   EXPECT_LT(predictor.last_stats().masked_rise * r.normalisation.scale, 0.5);
 }
@@ -87,7 +95,7 @@ TEST(MaskedTop, ThePriorRisesToTheTopAFrameFromBelowShows) {
   // Seen to 4 m by the LiDAR; cameras at 3 m in front and off the end see the whole 10 m block.
   PredictionRequest r = lower_part_seen(4.0);
   r.silhouettes = {block_view(r, {0, -30, 3}, {0, 0, 5}, 10.0), block_view(r, {-30, -3, 3}, {0, 0, 5}, 10.0)};
-  GeometricPredictor predictor;
+  GeometricPredictor predictor(one_request());
   const double top = predicted_top(predictor, r);
   EXPECT_GT(top, 9.0) << "the predicted block reaches the roof the camera saw";
   // And no higher than the two views' visual hull: from 3 m, 30 m in front, a point over the
@@ -95,7 +103,7 @@ TEST(MaskedTop, ThePriorRisesToTheTopAFrameFromBelowShows) {
   EXPECT_LT(top, 11.9) << "no higher than the masks allow";
   EXPECT_GT(predictor.last_stats().masked_rise * r.normalisation.scale, 5.0);
   // Without the masks' rise the prediction stops where the LiDAR did.
-  GeometricPredictorConfig off;
+  GeometricPredictorConfig off = one_request();
   off.rise_to_masks = false;
   GeometricPredictor flat(off);
   EXPECT_LT(predicted_top(flat, r), 5.0);
@@ -140,7 +148,7 @@ TEST(MaskedTop, AnyFrameShowingTheSpaceEmptyStopsTheRise) {
   // as low, off the end shows the block only 4 m tall: the visual hull is 4 m.
   PredictionRequest r = lower_part_seen(4.0);
   r.silhouettes = {block_view(r, {0, -30, 3}, {0, 0, 5}, 10.0), block_view(r, {-30, -8, 3}, {0, 0, 3}, 4.0)};
-  GeometricPredictor predictor;
+  GeometricPredictor predictor(one_request());
   EXPECT_LT(predicted_top(predictor, r), 5.0);
 }
 
@@ -155,7 +163,7 @@ TEST(MaskedTop, AFrameUnderAWallSeenToItsTopCannotVouchForTheSpaceBehindIt) {
   // From 30 m, over the wall: a point above the roof is in open sky there, and the same mask
   // shape (the block to 14 m, say a tank on it) raises the prior.
   r.silhouettes = {block_view(r, {0, -30, 3}, {0, 0, 7}, 14.0)};
-  GeometricPredictor far_view;
+  GeometricPredictor far_view(one_request());
   EXPECT_GT(predicted_top(far_view, r), 11.5);
 }
 

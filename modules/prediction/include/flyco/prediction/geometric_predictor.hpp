@@ -82,7 +82,10 @@ struct GeometricPredictorConfig {
   bool rise_to_masks = true;
   // Consecutive requests whose masks must all show the rise before the prior takes it (the
   // lowest of their masked tops; rise_persistence.hpp). 1: each request's own masks decide.
-  int rise_persistence = 1;
+  // 3: replaying the fire station's seed 3 (589 requests), the solid's swings over 10 % fell
+  // from 100 to 69 and 14 of the 15 flips a lone rise caused were held back; flown, that seed
+  // took 541.9 s at 99.7 % against 589.4 s at 98.4 % (issue 8's note, session 32).
+  int rise_persistence = 3;
   float snap_radius_spacings = 5;   // plane fits for snapping span this many observed spacings
   // Where an observer could see (Livox Mid-360: 360 degrees around, -7 to +52 degrees up).
   double observer_range = 40.0;             // m
