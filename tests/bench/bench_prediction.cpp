@@ -7,7 +7,7 @@
 //
 //   ./build/host-release/tests/bench/bench_prediction [--trials N] [--only NAME] [--no-mask-rise] [--depth-consensus]
 //   ./build/host-release/tests/bench/bench_prediction --replay DIR [--lidar-mount upright|inverted] [--depth-consensus] [--no-mask-rise]
-//                                                   [--rise-persistence N]
+//                                                   [--rise-persistence N] [--closure-hold N]
 //
 // --replay DIR: instead, the requests a flight recorded (flyco-sim --record-requests DIR), in
 // order, through one predictor as the ground station answered them, one line of
@@ -18,6 +18,7 @@
 // --no-mask-rise: the prior stops at the observed top (GeometricPredictorConfig::rise_to_masks).
 // --depth-consensus: hidden depth carved only where no view keeps it (depth_by_consensus).
 // --rise-persistence N: the masks of N successive requests must show the rise (rise_persistence).
+// --closure-hold N: openings the planner mesh's closure filled stay filled N predictions (closure_hold).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -92,8 +93,8 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config) 
                  listed ? listed.message().c_str() : "");
     return 1;
   }
-  std::printf("%-7s %-12s %-6s %-6s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s\n", "request", "cells", "rise", "held", "prior", "rays",
-              "map_free", "silhouet", "depth", "solid", "opening", "seen_mt", "points", "triangles");
+  std::printf("%-7s %-12s %-6s %-6s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s %-8s\n", "request", "cells", "rise", "held", "prior", "rays",
+              "map_free", "silhouet", "depth", "solid", "opening", "op_held", "seen_mt", "points", "triangles");
   std::size_t replayed = 0, swings = 0, failed = 0;
   double previous_solid = 0;
   prediction::GeometricPredictor predictor(config);
@@ -114,9 +115,9 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config) 
     }
     const prediction::GeometricPredictionStats& st = predictor.last_stats();
     const std::string cells = std::to_string(st.cells[0]) + "x" + std::to_string(st.cells[1]) + "x" + std::to_string(st.cells[2]);
-    std::printf("%-7llu %-12s %-6.3f %-6.3f %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu\n", static_cast<unsigned long long>(id),
+    std::printf("%-7llu %-12s %-6.3f %-6.3f %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu\n", static_cast<unsigned long long>(id),
                 cells.c_str(), st.masked_rise, st.masked_rise_held, st.prior_cells, st.free_carved, st.map_free_carved, st.silhouette_carved,
-                st.depth_carved, st.solid_cells, st.opening_filled, st.seen_but_empty, out.points.size(), out.triangles.size());
+                st.depth_carved, st.solid_cells, st.opening_filled, st.opening_held, st.seen_but_empty, out.points.size(), out.triangles.size());
     if (replayed > 0 && std::abs(double(st.solid_cells) - previous_solid) > 0.1 * previous_solid) ++swings;
     previous_solid = double(st.solid_cells);
     ++replayed;
@@ -133,6 +134,7 @@ int main(int argc, char** argv) {
   int trials = 8;
   bool verbose = false, mask_rise = true, depth_consensus = false;
   int rise_persistence = prediction::GeometricPredictorConfig{}.rise_persistence;
+  int closure_hold = prediction::GeometricPredictorConfig{}.closure_hold;
   const char* only = nullptr;
   const char* dump = nullptr;
   const char* replay_dir = nullptr;
@@ -144,6 +146,7 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--no-mask-rise") == 0) mask_rise = false;
     else if (std::strcmp(argv[i], "--depth-consensus") == 0) depth_consensus = true;
     else if (std::strcmp(argv[i], "--rise-persistence") == 0 && i + 1 < argc) rise_persistence = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--closure-hold") == 0 && i + 1 < argc) closure_hold = std::atoi(argv[++i]);
     else if (std::strcmp(argv[i], "--dump") == 0 && i + 1 < argc) dump = argv[++i];
     else if (std::strcmp(argv[i], "--replay") == 0 && i + 1 < argc) replay_dir = argv[++i];
     else if (std::strcmp(argv[i], "--lidar-mount") == 0 && i + 1 < argc) mount = argv[++i];
@@ -162,6 +165,7 @@ int main(int argc, char** argv) {
     config.depth_by_consensus = depth_consensus;
     config.rise_to_masks = mask_rise;
     config.rise_persistence = rise_persistence;
+    config.closure_hold = closure_hold;
     return replay(replay_dir, config);
   }
   const std::string data = std::string(FLYCO_SOURCE_DIR) + "/../shared/data/structures/";
