@@ -14,7 +14,9 @@
 // the wall over all of the space above the roof behind it (the fire station, seed 1: eight
 // frames from under the south wall raised the prior from 11.4 m to as much as 21 m for single
 // predictions, and each such prediction sent the route after a roof that is not there).
-// Space the LiDAR has seen empty is carved afterwards as elsewhere.
+// Space the LiDAR has seen empty is carved afterwards as elsewhere. That guard still let single
+// requests through (fire station, seed 3: 15 of its 26 estimate flips), so the predictor takes
+// a rise only once successive requests show it (rise_persistence.hpp).
 #include <span>
 #include <vector>
 

@@ -53,5 +53,14 @@ TEST(RisePersistence, AGapInTheRequestIdsStartsOver) {
   EXPECT_DOUBLE_EQ(p.admit(41, kRoof, 30.0), 30.0);
 }
 
+TEST(RisePersistence, TheSameRequestJudgedAgainDoesNotPushOutTheOnesBefore) {
+  RisePersistence p(3);
+  p.admit(1, kRoof, 30.0);
+  p.admit(2, kRoof, 30.0);
+  EXPECT_DOUBLE_EQ(p.admit(3, kRoof, 30.0), 30.0);
+  EXPECT_DOUBLE_EQ(p.admit(3, kRoof, 29.0), 29.0) << "requests 1 and 2 still count";
+  EXPECT_DOUBLE_EQ(p.admit(4, kRoof, 30.0), 29.0);
+}
+
 }  // namespace
 }  // namespace flyco::prediction

@@ -4,8 +4,10 @@
 //
 //  1. Prior volume: the observed points' footprint (2D convex hull) extruded from the ground
 //     (or their lowest point) to their top, or above it as far as the frames' masks show the
-//     target there from level or below (masked_top.hpp: a tank the LiDAR never saw). Structures
-//     stand on the ground and rarely overhang their footprint.
+//     target there from level or below (masked_top.hpp: a tank the LiDAR never saw) in each of
+//     the last few requests (rise_persistence.hpp: one request's rise is most often a mask
+//     bled past a roof's edge). Structures stand on the ground and rarely overhang their
+//     footprint.
 //  2. LiDAR free space: a ray from an observer to a point that no other observed surface
 //     blocks crossed empty space; its cells are carved. The observed surface is dilated by
 //     the point spacing first, so rays cannot slip between sparse samples of a wall.
