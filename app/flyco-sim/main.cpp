@@ -72,6 +72,16 @@ bool number(const std::string& option, const std::string& v, double lo, double h
   return true;
 }
 
+// A whole number of `what` in [lo, hi] for `option`; false, with the message, otherwise.
+bool whole_number(const std::string& option, const std::string& v, int lo, int hi, const char* what, int& out) {
+  char tail = 0;
+  if (std::sscanf(v.c_str(), "%d%c", &out, &tail) != 1 || out < lo || out > hi) {
+    std::fprintf(stderr, "flyco-sim: %s: expected a whole number of %s from %d to %d, got '%s'\n", option.c_str(), what, lo, hi, v.c_str());
+    return false;
+  }
+  return true;
+}
+
 bool parse(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -136,22 +146,10 @@ bool parse(int argc, char** argv, Options& o) {
         o.mission.new_surface_predictions = n;
         o.mission.new_surface_tolerance_m = m;
       }
-      if (a == "--observed-reach") {
-        int reach = 0;
-        char tail = 0;
-        if (std::sscanf(v.c_str(), "%d%c", &reach, &tail) != 1 || reach < 1 || reach > 4) {
-          std::fprintf(stderr, "flyco-sim: --observed-reach: expected a whole number of cells from 1 to 4, got '%s'\n", v.c_str());
-          return false;
-        }
-        o.mission.observed_reach_cells = reach;
-      }
+      if (a == "--observed-reach" && !whole_number(a, v, 1, 4, "cells", o.mission.observed_reach_cells)) return false;
       if (a == "--rise-persistence") {
         int n = 0;
-        char tail = 0;
-        if (std::sscanf(v.c_str(), "%d%c", &n, &tail) != 1 || n < 1 || n > 8) {
-          std::fprintf(stderr, "flyco-sim: --rise-persistence: expected a whole number of requests from 1 to 8, got '%s'\n", v.c_str());
-          return false;
-        }
+        if (!whole_number(a, v, 1, 8, "requests", n)) return false;
         o.mission.rise_persistence = n;
       }
       if (a == "--max-scan" && !number(a, v, 10, 36000, o.mission.mission.max_scan_s)) return false;
