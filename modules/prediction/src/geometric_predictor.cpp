@@ -448,10 +448,11 @@ Status GeometricPredictor::predict(const PredictionRequest& r, PredictedSurface&
     o.margin_px = config_.silhouette_margin_px;
     const float shown = masked_top(frames, prior.hull, r.points, o);
     // In world heights: each request has its own normalisation.
-    const auto world_z = [&](float z) { return double(z) * r.normalisation.scale + r.normalisation.centroid.z(); };
+    const auto world_z = [&](float z) { return r.normalisation.to_world(Eigen::Vector3f(0, 0, z)).z(); };
     const double admitted = rise_persistence_.admit(r.request_id, world_z(prior.top), world_z(shown));
+    const float admitted_top = r.normalisation.to_local(Eigen::Vector3d(r.normalisation.centroid.x(), r.normalisation.centroid.y(), admitted)).z();
     const float observed_top = prior.top;
-    prior.top = std::max(observed_top, std::min(shown, float((admitted - r.normalisation.centroid.z()) / r.normalisation.scale)));
+    prior.top = std::max(observed_top, std::min(shown, admitted_top));
     stats_.masked_rise = prior.top - hi.z();
     stats_.masked_rise_held = shown - prior.top;
     hi.z() = std::max(hi.z(), prior.top);
