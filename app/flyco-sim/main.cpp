@@ -37,7 +37,8 @@ const char* kUsage =
     "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--box X0,Y0,X1,Y1]\n"
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
-    "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--record-requests DIR]\n"
+    "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M]\n"
+    "                 [--record-requests DIR] [--record-route-targets]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
@@ -57,7 +58,10 @@ const char* kUsage =
     "  --map-free-space      variant: prediction requests carry the space around the target the map has seen empty\n"
     "  --depth-consensus     variant: the predictors carve hidden depth only where no view keeps it\n"
     "  --rise-persistence N  the prior rises above the observed top only as far as the masks of N successive requests all show (default 3)\n"
+    "  --matched-groups N    groups of the last route's sequence held first, matched to this cycle's (Eq. 12's m; default 2)\n"
+    "  --match-radius M      a last route's group is matched only to one within M m chamfer distance (default 2)\n"
     "  --record-requests DIR every prediction request sent to the ground is also written to DIR (for bench_prediction --replay)\n"
+    "  --record-route-targets the delivery gets route_targets.csv: per global cycle, each route viewpoint and the surface points it covers\n"
     "  --two-stage           baseline (Plan3D paradigm): lawnmower over the target's area, then one offline coverage plan\n"
     "  --explore z1|z2       baseline (Star-Searcher paradigm): frontier exploration of a box 5 m (z1) or 15 m (z2) around the target\n"
     "  --hover S             fly the systems check (take-off, S s hover with a gimbal sweep, landing)\n";
@@ -101,7 +105,9 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.map_free_space = true;
     } else if (a == "--depth-consensus") {
       o.mission.depth_consensus = true;
-    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount" || a == "--new-surface-hold" || a == "--observed-reach" || a == "--record-requests" || a == "--rise-persistence") && i + 1 < argc) {
+    } else if (a == "--record-route-targets") {
+      o.mission.record_route_targets = true;
+    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount" || a == "--new-surface-hold" || a == "--observed-reach" || a == "--record-requests" || a == "--rise-persistence" || a == "--matched-groups" || a == "--match-radius") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;
       if (a == "--out") o.out = v;
@@ -151,6 +157,16 @@ bool parse(int argc, char** argv, Options& o) {
         int n = 0;
         if (!whole_number(a, v, 1, 8, "requests", n)) return false;
         o.mission.rise_persistence = n;
+      }
+      if (a == "--matched-groups") {
+        int n = 0;
+        if (!whole_number(a, v, 0, 8, "groups", n)) return false;
+        o.mission.matched_groups = n;
+      }
+      if (a == "--match-radius") {
+        double r = 0;
+        if (!number(a, v, 0.1, 50, r)) return false;
+        o.mission.match_radius_m = r;
       }
       if (a == "--max-scan" && !number(a, v, 10, 36000, o.mission.mission.max_scan_s)) return false;
       if (a == "--seed") {

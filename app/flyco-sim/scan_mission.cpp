@@ -21,6 +21,7 @@
 #include "lockstep_stack.hpp"
 #include "mission_report.hpp"
 #include "route_record.hpp"
+#include "route_targets_record.hpp"
 #include "scan_report.hpp"
 #include "scene_seed.hpp"
 #include "truth_predictor.hpp"
@@ -194,6 +195,8 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   scan_config.onboard_predictor = predictor_config;
   scan_config.planner.camera = planner_camera(scene.camera, scan_config.planner.camera);
   scan_config.planner.consistency = opt.consistency;
+  if (opt.matched_groups) scan_config.planner.matched_groups = std::size_t(*opt.matched_groups);
+  if (opt.match_radius_m) scan_config.planner.match_radius = float(*opt.match_radius_m);
   scan_config.coverage.planner_reach = opt.observed_reach_cells;
   scan_config.new_surface_hold.predictions = opt.new_surface_predictions;
   scan_config.new_surface_hold.tolerance = float(opt.new_surface_tolerance_m);
@@ -291,6 +294,13 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   LatencyRecord global_latency(std::size_t(opt.max_time_s) + 16), local_latency(std::size_t(20 * opt.max_time_s) + 64);
   stack.record_local_latency(&local_latency);
   RouteRecord route_record(std::size_t(opt.max_time_s) + 16);
+  RouteTargetsRecord route_targets;
+  if (opt.record_route_targets) {
+    if (platform::Status s = route_targets.open(out / "route_targets.csv"); !s.is_ok()) {
+      std::fprintf(stderr, "flyco-sim: --record-route-targets: %s\n", s.message().c_str());
+      return 2;
+    }
+  }
   stack.add_loop("prediction", 100ms, 100ms, [&](platform::Nanos now) { scan.prediction_cycle(now); });
   const auto global_cycle = [&](platform::Nanos now) {
     const hal::FcTelemetry t = stack.fc().telemetry();
@@ -305,7 +315,10 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
     const auto planned = [&] { return scan.stage().stats().cycles - scan.stage().stats().failures; };
     const std::uint64_t planned_before = planned();
     global_latency.time(now, [&] { scan.global_cycle(drone, local_stats, now); });
-    if (planned() != planned_before) route_record.add(now, scan.stage().last_plan(), drone.position);
+    if (planned() != planned_before) {
+      route_record.add(now, scan.stage().last_plan(), drone.position);
+      route_targets.add(now, scan.stage());
+    }
   };
   if (opt.synchronous) {
     // The paper's ablation of the asynchronous framework: the local planner waits for each
@@ -425,6 +438,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   // The last predicted surface, to compare with the truth and with target.ply offline.
   if (const auto last = scan.prediction(); last != nullptr) note(delivery::write_point_cloud_ply(out / "prediction.ply", last->surface.points));
   note(route_record.write_csv(out / "routes.csv"));
+  note(route_targets.close());
   const DeliveryEvaluation delivered = evaluate_delivery(truth_surface, out, recorder.images(), scan_config.coverage.max_range);
   note(delivered.model);
   PlotInputs plots;

@@ -49,9 +49,15 @@ struct ScanMissionOptions {
   // top before both predictors take it (GeometricPredictorConfig::rise_persistence); unset:
   // the predictor's default.
   std::optional<int> rise_persistence;
+  // Eq. 12's m for the global planner (GlobalPlannerConfig::matched_groups); unset: its default.
+  std::optional<int> matched_groups;
+  std::optional<double> match_radius_m;  // GlobalPlannerConfig::match_radius; unset: its default
   // Not empty: every prediction request sent to the ground is also written there (wire bytes,
   // request-<id>.req) for bench_prediction --replay.
   std::string record_requests;
+  // true: the delivery gets route_targets.csv, each route's viewpoints and the surface points
+  // each was chosen to cover (RouteTargetsRecord; ~50 MB on the fire station).
+  bool record_route_targets = false;
   // true: over the predicted structure, space below the LiDAR's lower edge that no scan saw
   // free is an obstacle (mapping::UnseenObstacles). Off by default: on the small scene it kept
   // the drone from every roof viewpoint below its height (see issue 8's notes).

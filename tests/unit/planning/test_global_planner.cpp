@@ -228,6 +228,53 @@ TEST(GlobalPlannerConsistency, AReachedLeadIsReleased) {
   EXPECT_EQ(second.stats.lead, LeadOutcome::kReached);
 }
 
+// The surface the first plan's first group was chosen to cover, as seen: what the camera has
+// after the drone flew that group.
+struct FirstGroupFlown final : ObservedSurface {
+  std::vector<Eigen::Vector3f> seen;
+  FirstGroupFlown(const GlobalPlan& plan, const GlobalPlanner& planner) {
+    const ViewpointGroup& g = plan.route.groups[plan.route.group_sequence.front()];
+    for (std::uint32_t v : g.members)
+      for (const Eigen::Vector3f& p : planner.last_covered()[v]) seen.push_back(p);
+  }
+  bool observed(const Eigen::Vector3f& p, const Eigen::Vector3f&) const override {
+    return std::any_of(seen.begin(), seen.end(), [&](const Eigen::Vector3f& q) { return (p - q).norm() < 0.5F; });
+  }
+};
+
+// Eq. 12 matches the last sequence's groups to this cycle's by chamfer distance. Once the first
+// group is flown its viewpoints are gone, and the nearest group left is a neighbour: within
+// R_g it was taken for the flown one and held first (fire station: the drone went on to the
+// next few viewpoints near it for a minute while the matched second group, 20 m off, waited).
+// With a match radius below the neighbours' distance (the default, 2 m, against 8 m R_g) the
+// matching ends there and the ATSP orders the route afresh from the drone.
+TEST(GlobalPlannerConsistency, AFlownFirstGroupIsNotMatchedToItsNeighbourWithinTheMatchRadius) {
+  for (const float radius : {5.0F, 1.0F}) {  // R_g here (small_planner_config), and below it
+    GlobalPlannerConfig config = small_config();
+    config.match_radius = radius;
+    GlobalPlanner planner(config);
+    const SurfaceMesh u = test::u_block();
+    GlobalPlan first, second;
+    ASSERT_TRUE(planner.plan(input_for(u), first).is_ok());
+    ASSERT_GE(first.route.group_sequence.size(), 3U);
+    const FirstGroupFlown flown(first, planner);
+    const ViewpointGroup& g = first.route.groups[first.route.group_sequence.front()];
+    PlannerInput in = input_for(u);
+    in.observed = &flown;
+    in.drone.position = first.viewpoints[g.members.back()].position;
+    ASSERT_TRUE(planner.plan(in, second).is_ok());
+    for (std::uint32_t v : g.members)
+      for (const Viewpoint& now : second.viewpoints)
+        EXPECT_GT((now.position - first.viewpoints[v].position).norm(), 1e-3F) << "a flown viewpoint is still planned";
+    if (radius == 5.0F) {
+      EXPECT_GE(second.stats.matched, 1U) << "with R_g (5 m here) a neighbour stands in for the flown group";
+    } else {
+      EXPECT_EQ(second.stats.matched, 0U);
+      EXPECT_EQ(second.route.fixed_groups, 0U);
+    }
+  }
+}
+
 // A lead the local planner has flown past is released however far off the drone went by it
 // (viewpoints as free waypoints), and held while it has not.
 TEST(GlobalPlannerConsistency, ALeadFlownPastIsReleasedFarFromIt) {

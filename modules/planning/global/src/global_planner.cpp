@@ -94,8 +94,8 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
 
   t = platform::cpu_stopwatch_now();
   // Eq. 12: the first m groups of the last sequence, each matched to the current group nearest
-  // in chamfer distance (and taken out of the choice); a group farther than R_g from every
-  // current one (flown, or gone from the prediction) ends the matching.
+  // in chamfer distance (and taken out of the choice); a group farther than the match radius
+  // from every current one (flown, or gone from the prediction) ends the matching.
   std::vector<std::uint32_t> prefix;
   if (with_history) {
     std::vector<std::uint8_t> taken(groups.size(), 0);
@@ -113,7 +113,7 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
           best = g;
         }
       }
-      if (best == groups.size() || best_cd > config_.route.group_radius) break;
+      if (best == groups.size() || best_cd > config_.effective_match_radius()) break;
       taken[best] = 1;
       prefix.push_back(std::uint32_t(best));
     }

@@ -293,6 +293,7 @@ platform::Status plan_route(const Viewpoint& drone, const std::vector<Viewpoint>
   for (std::uint32_t g = 0; g < ng; ++g)
     if (fixed[g] == 0) free_groups.push_back(g);
   out.group_sequence = fixed_prefix;
+  out.fixed_groups = fixed_prefix.size();
   if (!free_groups.empty()) {
     const std::uint32_t from = fixed_prefix.empty() ? drone_node : medoid[fixed_prefix.back()];
     const std::size_t stops = free_groups.size() + 1;  // the start, then the groups; then the end, if any

@@ -35,6 +35,17 @@ struct GlobalPlannerConfig {
   }
   bool consistency = true;         // Algorithm 2's reuse, seeding and matching
   std::size_t matched_groups = 2;  // m (paper, Implementation Details)
+  // m: a group of the last sequence is matched (Eq. 12) only to a current group within this
+  // chamfer distance of it; one farther than that ends the matching. Zero: R_g. The paper gives
+  // no bound. With R_g (8 m), once the first group was flown a neighbour up to 8 m off stood in
+  // for it, cycle after cycle, and the matched second group waited behind it: fire station
+  // seed 1 held a group 20 m away second for 55 s while the drone went the other way, and
+  // flew 318 m against the upper bound's 254 m. The same group from one cycle to the next was
+  // within 2 m there (its viewpoints carried over, a few flown or added); the stand-ins were
+  // 4.9-5.7 m off. Seeds 1-2 with 2 m: 402.1 s / 95.9 % and 478.0 s / 99.6 %, against 487.3 s
+  // / 97.7 % and 493.4 s / 98.0 % with R_g (issue 8's note, session 33).
+  float match_radius = 2.0F;
+  float effective_match_radius() const { return match_radius > 0 ? match_radius : route.group_radius; }
   // m: within this of the last route's first viewpoint the drone has reached it, and that
   // viewpoint is no longer held first (see PreviousViewpoints::lead). Without a release, a
   // viewpoint whose view the camera missed on arrival would head every route for ever.
@@ -101,6 +112,10 @@ class GlobalPlanner {
     missed_.clear();
   }
   const GlobalPlannerConfig& config() const { return config_; }
+  // Per viewpoint of the last plan (GlobalPlan::viewpoints), the unobserved surface points it
+  // was chosen to cover; empty before the first plan. For research records (flyco-sim
+  // --record-route-targets): which surface each route went after.
+  const std::vector<std::vector<Eigen::Vector3f>>& last_covered() const { return history_.viewpoints.observations; }
 
  private:
   struct History {

@@ -44,6 +44,7 @@ class GlobalPlanningStage {
   const platform::LatestValue<GlobalPath>& output() const { return output_; }
   const GlobalStageStats& stats() const { return stats_; }
   const GlobalPlan& last_plan() const { return plan_; }
+  const GlobalPlanner& planner() const { return planner_; }
   const std::string& last_error() const { return last_error_; }
 
  private:

@@ -65,6 +65,7 @@ struct RouteWaypoint {
 struct GlobalRoute {
   std::vector<ViewpointGroup> groups;
   std::vector<std::uint32_t> group_sequence;  // group indices in flight order
+  std::size_t fixed_groups = 0;               // leading group_sequence entries not ordered by the ATSP: the lead's, the matched
   std::vector<std::uint32_t> order;           // viewpoint indices in flight order
   std::vector<RouteWaypoint> path;            // from the drone: viewpoints and waypoints between
   double flight_time = 0;                     // s, by the cost model, from the drone
