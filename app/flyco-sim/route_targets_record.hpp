@@ -5,7 +5,7 @@
 // `route_targets.csv` in the delivery. It answers where a route's flight went and why: a
 // viewpoint whose points lie off the true surface chases a phantom of the prediction; one whose
 // points the camera saw before chases surface the coverage record lost when the prediction
-// moved. Rows stream to the file as cycles end (a fire station flight writes ~10^6), so the
+// moved. Rows stream to the file as cycles end (fire station seed 1: 6 million, 260 MB), so the
 // recording allocates and writes on the global thread: a benchmark run never turns it on.
 #include <cstdio>
 #include <filesystem>

@@ -56,7 +56,7 @@ struct ScanMissionOptions {
   // request-<id>.req) for bench_prediction --replay.
   std::string record_requests;
   // true: the delivery gets route_targets.csv, each route's viewpoints and the surface points
-  // each was chosen to cover (RouteTargetsRecord; ~50 MB on the fire station).
+  // each was chosen to cover (RouteTargetsRecord; 260 MB on the fire station).
   bool record_route_targets = false;
   // true: over the predicted structure, space below the LiDAR's lower edge that no scan saw
   // free is an obstacle (mapping::UnseenObstacles). Off by default: on the small scene it kept
