@@ -42,8 +42,8 @@ struct GlobalPlannerConfig {
   // seed 1 held a group 20 m away second for 55 s while the drone went the other way, and
   // flew 318 m against the upper bound's 254 m. The same group from one cycle to the next was
   // within 2 m there (its viewpoints carried over, a few flown or added); the stand-ins were
-  // 4.9-5.7 m off. Seeds 1-2 with 2 m: 402.1 s / 95.9 % and 478.0 s / 99.6 %, against 487.3 s
-  // / 97.7 % and 493.4 s / 98.0 % with R_g (issue 8's note, session 33).
+  // 4.9-5.7 m off. 5 seeds with 2 m: fire station 469.4 s (seed 1: 402.1 s), shed 125.0 s;
+  // with R_g: 489.2 s (seed 1: 487.3 s) and 122.9 s (issue 8's note, session 33).
   float match_radius = 2.0F;
   float effective_match_radius() const { return match_radius > 0 ? match_radius : route.group_radius; }
   // m: within this of the last route's first viewpoint the drone has reached it, and that
