@@ -7,7 +7,8 @@
 //
 //   ./build/host-release/tests/bench/bench_prediction [--trials N] [--only NAME] [--no-mask-rise] [--depth-consensus]
 //   ./build/host-release/tests/bench/bench_prediction --replay DIR [--lidar-mount upright|inverted] [--depth-consensus] [--no-mask-rise]
-//                                                   [--rise-persistence N] [--closure-hold N]
+//                                                   [--rise-persistence N] [--closure-hold N] [--depth-per-width W]
+//                                                   [--carving-rounds N] [--min-opening M] [--dump DIR]
 //
 // --replay DIR: instead, the requests a flight recorded (flyco-sim --record-requests DIR), in
 // order, through one predictor as the ground station answered them, one line of
@@ -19,6 +20,11 @@
 // --depth-consensus: hidden depth carved only where no view keeps it (depth_by_consensus).
 // --rise-persistence N: the masks of N successive requests must show the rise (rise_persistence).
 // --closure-hold N: openings the planner mesh's closure filled stay filled N predictions (closure_hold).
+// --depth-per-width W: hidden depth behind a surface per unit of its seen width (depth_per_width).
+// --carving-rounds N: rounds of carving surface an observer saw through (carving_rounds).
+// --min-opening M: the planner mesh is closed over openings narrower than M m (planning_min_opening).
+// --dump DIR (with --replay): each prediction's planner mesh, in the world frame as the planner
+// gets it, to DIR/prediction-<id>.obj (to look at a flip in a mesh viewer or a script).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -79,8 +85,16 @@ struct Row {
   int ours_beats_both_cd = 0, trials = 0;
 };
 
+// --dump with --replay: one mesh as a Wavefront OBJ (1-based vertex indices).
+void write_obj(const std::string& path, const prediction::PredictedSurface& surface) {
+  std::ofstream out(path);
+  for (const auto& v : surface.vertices) out << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+  for (const auto& t : surface.triangles) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+  if (!out) std::fprintf(stderr, "bench_prediction: --dump: could not write %s\n", path.c_str());
+}
+
 // --replay: see the header.
-int replay(const std::string& dir, prediction::GeometricPredictorConfig config) {
+int replay(const std::string& dir, prediction::GeometricPredictorConfig config, const char* dump) {
   std::map<std::uint64_t, std::filesystem::path> files;
   std::error_code listed;
   for (const auto& entry : std::filesystem::directory_iterator(dir, listed)) {
@@ -113,6 +127,10 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config) 
       ++failed;
       continue;
     }
+    if (dump != nullptr) {
+      prediction::denormalise(request.normalisation, out);
+      write_obj(std::string(dump) + "/prediction-" + std::to_string(id) + ".obj", out);
+    }
     const prediction::GeometricPredictionStats& st = predictor.last_stats();
     const std::string cells = std::to_string(st.cells[0]) + "x" + std::to_string(st.cells[1]) + "x" + std::to_string(st.cells[2]);
     std::printf("%-7llu %-12s %-6.3f %-6.3f %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu %-8zu\n", static_cast<unsigned long long>(id),
@@ -135,6 +153,9 @@ int main(int argc, char** argv) {
   bool verbose = false, mask_rise = true, depth_consensus = false;
   int rise_persistence = prediction::GeometricPredictorConfig{}.rise_persistence;
   int closure_hold = prediction::GeometricPredictorConfig{}.closure_hold;
+  double depth_per_width = prediction::GeometricPredictorConfig{}.depth_per_width;
+  int carving_rounds = prediction::GeometricPredictorConfig{}.carving_rounds;
+  double min_opening = prediction::GeometricPredictorConfig{}.planning_min_opening;
   const char* only = nullptr;
   const char* dump = nullptr;
   const char* replay_dir = nullptr;
@@ -147,6 +168,9 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--depth-consensus") == 0) depth_consensus = true;
     else if (std::strcmp(argv[i], "--rise-persistence") == 0 && i + 1 < argc) rise_persistence = std::atoi(argv[++i]);
     else if (std::strcmp(argv[i], "--closure-hold") == 0 && i + 1 < argc) closure_hold = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--depth-per-width") == 0 && i + 1 < argc) depth_per_width = std::atof(argv[++i]);
+    else if (std::strcmp(argv[i], "--carving-rounds") == 0 && i + 1 < argc) carving_rounds = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--min-opening") == 0 && i + 1 < argc) min_opening = std::atof(argv[++i]);
     else if (std::strcmp(argv[i], "--dump") == 0 && i + 1 < argc) dump = argv[++i];
     else if (std::strcmp(argv[i], "--replay") == 0 && i + 1 < argc) replay_dir = argv[++i];
     else if (std::strcmp(argv[i], "--lidar-mount") == 0 && i + 1 < argc) mount = argv[++i];
@@ -166,7 +190,10 @@ int main(int argc, char** argv) {
     config.rise_to_masks = mask_rise;
     config.rise_persistence = rise_persistence;
     config.closure_hold = closure_hold;
-    return replay(replay_dir, config);
+    config.depth_per_width = depth_per_width;
+    config.carving_rounds = carving_rounds;
+    config.planning_min_opening = min_opening;
+    return replay(replay_dir, config, dump);
   }
   const std::string data = std::string(FLYCO_SOURCE_DIR) + "/../shared/data/structures/";
   std::printf("%-16s | %-15s | %-15s | %-15s | %-8s | %-9s %-9s %-9s %-9s\n", "structure", "ours CD / F", "observed CD / F",
