@@ -38,7 +38,7 @@ const char* kUsage =
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
     "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M]\n"
-    "                 [--record-requests DIR] [--record-route-targets]\n"
+    "                 [--min-opening M] [--record-requests DIR] [--record-route-targets]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
@@ -58,6 +58,7 @@ const char* kUsage =
     "  --map-free-space      variant: prediction requests carry the space around the target the map has seen empty\n"
     "  --depth-consensus     variant: the predictors carve hidden depth only where no view keeps it\n"
     "  --rise-persistence N  the prior rises above the observed top only as far as the masks of N successive requests all show (default 3)\n"
+    "  --min-opening M       the planner's mesh is closed over openings narrower than M m, so no route goes in through them (default 2)\n"
     "  --matched-groups N    groups of the last route's sequence held first, matched to this cycle's (Eq. 12's m; default 2)\n"
     "  --match-radius M      a last route's group is matched only to one within M m chamfer distance (default 2)\n"
     "  --record-requests DIR every prediction request sent to the ground is also written to DIR (for bench_prediction --replay)\n"
@@ -66,11 +67,11 @@ const char* kUsage =
     "  --explore z1|z2       baseline (Star-Searcher paradigm): frontier exploration of a box 5 m (z1) or 15 m (z2) around the target\n"
     "  --hover S             fly the systems check (take-off, S s hover with a gimbal sweep, landing)\n";
 
-bool number(const std::string& option, const std::string& v, double lo, double hi, double& out) {
+bool number(const std::string& option, const std::string& v, double lo, double hi, double& out, const char* unit = "seconds") {
   char* end = nullptr;
   out = std::strtod(v.c_str(), &end);
   if (end == v.c_str() || *end != '\0' || !(out > lo && out < hi)) {
-    std::fprintf(stderr, "flyco-sim: %s: expected seconds in (%g, %g), got '%s'\n", option.c_str(), lo, hi, v.c_str());
+    std::fprintf(stderr, "flyco-sim: %s: expected %s in (%g, %g), got '%s'\n", option.c_str(), unit, lo, hi, v.c_str());
     return false;
   }
   return true;
@@ -107,7 +108,7 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.depth_consensus = true;
     } else if (a == "--record-route-targets") {
       o.mission.record_route_targets = true;
-    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount" || a == "--new-surface-hold" || a == "--observed-reach" || a == "--record-requests" || a == "--rise-persistence" || a == "--matched-groups" || a == "--match-radius") && i + 1 < argc) {
+    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount" || a == "--new-surface-hold" || a == "--observed-reach" || a == "--record-requests" || a == "--rise-persistence" || a == "--matched-groups" || a == "--match-radius" || a == "--min-opening") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;
       if (a == "--out") o.out = v;
@@ -165,8 +166,13 @@ bool parse(int argc, char** argv, Options& o) {
       }
       if (a == "--match-radius") {
         double r = 0;
-        if (!number(a, v, 0.1, 50, r)) return false;
+        if (!number(a, v, 0.1, 50, r, "metres")) return false;
         o.mission.match_radius_m = r;
+      }
+      if (a == "--min-opening") {
+        double m = 0;
+        if (!number(a, v, 0.5, 20, m, "metres")) return false;
+        o.mission.min_opening_m = m;
       }
       if (a == "--max-scan" && !number(a, v, 10, 36000, o.mission.mission.max_scan_s)) return false;
       if (a == "--seed") {

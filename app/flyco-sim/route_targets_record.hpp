@@ -20,7 +20,6 @@ namespace flyco::sim_app {
 class RouteTargetsRecord {
  public:
   platform::Status open(const std::filesystem::path& file);
-  bool is_open() const { return file_ != nullptr; }
   // After a cycle that planned: the stage's last plan and what its planner chose to cover.
   void add(platform::Nanos now, const planning::GlobalPlanningStage& stage);
   // Flushes and closes; the first write error since open, if any.

@@ -120,6 +120,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   predictor_config.observer_max_elevation_deg = lidar_band.max_deg;
   predictor_config.depth_by_consensus = opt.depth_consensus;
   if (opt.rise_persistence) predictor_config.rise_persistence = *opt.rise_persistence;
+  if (opt.min_opening_m) predictor_config.planning_min_opening = *opt.min_opening_m;
   LockstepStack stack(world, simulator_config(scene));
   if (opt.seed != 0) {
     // The user draws the box on the first frame the drone sends from where it stands.

@@ -52,6 +52,9 @@ struct ScanMissionOptions {
   // Eq. 12's m for the global planner (GlobalPlannerConfig::matched_groups); unset: its default.
   std::optional<int> matched_groups;
   std::optional<double> match_radius_m;  // GlobalPlannerConfig::match_radius; unset: its default
+  // Both predictors close the planner's mesh over openings narrower than this
+  // (GeometricPredictorConfig::planning_min_opening); unset: the predictor's default.
+  std::optional<double> min_opening_m;
   // Not empty: every prediction request sent to the ground is also written there (wire bytes,
   // request-<id>.req) for bench_prediction --replay.
   std::string record_requests;

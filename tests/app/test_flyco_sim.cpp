@@ -82,15 +82,25 @@ TEST(FlycoSim, ABadPromptIsRefusedOnTheGroundWithItsReason) {
 }
 
 TEST(FlycoSim, RefusesBadInput) {
-  std::string log;
-  EXPECT_EQ(run("--scene /nonexistent/scene.toml", log), 2);
-  EXPECT_NE(log.find("/nonexistent/scene.toml"), std::string::npos) << log;
-  EXPECT_EQ(run("--hover -3", log), 2);
-  EXPECT_NE(log.find("--hover"), std::string::npos) << log;
-  EXPECT_EQ(run("--link-outage 30", log), 2);
-  EXPECT_NE(log.find("--link-outage"), std::string::npos) << log;
-  EXPECT_EQ(run("--max-time abc", log), 2);
-  EXPECT_NE(log.find("--max-time"), std::string::npos) << log;
+  // Each refused before anything flies, with the message naming what was wrong.
+  const struct {
+    const char* args;
+    const char* names;
+  } cases[] = {
+      {"--scene /nonexistent/scene.toml", "/nonexistent/scene.toml"},
+      {"--hover -3", "--hover"},
+      {"--link-outage 30", "--link-outage"},
+      {"--max-time abc", "--max-time"},
+      // The research knobs: out of range or not a number.
+      {"--min-opening 0.1", "--min-opening: expected metres"},
+      {"--match-radius x", "--match-radius"},
+      {"--matched-groups 9", "--matched-groups"},
+  };
+  for (const auto& c : cases) {
+    std::string log;
+    EXPECT_EQ(run(c.args, log), 2) << c.args;
+    EXPECT_NE(log.find(c.names), std::string::npos) << c.args << ": " << log;
+  }
 }
 
 }  // namespace
