@@ -38,7 +38,7 @@ const char* kUsage =
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
     "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M]\n"
-    "                 [--min-opening M] [--record-requests DIR] [--record-route-targets]\n"
+    "                 [--min-opening M] [--min-new-targets N] [--record-requests DIR] [--record-route-targets]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
@@ -61,6 +61,7 @@ const char* kUsage =
     "  --min-opening M       the planner's mesh is closed over openings narrower than M m, so no route goes in through them (default 2)\n"
     "  --matched-groups N    groups of the last route's sequence held first, matched to this cycle's (Eq. 12's m; default 2)\n"
     "  --match-radius M      a last route's group is matched only to one within M m chamfer distance (default 2)\n"
+    "  --min-new-targets N   a viewpoint is kept only if it sees at least N open targets (default 3)\n"
     "  --record-requests DIR every prediction request sent to the ground is also written to DIR (for bench_prediction --replay)\n"
     "  --record-route-targets the delivery gets route_targets.csv: per global cycle, each route viewpoint and the surface points it covers\n"
     "  --two-stage           baseline (Plan3D paradigm): lawnmower over the target's area, then one offline coverage plan\n"
@@ -108,7 +109,7 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.depth_consensus = true;
     } else if (a == "--record-route-targets") {
       o.mission.record_route_targets = true;
-    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount" || a == "--new-surface-hold" || a == "--observed-reach" || a == "--record-requests" || a == "--rise-persistence" || a == "--matched-groups" || a == "--match-radius" || a == "--min-opening") && i + 1 < argc) {
+    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount" || a == "--new-surface-hold" || a == "--observed-reach" || a == "--record-requests" || a == "--rise-persistence" || a == "--matched-groups" || a == "--match-radius" || a == "--min-opening" || a == "--min-new-targets") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;
       if (a == "--out") o.out = v;
@@ -173,6 +174,11 @@ bool parse(int argc, char** argv, Options& o) {
         double m = 0;
         if (!number(a, v, 0.5, 20, m, "metres")) return false;
         o.mission.min_opening_m = m;
+      }
+      if (a == "--min-new-targets") {
+        int n = 0;
+        if (!whole_number(a, v, 1, 1000, "targets", n)) return false;
+        o.mission.min_new_targets = n;
       }
       if (a == "--max-scan" && !number(a, v, 10, 36000, o.mission.mission.max_scan_s)) return false;
       if (a == "--seed") {

@@ -52,6 +52,8 @@ struct ScanMissionOptions {
   // Eq. 12's m for the global planner (GlobalPlannerConfig::matched_groups); unset: its default.
   std::optional<int> matched_groups;
   std::optional<double> match_radius_m;  // GlobalPlannerConfig::match_radius; unset: its default
+  // Open targets a viewpoint must see to be kept (ViewpointOptions::min_new_targets); unset: its default.
+  std::optional<int> min_new_targets;
   // Both predictors close the planner's mesh over openings narrower than this
   // (GeometricPredictorConfig::planning_min_opening); unset: the predictor's default.
   std::optional<double> min_opening_m;

@@ -95,6 +95,7 @@ TEST(FlycoSim, RefusesBadInput) {
       {"--min-opening 0.1", "--min-opening: expected metres"},
       {"--match-radius x", "--match-radius"},
       {"--matched-groups 9", "--matched-groups"},
+      {"--min-new-targets 0", "--min-new-targets"},
   };
   for (const auto& c : cases) {
     std::string log;
