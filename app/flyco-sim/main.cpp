@@ -88,6 +88,18 @@ bool whole_number(const std::string& option, const std::string& v, int lo, int h
   return true;
 }
 
+// The options followed by a value (each is read in parse's value branch).
+bool takes_value(const std::string& option) {
+  static constexpr std::array<const char*, 19> kValued = {
+      "--scene",          "--hover",          "--out",          "--max-time",         "--max-scan",
+      "--link-outage",    "--seed",           "--true-mesh",    "--box",              "--explore",
+      "--lidar-mount",    "--new-surface-hold", "--observed-reach", "--record-requests", "--rise-persistence",
+      "--matched-groups", "--match-radius",   "--min-opening",  "--min-new-targets"};
+  for (const char* v : kValued)
+    if (option == v) return true;
+  return false;
+}
+
 bool parse(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -109,7 +121,7 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.depth_consensus = true;
     } else if (a == "--record-route-targets") {
       o.mission.record_route_targets = true;
-    } else if ((a == "--scene" || a == "--hover" || a == "--out" || a == "--max-time" || a == "--max-scan" || a == "--link-outage" || a == "--seed" || a == "--true-mesh" || a == "--box" || a == "--explore" || a == "--lidar-mount" || a == "--new-surface-hold" || a == "--observed-reach" || a == "--record-requests" || a == "--rise-persistence" || a == "--matched-groups" || a == "--match-radius" || a == "--min-opening" || a == "--min-new-targets") && i + 1 < argc) {
+    } else if (takes_value(a) && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;
       if (a == "--out") o.out = v;
