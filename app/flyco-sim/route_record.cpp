@@ -26,6 +26,7 @@ void RouteRecord::add(platform::Nanos now, const planning::GlobalPlan& plan, con
   c.written_off_cells = std::uint32_t(plan.stats.written_off_cells);
   c.legs_over_mesh = std::uint32_t(plan.route.legs_over_mesh);
   c.legs_through_mesh = std::uint32_t(plan.route.legs_through_mesh);
+  c.unreachable_viewpoints = std::uint32_t(plan.stats.unreachable);
   c.drone = drone;
   if (!plan.route.order.empty()) c.first_viewpoint = plan.viewpoints[plan.route.order.front()].position;
   c.route_time_s = float(plan.route.flight_time);
@@ -52,7 +53,8 @@ RouteRecord::LeadCounts RouteRecord::lead_counts() const {
 platform::Status RouteRecord::write_csv(const std::filesystem::path& file) const {
   std::ofstream out(file);
   out << "t_s,viewpoints,reused,groups,matched,drone_x,drone_y,drone_z,first_viewpoint_x,first_viewpoint_y,first_viewpoint_z,"
-         "route_time_s,previous_first_at,lead,surface_targets,open_targets,coverable_targets,missed_targets,written_off_cells,legs_over_mesh,legs_through_mesh\n";
+         "route_time_s,previous_first_at,lead,surface_targets,open_targets,coverable_targets,missed_targets,written_off_cells,legs_over_mesh,legs_through_mesh,"
+         "unreachable_viewpoints\n";
   for (const Cycle& c : cycles_) {
     out << c.t_s << ',' << c.viewpoints << ',' << c.reused << ',' << c.groups << ',' << c.matched << ',' << c.drone.x() << ','
         << c.drone.y() << ',' << c.drone.z() << ',';
@@ -62,7 +64,7 @@ platform::Status RouteRecord::write_csv(const std::filesystem::path& file) const
       out << ",,";
     out << ',' << c.route_time_s << ',' << c.previous_first_at << ',' << planning::to_string(c.lead) << ',' << c.surface_targets << ','
         << c.open_targets << ',' << c.coverable_targets << ',' << c.missed_targets << ',' << c.written_off_cells << ',' << c.legs_over_mesh << ','
-        << c.legs_through_mesh << '\n';
+        << c.legs_through_mesh << ',' << c.unreachable_viewpoints << '\n';
   }
   out.close();
   if (!out) return platform::Status::error("routes record: cannot write " + file.string());

@@ -27,6 +27,7 @@ class RouteRecord {
     std::uint32_t surface_targets = 0, open_targets = 0, coverable_targets = 0;
     std::uint32_t missed_targets = 0, written_off_cells = 0;  // see planning::MissedTargetRecord
     std::uint32_t legs_over_mesh = 0, legs_through_mesh = 0;  // see planning::GlobalRoute
+    std::uint32_t unreachable_viewpoints = 0;  // see planning::CycleStats::unreachable
     Eigen::Vector3f drone = Eigen::Vector3f::Zero();
     Eigen::Vector3f first_viewpoint = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
     float route_time_s = 0;  // the route's flight time by the planner's cost model

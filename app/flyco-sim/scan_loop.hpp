@@ -37,6 +37,7 @@
 #include "flyco/planning/local_planner.hpp"
 #include "flyco/planning/local_planning_stage.hpp"
 #include "flyco/planning/new_surface_hold.hpp"
+#include "flyco/planning/reachable_space.hpp"
 #include "flyco/platform/triple_buffer.hpp"
 #include "flyco/prediction/geometric_predictor.hpp"
 #include "flyco/prediction/prediction_client.hpp"
@@ -80,6 +81,10 @@ struct ScanLoopConfig {
   // m: no viewpoint this close to a place the local planner gave up on. Beyond the local
   // planner's own radius (1 m), so a new viewpoint is not left out there as well.
   float given_up_clearance = 1.5F;
+  // true: no viewpoint where the drone cannot get to from where it is through the obstacle grid
+  // (planning::ReachableSpace), such as a room behind a window. The closed loop only.
+  bool reachable_viewpoints_only = true;
+  planning::ReachableSpaceOptions reachable;
   // Where the mission flies after the scan (above the take-off point at the return height):
   // each route is ordered to end near it. None: routes end anywhere.
   std::optional<Eigen::Vector3f> route_end;
@@ -143,6 +148,7 @@ class ScanLoop {
     const topics::ClearanceGrid* grid = nullptr;
     const std::vector<Eigen::Vector3f>* given_up = nullptr;
     float given_up_clearance = 0;
+    const planning::ReachableSpace* space = nullptr;  // null: every place counts reachable
     // Outside what the map knows the planner is optimistic; the local planner sees to safety.
     // Near a place the local planner could not reach, nothing is safe.
     float clearance(const Eigen::Vector3f& p) const override {
@@ -151,6 +157,7 @@ class ScanLoop {
           if ((p - q).squaredNorm() < given_up_clearance * given_up_clearance) return 0.0F;
       return grid != nullptr && grid->known(p) ? grid->clearance(p) : 5.0F;
     }
+    bool reachable(const Eigen::Vector3f& p) const override { return space == nullptr || space->reachable(p); }
   };
   // Mapping thread: whether requests carry the seen-free space, and its update around the target.
   bool wants_seen_free(const mapping::OccupancyMap& map) const;
@@ -195,6 +202,7 @@ class ScanLoop {
   std::uint64_t prediction_id_ = 0, last_frame_ = 0;
   bool frames_seen_ = false;
   GridObstacles obstacles_;
+  planning::ReachableSpace reachable_;
   std::vector<Eigen::Vector3f> given_up_;
   planning::GlobalPath route_;
   platform::LatestValue<planning::GlobalPath> routes_;

@@ -232,8 +232,6 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
                                 Eigen::Vector3f(target_extent.max().x() + around, target_extent.max().y() + around, target_extent.max().z() + up));
     scan_config.exploration = e;
   }
-  ScanLoop scan(scan_config, link, frames);
-  MissionRunner runner(opt.mission, stack.fc(), scan, kReturnHeight);
   // Among the scene's trees and walls the trajectory keeps the drone radius plus what tracking
   // and gusts take (control error up to 0.3 m in the HIL flights): 0.55 m alone let a wall
   // flight touch.
@@ -244,6 +242,13 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   // The camera, not the body origin, is what goes through each viewpoint (the gimbal hangs
   // 0.29 m off it); safe with the inverted LiDAR's blind ceiling below, not without it.
   local.camera_in_body = stack.camera_offset();
+  // The global planner rules out viewpoints no path of the local planner's A* could get to.
+  scan_config.reachable_viewpoints_only = opt.reachable_viewpoints_only;
+  scan_config.reachable.safe_radius = local.planner.astar.safe_radius;
+  scan_config.reachable.min_radius = local.planner.astar.min_radius;
+  scan_config.reachable.escape_distance = local.planner.astar.escape_distance;
+  ScanLoop scan(scan_config, link, frames);
+  MissionRunner runner(opt.mission, stack.fc(), scan, kReturnHeight);
   stack.enable_local_flight(local, {}, runner.routes());
   // Where the LiDAR has not looked (a roof under the drone: upright, the Mid-360 sees nothing
   // below -7 degrees), the newest prediction stands in as an obstacle for the local planner; with

@@ -52,6 +52,9 @@ struct ScanMissionOptions {
   // Eq. 12's m for the global planner (GlobalPlannerConfig::matched_groups); unset: its default.
   std::optional<int> matched_groups;
   std::optional<double> match_radius_m;  // GlobalPlannerConfig::match_radius; unset: its default
+  // false: the global planner may place viewpoints where the drone cannot get to from where it
+  // is (ScanLoopConfig::reachable_viewpoints_only), as before that check; for comparisons.
+  bool reachable_viewpoints_only = true;
   // Open targets a viewpoint must see to be kept (ViewpointOptions::min_new_targets); unset: its default.
   std::optional<int> min_new_targets;
   // Both predictors close the planner's mesh over openings narrower than this

@@ -17,8 +17,9 @@ flyco_library(planning_global
     global/src/camera_coverage_record.cpp
     global/src/missed_target_record.cpp
     global/src/surface_change.cpp
+    global/src/reachable_space.cpp
   INCLUDE global/include
-  DEPS flyco::platform Eigen3::Eigen
+  DEPS flyco::platform flyco::common_topics Eigen3::Eigen
   PRIVATE_DEPS flyco::common_geometry flyco_nanoflann)
 target_compile_options(flyco_planning_global PRIVATE $<$<CONFIG:Debug>:-O1>)
 flyco_library(planning_local

@@ -89,7 +89,7 @@ TEST(FlycoSimMission, FliesTheSmallSceneLandsAndDelivers) {
   std::string header, row;
   std::getline(routes, header);
   EXPECT_NE(header.find(",lead,surface_targets,open_targets,coverable_targets,missed_targets,written_off_cells,legs_over_mesh,"
-                        "legs_through_mesh"),
+                        "legs_through_mesh,unreachable_viewpoints"),
             std::string::npos)
       << header;
   std::size_t cycles = 0;
@@ -97,12 +97,13 @@ TEST(FlycoSimMission, FliesTheSmallSceneLandsAndDelivers) {
     std::vector<double> column;
     std::istringstream fields(row);
     for (std::string f; std::getline(fields, f, ',');) column.push_back(f.empty() ? -1.0 : std::atof(f.c_str()));
-    ASSERT_EQ(column.size(), 21U) << row;
+    ASSERT_EQ(column.size(), 22U) << row;
     EXPECT_GT(column[14], 0) << row;
     EXPECT_LE(column[15], column[14]) << row;
     EXPECT_LE(column[16], column[15]) << row;
     EXPECT_GE(column[17], 0) << row;
     EXPECT_GE(column[18], 0) << row;
+    EXPECT_GE(column[21], 0) << row;
     ++cycles;
   }
   EXPECT_GT(cycles, 10U);

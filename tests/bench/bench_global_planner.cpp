@@ -5,7 +5,9 @@
 //     closed mesh, timed and scored against the generalised winding number;
 //  2. FC-Planner's public scenes under its published settings, side by side with its figures;
 //  3. full cycles on the 18 m office building, stage by stage, on one core and with a worker;
-//  4. consistency on and off: the office planned, its mesh refined by up to 4 cm, planned again.
+//  4. consistency on and off: the office planned, its mesh refined by up to 4 cm, planned again;
+//  5. the reachable space's flood fill over the closed loop's obstacle grid (134 x 134 x 50
+//     cells of 0.3 m), against section 3's full cycle.
 // Timings are medians over repetitions on one core (no worker threads).
 //
 //   ./build/host-release/tests/bench/bench_global_planner [repetitions, default 7]
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "flyco/planning/global_planner.hpp"
+#include "flyco/planning/reachable_space.hpp"
 #include "flyco/platform/clock.hpp"
 #include "planner_scene.hpp"
 #include "route_consistency.hpp"
@@ -162,6 +165,29 @@ planning::GlobalPlannerConfig fc_planner_settings(float range) {
   return c;
 }
 
+// The closed loop's obstacle grid round a drone 8 m west of a 20 x 12 x 8 m hall of 0.3 m
+// walls with a 1 m window, on mapped ground: the clearance is the distance to the nearest box.
+flyco::topics::ClearanceGrid hall_grid() {
+  struct Slab {
+    Eigen::Vector3f lo, hi;
+  };
+  const float t = 0.3F;
+  const std::vector<Slab> boxes = {{{-30, -30, -0.3F}, {30, 30, 0}}, {{0, 0, 0}, {20, t, 8}},    {{0, 12 - t, 0}, {20, 12, 8}},
+                                   {{20 - t, 0, 0}, {20, 12, 8}},    {{0, 0, 8 - t}, {20, 12, 8}}, {{0, 0, 0}, {t, 5.5F, 8}},
+                                   {{0, 6.5F, 0}, {t, 12, 8}},       {{0, 5.5F, 0}, {t, 6.5F, 3}}, {{0, 5.5F, 4}, {t, 6.5F, 8}}};
+  flyco::topics::ClearanceGrid grid({0.3F, {134, 134, 50}});
+  grid.place(Eigen::Vector3f(-8, 6, 3));
+  for (int z = 0; z < grid.size().z(); ++z)
+    for (int y = 0; y < grid.size().y(); ++y)
+      for (int x = 0; x < grid.size().x(); ++x) {
+        const Eigen::Vector3f p = grid.cell_centre(x, y, z);
+        float clearance = 30.0F;
+        for (const Slab& b : boxes) clearance = std::min(clearance, (b.lo - p).cwiseMax(p - b.hi).cwiseMax(0.0F).norm());
+        grid.set(x, y, z, clearance, true);
+      }
+  return grid;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -216,6 +242,25 @@ int main(int argc, char** argv) {
     std::printf("  %-5s %8zu %10zu %11.0f%% %13.0f%% %10.1f %10.1f\n", on ? "on" : "off", second.stats.reused,
                 second.viewpoints.size(), 100 * planning::test::kept_share(first, second),
                 100 * planning::test::first_groups_kept(first, second, 2), second.route.length, second.stats.total_ms);
+  }
+
+  std::printf("\n5. Reachable space: one flood fill of the closed loop's obstacle grid (134 x 134 x 50 cells of 0.3 m)\n");
+  {
+    const topics::ClearanceGrid grid = hall_grid();
+    planning::ReachableSpaceOptions options;
+    options.safe_radius = 1.0F;  // flyco-sim's A* safe radius
+    planning::ReachableSpace space(options);
+    std::vector<double> fill_ms;
+    for (int r = 0; r < std::max(reps, 5); ++r) {
+      const platform::Nanos t0 = platform::cpu_stopwatch_now();
+      space.fill(grid, Eigen::Vector3f(-8, 6, 3));
+      fill_ms.push_back(ms_since(t0));
+    }
+    const double fill = median(fill_ms);
+    std::printf("  fill %.2f ms median of %zu (%.1f%% of section 3's cycle, %.1f ms); %zu of %d cells reached, "
+                "the hall's inside %s\n",
+                fill, fill_ms.size(), 100 * fill / o.total_ms, o.total_ms, space.reached_cells(), grid.size().prod(),
+                space.reachable(Eigen::Vector3f(10, 6, 3)) ? "reached (wrong)" : "not reached");
   }
   return 0;
 }

@@ -94,6 +94,40 @@ TEST(GlobalPlanner, ObstaclesKeepViewpointsAway) {
   for (const Viewpoint& vp : plan.viewpoints) EXPECT_GE(wall.clearance(vp.position), 1.0F) << vp.position.transpose();
 }
 
+TEST(GlobalPlanner, NoViewpointWhereNoWayLeadsNotEvenOneCarriedOver) {
+  // Everything beyond y = 1 is cut off from the drone (say the space behind a fence it cannot
+  // pass); the box's +y face can be seen from nowhere else at the viewing distance.
+  struct CutOff final : ObstacleField {
+    bool cut = true;
+    float clearance(const Eigen::Vector3f&) const override { return 10.0F; }
+    bool reachable(const Eigen::Vector3f& p) const override { return !cut || p.y() < 1.0F; }
+  } field;
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  GlobalPlanner open_planner(small_config());
+  PlannerInput in = input_for(box);
+  in.obstacles = &field;
+  field.cut = false;
+  GlobalPlan all;
+  ASSERT_TRUE(open_planner.plan(in, all).is_ok());
+  EXPECT_EQ(all.stats.unreachable, 0U);
+  ASSERT_TRUE(std::any_of(all.viewpoints.begin(), all.viewpoints.end(), [](const Viewpoint& vp) { return vp.position.y() >= 1.0F; }));
+
+  field.cut = true;
+  GlobalPlanner planner(small_config());
+  GlobalPlan plan;
+  ASSERT_TRUE(planner.plan(in, plan).is_ok());
+  ASSERT_FALSE(plan.viewpoints.empty());
+  for (const Viewpoint& vp : plan.viewpoints) EXPECT_LT(vp.position.y(), 1.0F) << vp.position.transpose();
+  EXPECT_GT(plan.stats.unreachable, 0U);
+  EXPECT_LT(plan.stats.coverable, all.stats.coverable) << "the +y face's targets are not coverable";
+  // Cut off after a cycle with the whole way open: the carried-over viewpoints beyond go too.
+  field.cut = false;
+  ASSERT_TRUE(planner.plan(in, plan).is_ok());
+  field.cut = true;
+  ASSERT_TRUE(planner.plan(in, plan).is_ok());
+  for (const Viewpoint& vp : plan.viewpoints) EXPECT_LT(vp.position.y(), 1.0F) << vp.position.transpose();
+}
+
 // The route's cost model orders viewpoints by the time the local planner will take between them;
 // with other limits it weighs a turn of the camera wrongly against travel.
 TEST(GlobalPlanner, TheRouteCostModelUsesTheLimitsTheLocalPlannerFliesBy) {

@@ -83,6 +83,7 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
   out.stats.surface_targets = targets.points.size();
   out.stats.targets = set.targets;
   out.stats.coverable = set.coverable;
+  out.stats.unreachable = set.unreachable;
   out.stats.reused = std::size_t(std::count(set.reused.begin(), set.reused.end(), 1));
 
   t = platform::cpu_stopwatch_now();

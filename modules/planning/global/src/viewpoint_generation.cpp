@@ -17,6 +17,7 @@ Unsafe check_viewpoint_position(const Eigen::Vector3f& p, const CoverageProblem&
   if (problem.bvh->any_within(p, options.safe_distance)) return Unsafe::kNearMesh;
   if (problem.inliers != nullptr && problem.inliers->inside(p, *problem.bvh)) return Unsafe::kInsideMesh;
   if (problem.obstacles != nullptr && problem.obstacles->clearance(p) < options.safe_distance) return Unsafe::kNearObstacle;
+  if (problem.obstacles != nullptr && !problem.obstacles->reachable(p)) return Unsafe::kUnreachable;
   return Unsafe::kSafe;
 }
 
@@ -103,7 +104,8 @@ ViewpointSet generate_viewpoints(const CoverageProblem& problem, const Viewpoint
     for (std::size_t i = 0; i < previous->viewpoints.size(); ++i) {
       const bool is_lead = previous->lead >= 0 && i == std::size_t(previous->lead);
       const Viewpoint& vp = previous->viewpoints[i];
-      if (check_viewpoint_position(vp.position, problem, options) != Unsafe::kSafe) {
+      if (const Unsafe unsafe = check_viewpoint_position(vp.position, problem, options); unsafe != Unsafe::kSafe) {
+        if (unsafe == Unsafe::kUnreachable) ++result.unreachable;
         if (is_lead) result.lead = LeadOutcome::kUnsafe;
         continue;
       }
@@ -148,7 +150,10 @@ ViewpointSet generate_viewpoints(const CoverageProblem& problem, const Viewpoint
   // only if it truly sees something, since it stands in for a target no other candidate may see.
   auto try_candidate = [&](const Eigen::Vector3f& v, const Eigen::Vector3f& p, bool must_see) {
     ++result.candidates;
-    if (check_viewpoint_position(p, problem, options) != Unsafe::kSafe) return false;
+    if (const Unsafe unsafe = check_viewpoint_position(p, problem, options); unsafe != Unsafe::kSafe) {
+      if (unsafe == Unsafe::kUnreachable) ++result.unreachable;
+      return false;
+    }
     ++result.safe_candidates;
     detail::Candidate c = visibility.evaluate(aim(p, v - p, problem.camera), false);
     if (c.admitted.empty() || (must_see && !visibility.sees_any(c))) return false;

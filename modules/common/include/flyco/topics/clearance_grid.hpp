@@ -53,6 +53,8 @@ class ClearanceGrid {
     return cell.x() < size_.x() && cell.y() < size_.y() && cell.z() < size_.z();
   }
   bool cell_known(int x, int y, int z) const { return (cells_[index(x, y, z)] & kKnownBit) != 0; }
+  // m, the value stored for one cell (no interpolation).
+  float cell_clearance(int x, int y, int z) const { return float(cells_[index(x, y, z)] & ~kKnownBit) * 1e-3F; }
   std::int64_t t_sample_ns = 0;  // stack clock time of the newest scan in it
   std::uint64_t scan = 0;        // the mapping stage's scan counter
 
@@ -73,7 +75,6 @@ class ClearanceGrid {
   std::size_t index(int x, int y, int z) const {
     return std::size_t(x) + std::size_t(size_.x()) * (std::size_t(y) + std::size_t(size_.y()) * std::size_t(z));
   }
-  float cell_clearance(int x, int y, int z) const { return float(cells_[index(x, y, z)] & ~kKnownBit) * 1e-3F; }
 
   float resolution_;
   Eigen::Vector3i size_;

@@ -84,6 +84,7 @@ struct CycleStats {
   std::size_t surface_targets = 0;  // coverage targets on the whole mesh
   std::size_t targets = 0, coverable = 0;  // of those, not yet observed; of those, seen by a safe candidate
   std::size_t reused = 0;   // viewpoints carried over from the last cycle
+  std::size_t unreachable = 0;  // candidates and carried-over viewpoints ruled out for no way to them
   std::size_t matched = 0;  // leading groups matched to the last sequence
   std::size_t missed = 0;   // targets the last route's first viewpoint was to see, unseen with the drone there
   std::size_t written_off_cells = 0;  // surface cells no longer planned for, all cycles so far

@@ -24,6 +24,9 @@ class ObstacleField {
   virtual ~ObstacleField() = default;
   // m to the nearest known obstacle, capped at whatever the field stores.
   virtual float clearance(const Eigen::Vector3f& p) const = 0;
+  // Whether the drone can get to p from where it is (no wall round it, no window too narrow
+  // on the only way in); a field that cannot tell says yes.
+  virtual bool reachable(const Eigen::Vector3f& /*p*/) const { return true; }
 };
 
 // What the camera has already seen, from the mission's records (the target map's observed
@@ -83,7 +86,7 @@ enum class LeadOutcome : std::uint8_t {
   kNoLead,       // no last route, or the caller named none
   kReached,      // the drone is at it: an ordinary last-cycle viewpoint now (Eq. 11)
   kKept,         // carried over, first in `viewpoints`
-  kUnsafe,       // too close to the mesh or an obstacle now (or the local planner gave it up)
+  kUnsafe,       // too close to the mesh or an obstacle now, or cut off (or the local planner gave it up)
   kNothingLeft,  // fewer than min_new_targets of what it saw are open (it was flown to, or seen on the way)
 };
 const char* to_string(LeadOutcome outcome);
@@ -97,11 +100,13 @@ struct ViewpointSet {
   std::size_t covered = 0;     // seen by the chosen viewpoints (equals coverable by construction)
   std::size_t candidates = 0;  // generated
   std::size_t safe_candidates = 0;
+  // Candidates and carried-over viewpoints that were safe but for no way to them (Unsafe::kUnreachable).
+  std::size_t unreachable = 0;
   LeadOutcome lead = LeadOutcome::kNoLead;  // when kKept, the lead is viewpoints[0]
 };
 
 // Why a position is not a safe viewpoint; kSafe when it is.
-enum class Unsafe : std::uint8_t { kSafe, kTooLow, kNearMesh, kInsideMesh, kNearObstacle };
+enum class Unsafe : std::uint8_t { kSafe, kTooLow, kNearMesh, kInsideMesh, kNearObstacle, kUnreachable };
 
 Unsafe check_viewpoint_position(const Eigen::Vector3f& p, const CoverageProblem& problem, const ViewpointOptions& options);
 

@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The free space the drone can fly to from where it is: a flood fill over the mapping stage's
+// clearance grid through the cells the local planner's A* would pass (clearance at least its
+// safe radius; within its escape distance of the drone, at least the drone's own radius), so
+// that the global planner places no viewpoint where no path leads. Without it a room seen by
+// the LiDAR through a window, open in one prediction, drew viewpoints inside the building that
+// the local planner could not reach, and the mission ended in its failsafe (fire station with
+// viewpoints that must see 10 targets, seeds 1 and 3; issue 8's note, session 34).
+//
+// The grid covers a box around the drone; beyond it nothing is known and the planner is
+// optimistic, as it is about unknown space: every point outside the box counts reachable, and
+// so does every passable cell on the box's sides and top once the fill reaches one of them (a
+// way round outside the box is assumed). Nothing below a floor height is passable: ground the
+// LiDAR never saw has no occupied voxel, and through such a patch the fill would pass under the
+// ground and up into a building through the floor nobody mapped. A cell is reached or not; a point counts reachable when a
+// reached cell lies among its 27 nearest, since a viewpoint 1 m from a wall (the planner's
+// safe distance) may sit in a cell whose stored clearance is just below the safe radius.
+//
+// Buffers for the grid's size are allocated on the first fill and reused; a fill of the
+// default 134 x 134 x 50 grid visits at most 0.9 M cells.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "flyco/topics/clearance_grid.hpp"
+
+namespace flyco::planning {
+
+struct ReachableSpaceOptions {
+  float safe_radius = 0.75F;      // m, the local planner's A* safe radius
+  float min_radius = 0.55F;       // m, the drone's radius, enough within escape_distance of the drone
+  float escape_distance = 1.0F;   // m
+  float floor_height = 1.0F;      // m, world z (the ground at 0): no cell centre below it is passable
+};
+
+class ReachableSpace {
+ public:
+  explicit ReachableSpace(ReachableSpaceOptions options = {}) : options_(options) {}
+
+  // Fills from `drone` over `grid`, which must outlive the queries. When the fill finds no cell
+  // with the safe radius (the drone boxed in, or off the grid, or a non-finite position),
+  // nothing is judged: every point counts reachable until the next fill.
+  void fill(const topics::ClearanceGrid& grid, const Eigen::Vector3f& drone);
+  // Whether the drone can get to p (see above); true before the first fill.
+  bool reachable(const Eigen::Vector3f& p) const;
+
+  bool judged() const { return judged_; }             // the last fill decides reachable()
+  std::size_t reached_cells() const { return reached_cells_; }
+  bool reached_box_face() const { return reached_face_; }
+
+ private:
+  bool passable(int x, int y, int z, const Eigen::Vector3f& drone) const;
+  void visit(int x, int y, int z, const Eigen::Vector3f& drone);
+
+  ReachableSpaceOptions options_;
+  const topics::ClearanceGrid* grid_ = nullptr;
+  std::vector<std::uint8_t> reached_;   // per cell
+  std::vector<std::uint32_t> queue_;    // cell indices, each pushed once
+  std::size_t reached_cells_ = 0;
+  bool judged_ = false, reached_face_ = false;
+};
+
+}  // namespace flyco::planning

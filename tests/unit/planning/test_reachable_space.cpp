@@ -1,0 +1,145 @@
+// SPDX-License-Identifier: Apache-2.0
+// The free space the drone can reach: a room behind a window narrower than the drone is not,
+// the same room behind a wide door is; a wall across the whole grid does not cut off its far
+// side (a way round outside the grid is assumed); unmapped ground does not let the fill in
+// under a building; and where the fill cannot judge (the drone boxed in, off the grid, NaN)
+// nothing is ruled out.
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <vector>
+
+#include "flyco/planning/reachable_space.hpp"
+
+namespace flyco::planning {
+namespace {
+
+struct Slab {
+  Eigen::Vector3f lo, hi;
+};
+
+// A 0.3 m grid, 20 x 20 x 9 m, its low corner at (-10, -10, -3): the ground slab's top at z = 0.
+topics::ClearanceGrid grid_of(const std::vector<Slab>& boxes) {
+  topics::ClearanceGrid grid({0.3F, {67, 67, 30}});
+  grid.place(Eigen::Vector3f(0.05F, 0.05F, 1.5F));
+  for (int z = 0; z < grid.size().z(); ++z)
+    for (int y = 0; y < grid.size().y(); ++y)
+      for (int x = 0; x < grid.size().x(); ++x) {
+        const Eigen::Vector3f p = grid.cell_centre(x, y, z);
+        float clearance = 30.0F;
+        for (const Slab& b : boxes) clearance = std::min(clearance, (b.lo - p).cwiseMax(p - b.hi).cwiseMax(0.0F).norm());
+        grid.set(x, y, z, clearance, true);
+      }
+  return grid;
+}
+
+// A 6 x 6 x 5 m house of 0.3 m walls and roof on x, y in [0, 6], with an opening in its west
+// wall (x = 0) at y in [y0, y1], z in [z0, z1]; no floor of its own.
+std::vector<Slab> house(float y0, float y1, float z0, float z1) {
+  const float t = 0.3F;
+  return {{{0, 0, 0}, {6, t, 5}},          {{0, 6 - t, 0}, {6, 6, 5}},   {{6 - t, 0, 0}, {6, 6, 5}},
+          {{0, 0, 5 - t}, {6, 6, 5}},      {{0, 0, 0}, {t, y0, 5}},      {{0, y1, 0}, {t, 6, 5}},
+          {{0, y0, 0}, {t, y1, z0}},       {{0, y0, z1}, {t, y1, 5}}};
+}
+
+const Slab kGround{{-20, -20, -0.3F}, {20, 20, 0}};
+const Eigen::Vector3f kDrone(-5, 3, 2.5F);
+const Eigen::Vector3f kRoom(3, 3, 2.5F);
+
+TEST(ReachableSpace, ARoomBehindAWindowNarrowerThanTheDroneIsNotReachable) {
+  std::vector<Slab> boxes = house(2.5F, 3.5F, 2.0F, 3.0F);  // a 1 x 1 m window
+  boxes.push_back(kGround);
+  const topics::ClearanceGrid grid = grid_of(boxes);
+  ReachableSpace space;
+  space.fill(grid, kDrone);
+  ASSERT_TRUE(space.judged());
+  EXPECT_FALSE(space.reachable(kRoom));
+  EXPECT_FALSE(space.reachable(Eigen::Vector3f(1.5F, 1.5F, 4.0F)));
+  EXPECT_TRUE(space.reachable(Eigen::Vector3f(8, 3, 2.5F)));   // behind the house, round it
+  EXPECT_TRUE(space.reachable(Eigen::Vector3f(3, 3, 7.0F)));   // above the roof
+  EXPECT_TRUE(space.reachable(Eigen::Vector3f(-1.2F, 3, 2.5F)));  // 1.2 m off the wall
+  EXPECT_GT(space.reached_cells(), 0U);
+}
+
+TEST(ReachableSpace, TheSameRoomBehindAWideDoorIsReachable) {
+  std::vector<Slab> boxes = house(1.5F, 4.5F, 0.0F, 3.5F);  // a 3 m wide, 3.5 m tall door
+  boxes.push_back(kGround);
+  const topics::ClearanceGrid grid = grid_of(boxes);
+  ReachableSpace space;
+  space.fill(grid, kDrone);
+  ASSERT_TRUE(space.judged());
+  EXPECT_TRUE(space.reachable(kRoom));
+}
+
+TEST(ReachableSpace, AWallAcrossTheWholeGridLeavesItsFarSideReachableRoundTheOutside) {
+  // A wall at y in [1, 1.3], wall to wall and floor to ceiling of the grid.
+  const topics::ClearanceGrid grid = grid_of({kGround, {{-20, 1, -5}, {20, 1.3F, 20}}});
+  ReachableSpace space;
+  space.fill(grid, Eigen::Vector3f(0, -4, 2.5F));
+  ASSERT_TRUE(space.judged());
+  EXPECT_TRUE(space.reached_box_face());
+  EXPECT_TRUE(space.reachable(Eigen::Vector3f(0, 5, 2.5F)));
+  // In the wall itself there is no room for the drone.
+  EXPECT_FALSE(space.reachable(Eigen::Vector3f(0, 1.15F, 2.5F)));
+}
+
+TEST(ReachableSpace, UnmappedGroundDoesNotLetTheFillInUnderABuilding) {
+  // A closed house with no floor, on ground mapped only west of x = -2: under the house and
+  // east of that line nothing was seen, so the clearance there is large below the ground too.
+  std::vector<Slab> boxes = house(2.5F, 3.5F, 2.0F, 3.0F);
+  boxes.push_back({{-20, -20, -0.3F}, {-2, 20, 0}});
+  const topics::ClearanceGrid grid = grid_of(boxes);
+  ReachableSpace space;
+  space.fill(grid, kDrone);
+  ASSERT_TRUE(space.judged());
+  EXPECT_FALSE(space.reachable(kRoom));
+  ReachableSpace no_floor({.floor_height = -10.0F});
+  no_floor.fill(grid, kDrone);
+  EXPECT_TRUE(no_floor.reachable(kRoom));  // what the floor height is for
+}
+
+TEST(ReachableSpace, ADroneCloseToAWallStillReachesOpenSpace) {
+  std::vector<Slab> boxes = house(2.5F, 3.5F, 2.0F, 3.0F);
+  boxes.push_back(kGround);
+  const topics::ClearanceGrid grid = grid_of(boxes);
+  ReachableSpace space;
+  space.fill(grid, Eigen::Vector3f(-0.9F, 3, 2.5F));  // 0.6 m clearance: inside the margin, not the drone
+  ASSERT_TRUE(space.judged());
+  EXPECT_TRUE(space.reachable(Eigen::Vector3f(-5, 3, 2.5F)));
+  EXPECT_FALSE(space.reachable(kRoom));
+}
+
+TEST(ReachableSpace, NothingIsRuledOutWhereTheFillCannotJudge) {
+  std::vector<Slab> boxes = house(2.5F, 3.5F, 2.0F, 3.0F);
+  boxes.push_back(kGround);
+  const topics::ClearanceGrid grid = grid_of(boxes);
+  ReachableSpace space;
+  EXPECT_TRUE(space.reachable(kRoom));  // before any fill
+  // Boxed in: a closed 1 m cube round the drone leaves it 0.5 m at most, less than its radius.
+  const Eigen::Vector3f boxed(-5, 3, 2.5F);
+  std::vector<Slab> cage = boxes;
+  for (int axis = 0; axis < 3; ++axis)
+    for (const float side : {-1.0F, 1.0F}) {
+      Slab s{boxed - Eigen::Vector3f::Constant(0.6F), boxed + Eigen::Vector3f::Constant(0.6F)};
+      (side < 0 ? s.hi : s.lo)[axis] = boxed[axis] + 0.5F * side;
+      cage.push_back(s);
+    }
+  const topics::ClearanceGrid caged = grid_of(cage);
+  space.fill(caged, boxed);
+  EXPECT_FALSE(space.judged());
+  EXPECT_TRUE(space.reachable(kRoom));
+  space.fill(grid, Eigen::Vector3f(50, 50, 2.5F));  // off the grid
+  EXPECT_FALSE(space.judged());
+  space.fill(grid, Eigen::Vector3f(std::numeric_limits<float>::quiet_NaN(), 0, 2.5F));
+  EXPECT_FALSE(space.judged());
+  EXPECT_TRUE(space.reachable(kRoom));
+  // Judged again: off the grid is unknown, so reachable; a NaN point is not a place.
+  space.fill(grid, kDrone);
+  ASSERT_TRUE(space.judged());
+  EXPECT_TRUE(space.reachable(Eigen::Vector3f(30, 0, 2.5F)));
+  EXPECT_TRUE(space.reachable(Eigen::Vector3f(1e30F, 0, 2.5F)));
+  EXPECT_FALSE(space.reachable(Eigen::Vector3f(std::numeric_limits<float>::quiet_NaN(), 0, 2.5F)));
+}
+
+}  // namespace
+}  // namespace flyco::planning
