@@ -46,7 +46,7 @@ ScanLoop::ScanLoop(ScanLoopConfig config, prediction::PredictionLink& link, perc
       stage_(config_.planner),
       coverage_(config_.coverage),
       hold_(config_.new_surface_hold),
-      reachable_(config_.reachable) {
+      reachable_(config_.obstacle_grid, config_.reachable) {
   if (config_.exploration) explorer_.emplace(*config_.exploration);
 }
 
@@ -179,11 +179,14 @@ void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::Lo
   if (config_.two_stage) return two_stage_cycle(drone, given_up, now);
   if (config_.exploration) return exploration_cycle(drone, given_up, now);
 
+  const auto latest = client_.latest();
+  if (latest != nullptr && latest->request_id != prediction_id_) take_prediction(*latest);
   if (config_.reachable_viewpoints_only && obstacles_.grid != nullptr) {
-    reachable_.fill(*obstacles_.grid, drone.position);
-    obstacles_.space = &reachable_;
+    std::span<const Eigen::Vector3f> predicted;
+    if (latest != nullptr) predicted = latest->surface.points;
+    reachable_.update(*obstacles_.grid, predicted, drone.position);
+    obstacles_.space = &reachable_.space();
   }
-  if (const auto p = client_.latest(); p != nullptr && p->request_id != prediction_id_) take_prediction(*p);
   record_frames();
   if (mesh_.triangles.empty()) return;
   record_coverage();

@@ -37,13 +37,13 @@
 #include "flyco/planning/local_planner.hpp"
 #include "flyco/planning/local_planning_stage.hpp"
 #include "flyco/planning/new_surface_hold.hpp"
-#include "flyco/planning/reachable_space.hpp"
 #include "flyco/platform/triple_buffer.hpp"
 #include "flyco/prediction/geometric_predictor.hpp"
 #include "flyco/prediction/prediction_client.hpp"
 #include "flyco/prediction/request_builder.hpp"
 #include "flyco/prediction/view_spread_frames.hpp"
 #include "frontier_explorer.hpp"
+#include "reachable_with_prediction.hpp"
 #include "survey_route.hpp"
 
 namespace flyco::sim_app {
@@ -202,7 +202,7 @@ class ScanLoop {
   std::uint64_t prediction_id_ = 0, last_frame_ = 0;
   bool frames_seen_ = false;
   GridObstacles obstacles_;
-  planning::ReachableSpace reachable_;
+  ReachableWithPrediction reachable_;  // for the planner's viewpoints (closed loop only)
   std::vector<Eigen::Vector3f> given_up_;
   planning::GlobalPath route_;
   platform::LatestValue<planning::GlobalPath> routes_;

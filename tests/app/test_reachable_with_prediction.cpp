@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: Apache-2.0
+// The reachable space the closed loop's planner uses: a gap in a wall that no scan has seen
+// is closed by the prediction's surface there, as the local planner's A* finds it; a door the
+// map has seen open stays open whatever the prediction says across it.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "reachable_with_prediction.hpp"
+
+namespace flyco::sim_app {
+namespace {
+
+struct Slab {
+  Eigen::Vector3f lo, hi;
+};
+
+const topics::ClearanceGridConfig kGrid{0.3F, {67, 67, 30}};  // 20 x 20 x 9 m
+
+// Clearance from `boxes`; a cell is observed unless it lies in `unseen`.
+topics::ClearanceGrid map_grid(const std::vector<Slab>& boxes, const Slab& unseen) {
+  topics::ClearanceGrid grid(kGrid);
+  grid.place(Eigen::Vector3f(0.05F, 0.05F, 1.5F));
+  for (int z = 0; z < grid.size().z(); ++z)
+    for (int y = 0; y < grid.size().y(); ++y)
+      for (int x = 0; x < grid.size().x(); ++x) {
+        const Eigen::Vector3f p = grid.cell_centre(x, y, z);
+        float clearance = 30.0F;
+        for (const Slab& b : boxes) clearance = std::min(clearance, (b.lo - p).cwiseMax(p - b.hi).cwiseMax(0.0F).norm());
+        const bool in_unseen = (p.array() >= unseen.lo.array()).all() && (p.array() <= unseen.hi.array()).all();
+        grid.set(x, y, z, clearance, !in_unseen);
+      }
+  return grid;
+}
+
+// A closed 6 x 6 x 5 m house on x, y in [0, 6] but for an opening in its west wall (x = 0) at
+// y in [1.5, 4.5], z up to 3.5; on mapped ground.
+std::vector<Slab> house_with_opening() {
+  const float t = 0.3F;
+  return {{{-20, -20, -0.3F}, {20, 20, 0}}, {{0, 0, 0}, {6, t, 5}},       {{0, 6 - t, 0}, {6, 6, 5}},
+          {{6 - t, 0, 0}, {6, 6, 5}},       {{0, 0, 5 - t}, {6, 6, 5}},  {{0, 0, 0}, {t, 1.5F, 5}},
+          {{0, 4.5F, 0}, {t, 6, 5}},        {{0, 1.5F, 3.5F}, {t, 4.5F, 5}}};
+}
+
+// The prediction's surface points over the whole west wall, opening included, every 0.2 m.
+std::vector<Eigen::Vector3f> predicted_west_wall() {
+  std::vector<Eigen::Vector3f> points;
+  for (float y = 0.1F; y < 6; y += 0.2F)
+    for (float z = 0.1F; z < 5; z += 0.2F) points.emplace_back(0.0F, y, z);
+  return points;
+}
+
+const Eigen::Vector3f kDrone(-5, 3, 2.5F);
+const Eigen::Vector3f kRoom(3, 3, 2.5F);
+const planning::ReachableSpaceOptions kOptions{.safe_radius = 1.0F};  // flyco-sim's A*
+
+TEST(ReachableWithPrediction, AnUnseenGapIsClosedByThePredictedWall) {
+  // The opening is where no scan looked (the inside of the house too): the map has nothing there.
+  const topics::ClearanceGrid map = map_grid(house_with_opening(), {{-0.6F, 1.2F, -1}, {6, 6, 4}});
+  ReachableWithPrediction reach(kGrid, kOptions);
+  reach.update(map, {}, kDrone);
+  ASSERT_TRUE(reach.space().judged());
+  EXPECT_TRUE(reach.space().reachable(kRoom)) << "on the map alone the gap is open";
+  const std::vector<Eigen::Vector3f> wall = predicted_west_wall();
+  reach.update(map, wall, kDrone);
+  ASSERT_TRUE(reach.space().judged());
+  EXPECT_FALSE(reach.space().reachable(kRoom));
+  EXPECT_TRUE(reach.space().reachable(Eigen::Vector3f(-3, 3, 2.5F)));
+  EXPECT_TRUE(reach.space().reachable(Eigen::Vector3f(9, 3, 2.5F)));  // round the house
+}
+
+TEST(ReachableWithPrediction, ADoorTheMapSawOpenStaysOpen) {
+  // All observed: the prediction's wall across the door is wrong there, and the map says so.
+  const topics::ClearanceGrid map = map_grid(house_with_opening(), {{100, 100, 100}, {101, 101, 101}});
+  ReachableWithPrediction reach(kGrid, kOptions);
+  const std::vector<Eigen::Vector3f> wall = predicted_west_wall();
+  reach.update(map, wall, kDrone);
+  ASSERT_TRUE(reach.space().judged());
+  EXPECT_TRUE(reach.space().reachable(kRoom));
+}
+
+}  // namespace
+}  // namespace flyco::sim_app
