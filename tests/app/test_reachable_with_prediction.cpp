@@ -6,30 +6,22 @@
 
 #include <vector>
 
+#include "box_clearance_grid.hpp"
 #include "reachable_with_prediction.hpp"
 
 namespace flyco::sim_app {
 namespace {
 
-struct Slab {
-  Eigen::Vector3f lo, hi;
-};
+using Slab = flyco::test::ObstacleBox;
 
 const topics::ClearanceGridConfig kGrid{0.3F, {67, 67, 30}};  // 20 x 20 x 9 m
 
 // Clearance from `boxes`; a cell is observed unless it lies in `unseen`.
 topics::ClearanceGrid map_grid(const std::vector<Slab>& boxes, const Slab& unseen) {
   topics::ClearanceGrid grid(kGrid);
-  grid.place(Eigen::Vector3f(0.05F, 0.05F, 1.5F));
-  for (int z = 0; z < grid.size().z(); ++z)
-    for (int y = 0; y < grid.size().y(); ++y)
-      for (int x = 0; x < grid.size().x(); ++x) {
-        const Eigen::Vector3f p = grid.cell_centre(x, y, z);
-        float clearance = 30.0F;
-        for (const Slab& b : boxes) clearance = std::min(clearance, (b.lo - p).cwiseMax(p - b.hi).cwiseMax(0.0F).norm());
-        const bool in_unseen = (p.array() >= unseen.lo.array()).all() && (p.array() <= unseen.hi.array()).all();
-        grid.set(x, y, z, clearance, !in_unseen);
-      }
+  flyco::test::fill_from_boxes(grid, Eigen::Vector3f(0.05F, 0.05F, 1.5F), boxes, [&](const Eigen::Vector3f& p) {
+    return !((p.array() >= unseen.lo.array()).all() && (p.array() <= unseen.hi.array()).all());
+  });
   return grid;
 }
 

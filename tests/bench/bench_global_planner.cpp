@@ -21,6 +21,7 @@
 #include "flyco/planning/global_planner.hpp"
 #include "flyco/planning/reachable_space.hpp"
 #include "flyco/platform/clock.hpp"
+#include "box_clearance_grid.hpp"
 #include "planner_scene.hpp"
 #include "route_consistency.hpp"
 
@@ -168,23 +169,13 @@ planning::GlobalPlannerConfig fc_planner_settings(float range) {
 // The closed loop's obstacle grid round a drone 8 m west of a 20 x 12 x 8 m hall of 0.3 m
 // walls with a 1 m window, on mapped ground: the clearance is the distance to the nearest box.
 flyco::topics::ClearanceGrid hall_grid() {
-  struct Slab {
-    Eigen::Vector3f lo, hi;
-  };
   const float t = 0.3F;
-  const std::vector<Slab> boxes = {{{-30, -30, -0.3F}, {30, 30, 0}}, {{0, 0, 0}, {20, t, 8}},    {{0, 12 - t, 0}, {20, 12, 8}},
-                                   {{20 - t, 0, 0}, {20, 12, 8}},    {{0, 0, 8 - t}, {20, 12, 8}}, {{0, 0, 0}, {t, 5.5F, 8}},
-                                   {{0, 6.5F, 0}, {t, 12, 8}},       {{0, 5.5F, 0}, {t, 6.5F, 3}}, {{0, 5.5F, 4}, {t, 6.5F, 8}}};
+  const std::vector<flyco::test::ObstacleBox> boxes = {
+      {{-30, -30, -0.3F}, {30, 30, 0}}, {{0, 0, 0}, {20, t, 8}},    {{0, 12 - t, 0}, {20, 12, 8}},
+      {{20 - t, 0, 0}, {20, 12, 8}},    {{0, 0, 8 - t}, {20, 12, 8}}, {{0, 0, 0}, {t, 5.5F, 8}},
+      {{0, 6.5F, 0}, {t, 12, 8}},       {{0, 5.5F, 0}, {t, 6.5F, 3}}, {{0, 5.5F, 4}, {t, 6.5F, 8}}};
   flyco::topics::ClearanceGrid grid({0.3F, {134, 134, 50}});
-  grid.place(Eigen::Vector3f(-8, 6, 3));
-  for (int z = 0; z < grid.size().z(); ++z)
-    for (int y = 0; y < grid.size().y(); ++y)
-      for (int x = 0; x < grid.size().x(); ++x) {
-        const Eigen::Vector3f p = grid.cell_centre(x, y, z);
-        float clearance = 30.0F;
-        for (const Slab& b : boxes) clearance = std::min(clearance, (b.lo - p).cwiseMax(p - b.hi).cwiseMax(0.0F).norm());
-        grid.set(x, y, z, clearance, true);
-      }
+  flyco::test::fill_from_boxes(grid, Eigen::Vector3f(-8, 6, 3), boxes);
   return grid;
 }
 

@@ -9,27 +9,18 @@
 #include <limits>
 #include <vector>
 
+#include "box_clearance_grid.hpp"
 #include "flyco/planning/reachable_space.hpp"
 
 namespace flyco::planning {
 namespace {
 
-struct Slab {
-  Eigen::Vector3f lo, hi;
-};
+using Slab = flyco::test::ObstacleBox;
 
 // A 0.3 m grid, 20 x 20 x 9 m, its low corner at (-10, -10, -3): the ground slab's top at z = 0.
 topics::ClearanceGrid grid_of(const std::vector<Slab>& boxes) {
   topics::ClearanceGrid grid({0.3F, {67, 67, 30}});
-  grid.place(Eigen::Vector3f(0.05F, 0.05F, 1.5F));
-  for (int z = 0; z < grid.size().z(); ++z)
-    for (int y = 0; y < grid.size().y(); ++y)
-      for (int x = 0; x < grid.size().x(); ++x) {
-        const Eigen::Vector3f p = grid.cell_centre(x, y, z);
-        float clearance = 30.0F;
-        for (const Slab& b : boxes) clearance = std::min(clearance, (b.lo - p).cwiseMax(p - b.hi).cwiseMax(0.0F).norm());
-        grid.set(x, y, z, clearance, true);
-      }
+  flyco::test::fill_from_boxes(grid, Eigen::Vector3f(0.05F, 0.05F, 1.5F), boxes);
   return grid;
 }
 
@@ -43,13 +34,18 @@ std::vector<Slab> house(float y0, float y1, float z0, float z1) {
 }
 
 const Slab kGround{{-20, -20, -0.3F}, {20, 20, 0}};
+
+// The house with a 1 x 1 m window, on mapped ground.
+topics::ClearanceGrid house_with_window() {
+  std::vector<Slab> boxes = house(2.5F, 3.5F, 2.0F, 3.0F);
+  boxes.push_back(kGround);
+  return grid_of(boxes);
+}
 const Eigen::Vector3f kDrone(-5, 3, 2.5F);
 const Eigen::Vector3f kRoom(3, 3, 2.5F);
 
 TEST(ReachableSpace, ARoomBehindAWindowNarrowerThanTheDroneIsNotReachable) {
-  std::vector<Slab> boxes = house(2.5F, 3.5F, 2.0F, 3.0F);  // a 1 x 1 m window
-  boxes.push_back(kGround);
-  const topics::ClearanceGrid grid = grid_of(boxes);
+  const topics::ClearanceGrid grid = house_with_window();
   ReachableSpace space;
   space.fill(grid, kDrone);
   ASSERT_TRUE(space.judged());
@@ -99,9 +95,7 @@ TEST(ReachableSpace, UnmappedGroundDoesNotLetTheFillInUnderABuilding) {
 }
 
 TEST(ReachableSpace, ADroneCloseToAWallStillReachesOpenSpace) {
-  std::vector<Slab> boxes = house(2.5F, 3.5F, 2.0F, 3.0F);
-  boxes.push_back(kGround);
-  const topics::ClearanceGrid grid = grid_of(boxes);
+  const topics::ClearanceGrid grid = house_with_window();
   ReachableSpace space;
   space.fill(grid, Eigen::Vector3f(-0.9F, 3, 2.5F));  // 0.6 m clearance: inside the margin, not the drone
   ASSERT_TRUE(space.judged());
@@ -110,9 +104,9 @@ TEST(ReachableSpace, ADroneCloseToAWallStillReachesOpenSpace) {
 }
 
 TEST(ReachableSpace, NothingIsRuledOutWhereTheFillCannotJudge) {
+  const topics::ClearanceGrid grid = house_with_window();
   std::vector<Slab> boxes = house(2.5F, 3.5F, 2.0F, 3.0F);
   boxes.push_back(kGround);
-  const topics::ClearanceGrid grid = grid_of(boxes);
   ReachableSpace space;
   EXPECT_TRUE(space.reachable(kRoom));  // before any fill
   // Boxed in: a closed 1 m cube round the drone leaves it 0.5 m at most, less than its radius.
