@@ -175,7 +175,10 @@ flyco::topics::ClearanceGrid hall_grid() {
       {{20 - t, 0, 0}, {20, 12, 8}},    {{0, 0, 8 - t}, {20, 12, 8}}, {{0, 0, 0}, {t, 5.5F, 8}},
       {{0, 6.5F, 0}, {t, 12, 8}},       {{0, 5.5F, 0}, {t, 6.5F, 3}}, {{0, 5.5F, 4}, {t, 6.5F, 8}}};
   flyco::topics::ClearanceGrid grid({0.3F, {134, 134, 50}});
-  flyco::test::fill_from_boxes(grid, Eigen::Vector3f(-8, 6, 3), boxes);
+  // No scan has seen the hall's inside; the grid's east face (x = 12.2) cuts it.
+  flyco::test::fill_from_boxes(grid, Eigen::Vector3f(-8, 6, 3), boxes, [t](const Eigen::Vector3f& p) {
+    return !(p.x() > t && p.x() < 20 - t && p.y() > t && p.y() < 12 - t && p.z() < 8 - t);
+  });
   return grid;
 }
 

@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 // The free space the drone can reach: a room behind a window narrower than the drone is not,
 // the same room behind a wide door is; a wall across the whole grid does not cut off its far
-// side (a way round outside the grid is assumed); unmapped ground does not let the fill in
+// side (a way round outside the grid is assumed), but a building the grid cuts is not entered
+// from the cut; unmapped ground does not let the fill in
 // under a building; and where the fill cannot judge (the drone boxed in, off the grid, NaN)
 // nothing is ruled out.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -18,9 +20,10 @@ namespace {
 using Slab = flyco::test::ObstacleBox;
 
 // A 0.3 m grid, 20 x 20 x 9 m, its low corner at (-10, -10, -3): the ground slab's top at z = 0.
-topics::ClearanceGrid grid_of(const std::vector<Slab>& boxes) {
+// `observed` null: every cell observed.
+topics::ClearanceGrid grid_of(const std::vector<Slab>& boxes, const std::function<bool(const Eigen::Vector3f&)>& observed = nullptr) {
   topics::ClearanceGrid grid({0.3F, {67, 67, 30}});
-  flyco::test::fill_from_boxes(grid, Eigen::Vector3f(0.05F, 0.05F, 1.5F), boxes);
+  flyco::test::fill_from_boxes(grid, Eigen::Vector3f(0.05F, 0.05F, 1.5F), boxes, observed);
   return grid;
 }
 
@@ -77,6 +80,24 @@ TEST(ReachableSpace, AWallAcrossTheWholeGridLeavesItsFarSideReachableRoundTheOut
   EXPECT_TRUE(space.reachable(Eigen::Vector3f(0, 5, 2.5F)));
   // In the wall itself there is no room for the drone.
   EXPECT_FALSE(space.reachable(Eigen::Vector3f(0, 1.15F, 2.5F)));
+}
+
+TEST(ReachableSpace, ABuildingTheGridCutsIsNotEnteredFromTheCut) {
+  // A closed hall from x = 6 to 30: the grid (to x = 10) cuts it, and no scan saw its inside.
+  const float t = 0.3F;
+  const std::vector<Slab> hall = {kGround, {{6, 0, 0}, {30, t, 5}}, {{6, 6 - t, 0}, {30, 6, 5}}, {{6, 0, 0}, {6 + t, 6, 5}},
+                                  {{6, 0, 5 - t}, {30, 6, 5}}};
+  const auto outside = [](const Eigen::Vector3f& p) { return !(p.x() > 6.3F && p.y() > 0.3F && p.y() < 5.7F && p.z() < 4.7F); };
+  ReachableSpace space;
+  space.fill(grid_of(hall, outside), kDrone);
+  ASSERT_TRUE(space.judged());
+  EXPECT_TRUE(space.reached_box_face());
+  EXPECT_FALSE(space.reachable(Eigen::Vector3f(8, 3, 2.5F)));
+  EXPECT_TRUE(space.reachable(Eigen::Vector3f(8, 8, 2.5F)));  // beside it
+  // Taken as observed, the inside on the grid's face would count as open air round the outside.
+  ReachableSpace naive;
+  naive.fill(grid_of(hall), kDrone);
+  EXPECT_TRUE(naive.reachable(Eigen::Vector3f(8, 3, 2.5F)));
 }
 
 TEST(ReachableSpace, UnmappedGroundDoesNotLetTheFillInUnderABuilding) {

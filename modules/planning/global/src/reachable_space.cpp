@@ -14,10 +14,10 @@ bool ReachableSpace::passable(int x, int y, int z, const Eigen::Vector3f& drone)
   return clearance >= options_.min_radius && (centre - drone).squaredNorm() <= options_.escape_distance * options_.escape_distance;
 }
 
-void ReachableSpace::visit(int x, int y, int z, const Eigen::Vector3f& drone) {
+void ReachableSpace::visit(int x, int y, int z, const Eigen::Vector3f& drone, bool observed_only) {
   const Eigen::Vector3i& n = grid_->size();
   const std::size_t i = std::size_t(x) + std::size_t(n.x()) * (std::size_t(y) + std::size_t(n.y()) * std::size_t(z));
-  if (reached_[i] != 0 || !passable(x, y, z, drone)) return;
+  if (reached_[i] != 0 || (observed_only && !grid_->cell_known(x, y, z)) || !passable(x, y, z, drone)) return;
   reached_[i] = 1;
   queue_.push_back(std::uint32_t(i));
 }
@@ -56,13 +56,13 @@ void ReachableSpace::fill(const topics::ClearanceGrid& grid, const Eigen::Vector
       if (z + 1 < n.z()) visit(x, y, z + 1, drone);
     }
     if (!reached_face_ || faces_seeded) break;
-    // Out of the box on one side, in again on any other: every passable cell of the sides and
-    // the top joins, and the fill goes on from them.
+    // Out of the box on one side, in again on any other: every passable observed cell of the
+    // sides and the top joins, and the fill goes on from them.
     faces_seeded = true;
     for (int z = 0; z < n.z(); ++z)
       for (int y = 0; y < n.y(); ++y) {
         const bool whole_row = z == n.z() - 1 || y == 0 || y == n.y() - 1;
-        for (int x = 0; x < n.x(); x += whole_row ? 1 : std::max(1, n.x() - 1)) visit(x, y, z, drone);
+        for (int x = 0; x < n.x(); x += whole_row ? 1 : std::max(1, n.x() - 1)) visit(x, y, z, drone, true);
       }
   }
   reached_cells_ = queue_.size();

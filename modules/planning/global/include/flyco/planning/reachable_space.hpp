@@ -10,8 +10,10 @@
 //
 // The grid covers a box around the drone; beyond it nothing is known and the planner is
 // optimistic, as it is about unknown space: every point outside the box counts reachable, and
-// so does every passable cell on the box's sides and top once the fill reaches one of them (a
-// way round outside the box is assumed). Nothing below a floor height is passable: ground the
+// once the fill reaches the box's sides or top, so does every passable cell there that the map
+// has observed (a way round outside the box is assumed). Observed only: where the box cuts a
+// building, its inside on the face is space no scan has seen, and taking it as open air let
+// the fill into the building from the face. Nothing below a floor height is passable: ground the
 // LiDAR never saw has no occupied voxel, and through such a patch the fill would pass under the
 // ground and up into a building through the floor nobody mapped. A cell is reached or not; a point counts reachable when a
 // reached cell lies among its 27 nearest, since a viewpoint 1 m from a wall (the planner's
@@ -51,7 +53,8 @@ class ReachableSpace {
 
  private:
   bool passable(int x, int y, int z, const Eigen::Vector3f& drone) const;
-  void visit(int x, int y, int z, const Eigen::Vector3f& drone);
+  // Marks and queues the cell if it is passable (and, with observed_only, observed).
+  void visit(int x, int y, int z, const Eigen::Vector3f& drone, bool observed_only = false);
 
   ReachableSpaceOptions options_;
   const topics::ClearanceGrid* grid_ = nullptr;
