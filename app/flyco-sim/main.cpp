@@ -38,7 +38,7 @@ const char* kUsage =
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
     "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M]\n"
-    "                 [--min-opening M] [--min-new-targets N] [--unreachable-viewpoints] [--record-requests DIR] [--record-route-targets]\n"
+    "                 [--min-opening M] [--min-new-targets N] [--reachable-viewpoints] [--record-requests DIR] [--record-route-targets]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
@@ -62,7 +62,7 @@ const char* kUsage =
     "  --matched-groups N    groups of the last route's sequence held first, matched to this cycle's (Eq. 12's m; default 2)\n"
     "  --match-radius M      a last route's group is matched only to one within M m chamfer distance (default 2)\n"
     "  --min-new-targets N   a viewpoint is kept only if it sees at least N open targets (default 3)\n"
-    "  --unreachable-viewpoints variant: viewpoints may lie where no way leads from the drone (a room behind a window)\n"
+    "  --reachable-viewpoints variant: no viewpoint where no way leads from the drone (a room behind a window)\n"
     "  --record-requests DIR every prediction request sent to the ground is also written to DIR (for bench_prediction --replay)\n"
     "  --record-route-targets the delivery gets route_targets.csv: per global cycle, each route viewpoint and the surface points it covers\n"
     "  --two-stage           baseline (Plan3D paradigm): lawnmower over the target's area, then one offline coverage plan\n"
@@ -120,8 +120,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.map_free_space = true;
     } else if (a == "--depth-consensus") {
       o.mission.depth_consensus = true;
-    } else if (a == "--unreachable-viewpoints") {
-      o.mission.reachable_viewpoints_only = false;
+    } else if (a == "--reachable-viewpoints") {
+      o.mission.reachable_viewpoints_only = true;
     } else if (a == "--record-route-targets") {
       o.mission.record_route_targets = true;
     } else if (takes_value(a) && i + 1 < argc) {

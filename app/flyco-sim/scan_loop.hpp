@@ -82,8 +82,9 @@ struct ScanLoopConfig {
   // planner's own radius (1 m), so a new viewpoint is not left out there as well.
   float given_up_clearance = 1.5F;
   // true: no viewpoint where the drone cannot get to from where it is through the obstacle grid
-  // (planning::ReachableSpace), such as a room behind a window. The closed loop only.
-  bool reachable_viewpoints_only = true;
+  // (planning::ReachableSpace), such as a room behind a window. The closed loop only. Off by
+  // default: see ScanMissionOptions::reachable_viewpoints_only.
+  bool reachable_viewpoints_only = false;
   planning::ReachableSpaceOptions reachable;
   // Where the mission flies after the scan (above the take-off point at the return height):
   // each route is ordered to end near it. None: routes end anywhere.

@@ -52,9 +52,11 @@ struct ScanMissionOptions {
   // Eq. 12's m for the global planner (GlobalPlannerConfig::matched_groups); unset: its default.
   std::optional<int> matched_groups;
   std::optional<double> match_radius_m;  // GlobalPlannerConfig::match_radius; unset: its default
-  // false: the global planner may place viewpoints where the drone cannot get to from where it
-  // is (ScanLoopConfig::reachable_viewpoints_only), as before that check; for comparisons.
-  bool reachable_viewpoints_only = true;
+  // Variant, off in the benchmark: the global planner places no viewpoint where the drone cannot
+  // get to from where it is (ScanLoopConfig::reachable_viewpoints_only). On the fire station it
+  // was slower at the default settings (491.1 s against 469.4 s, 5 seeds; issue 8's note,
+  // session 35), and with --min-new-targets 10 seed 1 still ended in the planner failsafe.
+  bool reachable_viewpoints_only = false;
   // Open targets a viewpoint must see to be kept (ViewpointOptions::min_new_targets); unset: its default.
   std::optional<int> min_new_targets;
   // Both predictors close the planner's mesh over openings narrower than this
