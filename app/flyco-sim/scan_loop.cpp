@@ -45,9 +45,9 @@ ScanLoop::ScanLoop(ScanLoopConfig config, prediction::PredictionLink& link, perc
               }),
       stage_(config_.planner),
       coverage_(config_.coverage),
-      hold_(config_.new_surface_hold),
-      reachable_(config_.obstacle_grid, config_.reachable) {
+      hold_(config_.new_surface_hold) {
   if (config_.exploration) explorer_.emplace(*config_.exploration);
+  if (config_.reachable_viewpoints_only) reachable_.emplace(config_.obstacle_grid, config_.reachable);
 }
 
 void ScanLoop::after_mapping(const mapping::MappingStage& mapping, const hal::FcTelemetry& t, Nanos now) {
@@ -181,11 +181,11 @@ void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::Lo
 
   const auto latest = client_.latest();
   if (latest != nullptr && latest->request_id != prediction_id_) take_prediction(*latest);
-  if (config_.reachable_viewpoints_only && obstacles_.grid != nullptr) {
+  if (reachable_ && obstacles_.grid != nullptr) {
     std::span<const Eigen::Vector3f> predicted;
     if (latest != nullptr) predicted = latest->surface.points;
-    reachable_.update(*obstacles_.grid, predicted, drone.position);
-    obstacles_.space = &reachable_.space();
+    reachable_->update(*obstacles_.grid, predicted, drone.position);
+    obstacles_.space = &reachable_->space();
   }
   record_frames();
   if (mesh_.triangles.empty()) return;

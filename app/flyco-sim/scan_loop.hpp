@@ -203,7 +203,8 @@ class ScanLoop {
   std::uint64_t prediction_id_ = 0, last_frame_ = 0;
   bool frames_seen_ = false;
   GridObstacles obstacles_;
-  ReachableWithPrediction reachable_;  // for the planner's viewpoints (closed loop only)
+  // For the planner's viewpoints, with reachable_viewpoints_only (its 1.8 MB grid copy otherwise not held).
+  std::optional<ReachableWithPrediction> reachable_;
   std::vector<Eigen::Vector3f> given_up_;
   planning::GlobalPath route_;
   platform::LatestValue<planning::GlobalPath> routes_;

@@ -14,9 +14,13 @@ bool ReachableSpace::passable(int x, int y, int z, const Eigen::Vector3f& drone)
   return clearance >= options_.min_radius && (centre - drone).squaredNorm() <= options_.escape_distance * options_.escape_distance;
 }
 
-void ReachableSpace::visit(int x, int y, int z, const Eigen::Vector3f& drone, bool observed_only) {
+std::size_t ReachableSpace::index(int x, int y, int z) const {
   const Eigen::Vector3i& n = grid_->size();
-  const std::size_t i = std::size_t(x) + std::size_t(n.x()) * (std::size_t(y) + std::size_t(n.y()) * std::size_t(z));
+  return std::size_t(x) + std::size_t(n.x()) * (std::size_t(y) + std::size_t(n.y()) * std::size_t(z));
+}
+
+void ReachableSpace::visit(int x, int y, int z, const Eigen::Vector3f& drone, bool observed_only) {
+  const std::size_t i = index(x, y, z);
   if (reached_[i] != 0 || (observed_only && !grid_->cell_known(x, y, z)) || !passable(x, y, z, drone)) return;
   reached_[i] = 1;
   queue_.push_back(std::uint32_t(i));
@@ -26,7 +30,6 @@ void ReachableSpace::fill(const topics::ClearanceGrid& grid, const Eigen::Vector
   grid_ = &grid;
   judged_ = false;
   reached_face_ = false;
-  reached_cells_ = 0;
   const Eigen::Vector3i n = grid.size();
   const auto cells = std::size_t(n.prod());
   reached_.assign(cells, 0);
@@ -35,7 +38,7 @@ void ReachableSpace::fill(const topics::ClearanceGrid& grid, const Eigen::Vector
   Eigen::Vector3i start;
   if (!drone.allFinite() || !grid.cell_of(drone, start)) return;
   // The drone's own cell is where it is, whatever its clearance.
-  const std::size_t s = std::size_t(start.x()) + std::size_t(n.x()) * (std::size_t(start.y()) + std::size_t(n.y()) * std::size_t(start.z()));
+  const std::size_t s = index(start.x(), start.y(), start.z());
   reached_[s] = 1;
   queue_.push_back(std::uint32_t(s));
   bool safe_found = false, faces_seeded = false;
@@ -65,7 +68,6 @@ void ReachableSpace::fill(const topics::ClearanceGrid& grid, const Eigen::Vector
         for (int x = 0; x < n.x(); x += whole_row ? 1 : std::max(1, n.x() - 1)) visit(x, y, z, drone, true);
       }
   }
-  reached_cells_ = queue_.size();
   judged_ = safe_found;
 }
 
@@ -81,8 +83,7 @@ bool ReachableSpace::reachable(const Eigen::Vector3f& p) const {
       for (int dx = -1; dx <= 1; ++dx) {
         const Eigen::Vector3i q = c + Eigen::Vector3i(dx, dy, dz);
         if ((q.array() < 0).any() || (q.array() >= n.array()).any()) continue;
-        if (reached_[std::size_t(q.x()) + std::size_t(n.x()) * (std::size_t(q.y()) + std::size_t(n.y()) * std::size_t(q.z()))] != 0)
-          return true;
+        if (reached_[index(q.x(), q.y(), q.z())] != 0) return true;
       }
   return false;
 }

@@ -48,10 +48,11 @@ class ReachableSpace {
   bool reachable(const Eigen::Vector3f& p) const;
 
   bool judged() const { return judged_; }             // the last fill decides reachable()
-  std::size_t reached_cells() const { return reached_cells_; }
+  std::size_t reached_cells() const { return queue_.size(); }  // each reached cell is queued once
   bool reached_box_face() const { return reached_face_; }
 
  private:
+  std::size_t index(int x, int y, int z) const;  // into reached_, x fastest as the grid's own
   bool passable(int x, int y, int z, const Eigen::Vector3f& drone) const;
   // Marks and queues the cell if it is passable (and, with observed_only, observed).
   void visit(int x, int y, int z, const Eigen::Vector3f& drone, bool observed_only = false);
@@ -60,7 +61,6 @@ class ReachableSpace {
   const topics::ClearanceGrid* grid_ = nullptr;
   std::vector<std::uint8_t> reached_;   // per cell
   std::vector<std::uint32_t> queue_;    // cell indices, each pushed once
-  std::size_t reached_cells_ = 0;
   bool judged_ = false, reached_face_ = false;
 };
 
