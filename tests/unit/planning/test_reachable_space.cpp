@@ -89,7 +89,7 @@ TEST(ReachableSpace, ABuildingTheGridCutsIsNotEnteredFromTheCut) {
                                   {{6, 0, 5 - t}, {30, 6, 5}}};
   const auto outside = [](const Eigen::Vector3f& p) { return !(p.x() > 6.3F && p.y() > 0.3F && p.y() < 5.7F && p.z() < 4.7F); };
   ReachableSpace space;
-  space.fill(grid_of(hall, outside), kDrone);
+  space.fill(grid_of(hall, outside), kDrone);  // a temporary grid: the queries do not read it
   ASSERT_TRUE(space.judged());
   EXPECT_TRUE(space.reached_box_face());
   EXPECT_FALSE(space.reachable(Eigen::Vector3f(8, 3, 2.5F)));

@@ -15,7 +15,7 @@ bool ReachableSpace::passable(int x, int y, int z, const Eigen::Vector3f& drone)
 }
 
 std::size_t ReachableSpace::index(int x, int y, int z) const {
-  const Eigen::Vector3i& n = grid_->size();
+  const Eigen::Vector3i& n = size_;
   return std::size_t(x) + std::size_t(n.x()) * (std::size_t(y) + std::size_t(n.y()) * std::size_t(z));
 }
 
@@ -28,6 +28,9 @@ void ReachableSpace::visit(int x, int y, int z, const Eigen::Vector3f& drone, bo
 
 void ReachableSpace::fill(const topics::ClearanceGrid& grid, const Eigen::Vector3f& drone) {
   grid_ = &grid;
+  origin_ = grid.origin();
+  resolution_ = grid.resolution();
+  size_ = grid.size();
   judged_ = false;
   reached_face_ = false;
   const Eigen::Vector3i n = grid.size();
@@ -36,7 +39,10 @@ void ReachableSpace::fill(const topics::ClearanceGrid& grid, const Eigen::Vector
   if (queue_.capacity() < cells) queue_.reserve(cells);
   queue_.clear();
   Eigen::Vector3i start;
-  if (!drone.allFinite() || !grid.cell_of(drone, start)) return;
+  if (!drone.allFinite() || !grid.cell_of(drone, start)) {
+    grid_ = nullptr;
+    return;
+  }
   // The drone's own cell is where it is, whatever its clearance.
   const std::size_t s = index(start.x(), start.y(), start.z());
   reached_[s] = 1;
@@ -69,13 +75,14 @@ void ReachableSpace::fill(const topics::ClearanceGrid& grid, const Eigen::Vector
       }
   }
   judged_ = safe_found;
+  grid_ = nullptr;
 }
 
 bool ReachableSpace::reachable(const Eigen::Vector3f& p) const {
   if (!judged_) return true;
   if (!p.allFinite()) return false;
-  const Eigen::Vector3i& n = grid_->size();
-  const Eigen::Vector3f f = ((p - grid_->origin()) / grid_->resolution()).array().floor();
+  const Eigen::Vector3i& n = size_;
+  const Eigen::Vector3f f = ((p - origin_) / resolution_).array().floor();
   if ((f.array() < 0.0F).any() || (f.array() >= n.cast<float>().array()).any()) return true;  // off the grid: unknown
   const Eigen::Vector3i c = f.cast<int>();
   for (int dz = -1; dz <= 1; ++dz)

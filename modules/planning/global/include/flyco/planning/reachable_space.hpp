@@ -40,7 +40,8 @@ class ReachableSpace {
  public:
   explicit ReachableSpace(ReachableSpaceOptions options = {}) : options_(options) {}
 
-  // Fills from `drone` over `grid`, which must outlive the queries. When the fill finds no cell
+  // Fills from `drone` over `grid`. The grid is read only during the fill: queries use the
+  // reached cells and the grid's placement kept here. When the fill finds no cell
   // with the safe radius (the drone boxed in, or off the grid, or a non-finite position),
   // nothing is judged: every point counts reachable until the next fill.
   void fill(const topics::ClearanceGrid& grid, const Eigen::Vector3f& drone);
@@ -58,7 +59,11 @@ class ReachableSpace {
   void visit(int x, int y, int z, const Eigen::Vector3f& drone, bool observed_only = false);
 
   ReachableSpaceOptions options_;
-  const topics::ClearanceGrid* grid_ = nullptr;
+  const topics::ClearanceGrid* grid_ = nullptr;  // during fill() only
+  // The filled grid's placement, for the queries.
+  Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();
+  float resolution_ = 1.0F;
+  Eigen::Vector3i size_ = Eigen::Vector3i::Zero();
   std::vector<std::uint8_t> reached_;   // per cell
   std::vector<std::uint32_t> queue_;    // cell indices, each pushed once
   bool judged_ = false, reached_face_ = false;
