@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // The free space the drone can reach: a room behind a window narrower than the drone is not,
-// the same room behind a wide door is; a wall across the whole grid does not cut off its far
+// the same room behind a wide door is, unless the door is round the far side; a wall across the whole grid does not cut off its far
 // side (a way round outside the grid is assumed), but a building the grid cuts is not entered
 // from the cut; unmapped ground does not let the fill in
 // under a building; and where the fill cannot judge (the drone boxed in, off the grid, NaN)
@@ -68,6 +68,24 @@ TEST(ReachableSpace, TheSameRoomBehindAWideDoorIsReachable) {
   space.fill(grid, kDrone);
   ASSERT_TRUE(space.judged());
   EXPECT_TRUE(space.reachable(kRoom));
+}
+
+TEST(ReachableSpace, ARoomWhoseOnlyWayInIsRoundTheFarSideIsNotReachable) {
+  // The wide door faces west; the drone is 2 m off the east wall. The way round to the door and
+  // in is 21 m of steps for a room 5 m away: longer than 2 x 5 + 8 m, a way the local
+  // planner's A* (3 m round its start-goal box) would not find.
+  std::vector<Slab> boxes = house(1.5F, 4.5F, 0.0F, 3.5F);
+  boxes.push_back(kGround);
+  const topics::ClearanceGrid grid = grid_of(boxes);
+  const Eigen::Vector3f east(8, 3, 2.5F);
+  ReachableSpace space;
+  space.fill(grid, east);
+  ASSERT_TRUE(space.judged());
+  EXPECT_FALSE(space.reachable(kRoom));
+  EXPECT_TRUE(space.reachable(Eigen::Vector3f(-2, 3, 2.5F)));  // before the door, round the house: 18 m for 10 m
+  ReachableSpace any_detour({.detour_factor = 10.0F});
+  any_detour.fill(grid, east);
+  EXPECT_TRUE(any_detour.reachable(kRoom));  // what the bound is for
 }
 
 TEST(ReachableSpace, AWallAcrossTheWholeGridLeavesItsFarSideReachableRoundTheOutside) {
