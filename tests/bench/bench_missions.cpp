@@ -6,7 +6,7 @@
 //
 //   bench_missions [--setting quick|full] [--seeds N] [--scenes a,b] [--methods a,b] [--jobs N]
 //                  [--max-scan S] [--lidar-mount upright|inverted] [--out DIR] [--manifest FILE] [--resume]
-//                  [--flyco-sim BINARY] [--table-only] [--same-flights-as FNV1A[,FNV1A...]]
+//                  [--flyco-sim BINARY] [--table-only] [--same-flights-as FNV1A[,FNV1A...]] [--sim-arg ARG]...
 //
 // Methods: ours, upper-bound (the true closed mesh as the prediction), two-stage (the Plan3D
 // paradigm: lawnmower, ground-truth pick, one offline coverage plan), explore-z1 / explore-z2 (the
@@ -26,6 +26,10 @@
 // baseline's code path), so that only the methods it touches are flown again. Check it first:
 // fly one kept run of each carried method again and compare the reports (equal but for the
 // timings). runs.csv names each run's build, and the table counts the runs of each.
+// --sim-arg passes one more argument to every run's flyco-sim, after the method's own (repeat it
+// for each): a trial of a flyco-sim option on the benchmark's scenes, seeds and methods, e.g.
+// --sim-arg --min-new-targets --sim-arg 10. The runs' recorded arguments include them, so
+// --resume never mixes a trial's runs with the default's.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -79,6 +83,7 @@ struct Options {
   bool table_only = false;  // write the outputs from the kept runs, fly none
   std::string flyco_sim = FLYCO_SIM_BINARY;
   std::vector<std::string> same_flights_as;  // other builds whose kept runs count as this one's
+  std::vector<std::string> sim_args;         // appended to every run's flyco-sim arguments
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -125,6 +130,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.out = v;
     } else if (a == "--manifest") {
       o.manifest = v;
+    } else if (a == "--sim-arg") {
+      o.sim_args.push_back(v);
     } else if (a == "--same-flights-as") {
       o.same_flights_as = split(v);
     } else if (a == "--flyco-sim") {
@@ -182,6 +189,7 @@ std::vector<std::string> sim_arguments(const Run& r, const SceneEntry& scene, co
   if (r.method == "free-viewpoints") a.push_back("--free-viewpoints");
   if (r.method == "synchronous") a.push_back("--synchronous");
   if (!opt.lidar_mount.empty()) a.insert(a.end(), {"--lidar-mount", opt.lidar_mount});
+  a.insert(a.end(), opt.sim_args.begin(), opt.sim_args.end());
   a.insert(a.end(), {"--out", r.out.string()});
   return a;
 }
