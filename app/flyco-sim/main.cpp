@@ -39,6 +39,7 @@ const char* kUsage =
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
     "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M]\n"
     "                 [--min-opening M] [--min-new-targets N] [--reachable-viewpoints] [--record-requests DIR] [--record-route-targets]\n"
+    "                 [--coverage-threshold F] [--completion-window S]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
     "  --max-time S          simulated seconds before the run is cut (default 1500)\n"
@@ -63,6 +64,8 @@ const char* kUsage =
     "  --match-radius M      a last route's group is matched only to one within M m chamfer distance (default 2)\n"
     "  --min-new-targets N   a viewpoint is kept only if it sees at least N open targets (default 3)\n"
     "  --reachable-viewpoints variant: no viewpoint where no way leads from the drone (a room behind a window)\n"
+    "  --coverage-threshold F share of the predicted surface seen at which scanning may end, with the prediction settled (default 0.98)\n"
+    "  --completion-window S variant: completion takes the best coverage of the predictions of the last S s, and that many settled among them\n"
     "  --record-requests DIR every prediction request sent to the ground is also written to DIR (for bench_prediction --replay)\n"
     "  --record-route-targets the delivery gets route_targets.csv: per global cycle, each route viewpoint and the surface points it covers\n"
     "  --two-stage           baseline (Plan3D paradigm): lawnmower over the target's area, then one offline coverage plan\n"
@@ -91,11 +94,12 @@ bool whole_number(const std::string& option, const std::string& v, int lo, int h
 
 // The options followed by a value (each is read in parse's value branch).
 bool takes_value(const std::string& option) {
-  static constexpr std::array<const char*, 19> kValued = {
+  static constexpr std::array<const char*, 21> kValued = {
       "--scene",          "--hover",          "--out",          "--max-time",         "--max-scan",
       "--link-outage",    "--seed",           "--true-mesh",    "--box",              "--explore",
       "--lidar-mount",    "--new-surface-hold", "--observed-reach", "--record-requests", "--rise-persistence",
-      "--matched-groups", "--match-radius",   "--min-opening",  "--min-new-targets"};
+      "--matched-groups", "--match-radius",   "--min-opening",  "--min-new-targets",  "--coverage-threshold",
+      "--completion-window"};
   for (const char* v : kValued)
     if (option == v) return true;
   return false;
@@ -196,6 +200,8 @@ bool parse(int argc, char** argv, Options& o) {
         o.mission.min_new_targets = n;
       }
       if (a == "--max-scan" && !number(a, v, 10, 36000, o.mission.mission.max_scan_s)) return false;
+      if (a == "--coverage-threshold" && !number(a, v, 0.05, 1.0001, o.mission.mission.coverage_threshold, "a share")) return false;
+      if (a == "--completion-window" && !number(a, v, 0, 120.0001, o.mission.mission.completion_window_s)) return false;
       if (a == "--seed") {
         char* end = nullptr;
         o.mission.seed = std::strtoull(v.c_str(), &end, 10);

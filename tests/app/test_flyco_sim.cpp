@@ -96,6 +96,8 @@ TEST(FlycoSim, RefusesBadInput) {
       {"--match-radius x", "--match-radius"},
       {"--matched-groups 9", "--matched-groups"},
       {"--min-new-targets 0", "--min-new-targets"},
+      {"--coverage-threshold 1.5", "--coverage-threshold: expected a share"},
+      {"--completion-window 0", "--completion-window"},
   };
   for (const auto& c : cases) {
     std::string log;

@@ -27,6 +27,8 @@ MissionParams::MissionParams() {
                "Mean distance between successive predicted surfaces below which the prediction counts as unchanged.");
   b.add_int("settled_predictions", config.settled_predictions, d.settled_predictions, 1, 100, "predictions",
                "Successive unchanged predictions after which the prediction counts as settled.");
+  b.add_double("completion_window_s", config.completion_window_s, d.completion_window_s, 0.0, 120.0, "s",
+               "0: completion reads the newest prediction; above 0, the best coverage of the predictions within this window, with settled_predictions of them unchanged.");
   b.add_double("saturated_coverage", config.saturated_coverage, d.saturated_coverage, 0.05, 1.0, "",
                "Share of the predicted surface seen above which scanning ends once the coverage stops rising.");
   b.add_double("saturation_gain", config.saturation_gain, d.saturation_gain, 0.0, 0.5, "",

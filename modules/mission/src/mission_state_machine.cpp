@@ -94,8 +94,28 @@ void MissionStateMachine::track(const MissionInputs& in) {
   // "The prediction has stopped changing": successive predictions within settled_change_m.
   if (in.predictions > predictions_seen_) {
     predictions_seen_ = in.predictions;
-    settled_run_ = std::isfinite(in.prediction_change_m) && in.prediction_change_m <= c_.settled_change_m ? settled_run_ + 1 : 0;
+    const bool settled = std::isfinite(in.prediction_change_m) && in.prediction_change_m <= c_.settled_change_m;
+    settled_run_ = settled ? settled_run_ + 1 : 0;
+    recent_[recent_next_] = {in.now, in.predicted_coverage, settled};
+    recent_next_ = (recent_next_ + 1) % recent_.size();
+    recent_count_ = std::min(recent_count_ + 1, recent_.size());
+  } else if (recent_count_ > 0) {
+    // The coverage rises as images come in while a prediction is the newest.
+    RecentPrediction& newest = recent_[(recent_next_ + recent_.size() - 1) % recent_.size()];
+    newest.best_coverage = std::max(newest.best_coverage, in.predicted_coverage);
   }
+}
+
+bool MissionStateMachine::windowed_complete(Nanos now) const {
+  double best = 0;
+  std::int64_t settled = 0;
+  for (std::size_t k = 0; k < recent_count_; ++k) {
+    const RecentPrediction& p = recent_[(recent_next_ + recent_.size() - 1 - k) % recent_.size()];
+    if (now - p.arrived > seconds(c_.completion_window_s)) break;  // newest first: the rest are older
+    best = std::max(best, p.best_coverage);
+    settled += p.settled ? 1 : 0;
+  }
+  return best >= c_.coverage_threshold && settled >= c_.settled_predictions;
 }
 
 bool MissionStateMachine::failsafe(const MissionInputs& in) {
@@ -150,8 +170,9 @@ void MissionStateMachine::scanning(const MissionInputs& in) {
   if (!target_found_ && now - scan_started_ > seconds(c_.target_search_s))
     return end_scan(MissionState::kReturning, Reason::kTargetNotFound, now);
   if (now - scan_started_ > seconds(c_.max_scan_s)) return end_scan(MissionState::kReturning, Reason::kScanTimeLimit, now);
-  if (target_found_ && in.predicted_coverage >= c_.coverage_threshold && settled_run_ >= c_.settled_predictions)
-    return end_scan(MissionState::kReturning, Reason::kScanComplete, now);
+  const bool complete = c_.completion_window_s > 0 ? windowed_complete(now)
+                                                   : in.predicted_coverage >= c_.coverage_threshold && settled_run_ >= c_.settled_predictions;
+  if (target_found_ && complete) return end_scan(MissionState::kReturning, Reason::kScanComplete, now);
   if (unreachable_since_.count() >= 0 && now - unreachable_since_ >= seconds(c_.nothing_reachable_s))
     return end_scan(MissionState::kReturning, Reason::kNothingReachable, now);
   // A new best, saturation_gain over the last, restarts the saturation clock. A fall does not:

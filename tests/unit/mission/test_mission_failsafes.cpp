@@ -364,7 +364,7 @@ TEST(MissionConfig, TheParameterBlockDescribesEveryFieldWithItsDefault) {
   MissionParams p;
   const platform::ParamBlock& b = p.block();
   EXPECT_EQ(b.module(), "mission");
-  EXPECT_EQ(b.specs().size(), 25U);
+  EXPECT_EQ(b.specs().size(), 26U);
   for (const auto& spec : b.specs()) EXPECT_FALSE(spec.description.empty()) << spec.name;
   EXPECT_DOUBLE_EQ(p.config.battery_return_reserve, 0.25);
   EXPECT_EQ(p.config.settled_predictions, 3);

@@ -2,11 +2,16 @@
 #pragma once
 // The mission's limits, as one parameter block ("mission", see mission_params.hpp). Times in
 // seconds, fractions 0..1, lengths in metres. Zero turns an optional limit off where noted.
+#include <cstddef>
 #include <cstdint>
 
 #include "flyco/platform/status.hpp"
 
 namespace flyco::mission {
+
+// The predictions the windowed completion keeps (MissionConfig::completion_window_s, at most
+// 120 s): predictions come about once a second.
+inline constexpr std::size_t kCompletionWindowPredictions = 128;
 
 struct MissionConfig {
   // Completion (issue: "the predicted surface is covered to a threshold and the prediction has
@@ -23,6 +28,14 @@ struct MissionConfig {
   // scene ours reads 0.05 / 0.12 / 0.23 m (p10 / median / p90) mid-scan.
   double settled_change_m = 0.2;
   std::int64_t settled_predictions = 3;  // that many successive unchanged predictions: settled
+  // 0: completion reads the newest prediction (the rule above). Above 0, a variant: the best
+  // coverage any prediction of the last completion_window_s reached, and settled_predictions
+  // unchanged ones among them (not necessarily successive). On the fire station every other
+  // prediction holds the hollow rooms seen through the doors (5,000-7,000 more targets, which
+  // no viewpoint sees) and reads 0.6-0.7 where the next reads 0.97; the newest-only rule
+  // waited for two quiet predictions in a row, 20-50 s after the truth passed 98 % (issue 8's
+  // note, session 36). At most kCompletionWindowPredictions predictions count.
+  double completion_window_s = 0;
   // Or saturated (the paper's "coverage saturated under its own stopping rule"): at least
   // saturated_coverage seen, and no new best saturation_gain over the last in
   // saturation_window_s (falls do not count: see MissionStateMachine::scanning). The last

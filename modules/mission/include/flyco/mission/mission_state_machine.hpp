@@ -135,6 +135,17 @@ class MissionStateMachine {
   std::uint64_t given_up_seen_ = 0;
   std::uint64_t predictions_seen_ = 0;
   std::int64_t settled_run_ = 0;       // successive predictions that changed less than settled_change_m
+  // The latest predictions, for the windowed completion (MissionConfig::completion_window_s):
+  // when each arrived, the best coverage read while it was the newest, and whether it was
+  // unchanged. A ring; recent_count_ of them hold data, the newest at recent_next_ - 1.
+  struct RecentPrediction {
+    platform::Nanos arrived{0};
+    double best_coverage = 0;
+    bool settled = false;
+  };
+  std::array<RecentPrediction, kCompletionWindowPredictions> recent_{};
+  std::size_t recent_next_ = 0, recent_count_ = 0;
+  bool windowed_complete(platform::Nanos now) const;
   double coverage_best_ = 0;            // the best coverage so far, and when it last rose
   platform::Nanos coverage_rose_at_{-1};  // saturation_gain over the best before (saturation)
   bool target_found_ = false;
