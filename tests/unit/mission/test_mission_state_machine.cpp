@@ -74,6 +74,14 @@ TEST(MissionStateMachine, KeepsScanningWhileThePredictionStillChanges) {
   EXPECT_EQ(h.sm.outcome(), Reason::kScanComplete);
 }
 
+// Scanning with viewpoints left and a first prediction (nothing to compare it with).
+void scan_with_a_first_prediction(MissionHarness& h) {
+  h.in.target_in_map = true;
+  h.fly_to_scanning();
+  h.in.viewpoints_left = 5;
+  predict(h, 0.5, std::nan(""));
+}
+
 TEST(MissionStateMachine, TheWindowedCompletionRidesOverPredictionsThatFlicker) {
   // Every other prediction holds surface gone in the next (rooms seen through a door): 0.97
   // and 0.65 in turn, the quiet ones unchanged, the others not. Read from the newest alone
@@ -88,20 +96,14 @@ TEST(MissionStateMachine, TheWindowedCompletionRidesOverPredictionsThatFlicker) 
   MissionConfig newest_only;
   newest_only.coverage_threshold = 0.97;
   MissionHarness a(newest_only);
-  a.in.target_in_map = true;
-  a.fly_to_scanning();
-  a.in.viewpoints_left = 5;
-  predict(a, 0.5, std::nan(""));
+  scan_with_a_first_prediction(a);
   flicker(a, 10);
   EXPECT_EQ(a.sm.state(), MissionState::kScanning) << "no two unchanged predictions in a row";
 
   MissionConfig windowed = newest_only;
   windowed.completion_window_s = 10;
   MissionHarness b(windowed);
-  b.in.target_in_map = true;
-  b.fly_to_scanning();
-  b.in.viewpoints_left = 5;
-  predict(b, 0.5, std::nan(""));
+  scan_with_a_first_prediction(b);
   flicker(b, 2);
   EXPECT_EQ(b.sm.state(), MissionState::kScanning) << "two unchanged in the window";
   predict(b, 0.97, 0.1);
@@ -111,10 +113,7 @@ TEST(MissionStateMachine, TheWindowedCompletionRidesOverPredictionsThatFlicker) 
   // The coverage a prediction reached while it was the newest counts, not only its first
   // reading; and what lies before the window does not.
   MissionHarness c(windowed);
-  c.in.target_in_map = true;
-  c.fly_to_scanning();
-  c.in.viewpoints_left = 5;
-  predict(c, 0.5, std::nan(""));
+  scan_with_a_first_prediction(c);
   for (int i = 0; i < 3; ++i) predict(c, 0.96, 0.1);  // settled, under the threshold
   EXPECT_EQ(c.sm.state(), MissionState::kScanning);
   c.in.predicted_coverage = 0.975;  // images come in: the newest prediction now reads 0.975
@@ -122,10 +121,7 @@ TEST(MissionStateMachine, TheWindowedCompletionRidesOverPredictionsThatFlicker) 
   EXPECT_EQ(c.sm.state(), MissionState::kReturning);
 
   MissionHarness d(windowed);
-  d.in.target_in_map = true;
-  d.fly_to_scanning();
-  d.in.viewpoints_left = 5;
-  predict(d, 0.5, std::nan(""));
+  scan_with_a_first_prediction(d);
   predict(d, 0.99, 0.1);
   d.in.predicted_coverage = 0.6;
   d.run_for(10s);  // the covered prediction leaves the window before any other comes
