@@ -32,10 +32,9 @@ struct MissionConfig {
   // coverage any prediction of the last completion_window_s reached, and settled_predictions
   // unchanged ones among them (not necessarily successive). On the fire station every other
   // prediction holds the hollow rooms seen through the doors (5,000-7,000 more targets, which
-  // no viewpoint sees) and reads 0.6-0.7 where the next reads 0.97; the newest-only rule
-  // waited for a covered prediction after three unchanged ones in a row, 20-50 s after the
-  // truth passed 98 % (issue 8's note, session 36). At most kCompletionWindowPredictions
-  // predictions count.
+  // no viewpoint sees) and reads 0.6-0.7 where the next reads 0.97; the newest-only rule waited
+  // for three unchanged in a row, 20-50 s after the truth passed 98 % (issue 8's note,
+  // session 36). At most kCompletionWindowPredictions predictions count.
   double completion_window_s = 0;
   // Or saturated (the paper's "coverage saturated under its own stopping rule"): at least
   // saturated_coverage seen, and no new best saturation_gain over the last in
