@@ -25,13 +25,11 @@ topics::ClearanceGrid map_grid(const std::vector<Slab>& boxes, const Slab& unsee
   return grid;
 }
 
-// A closed 6 x 6 x 5 m house on x, y in [0, 6] but for an opening in its west wall (x = 0) at
-// y in [1.5, 4.5], z up to 3.5; on mapped ground.
+// The house with a 3 m wide, 3.5 m tall opening in its west wall (x = 0), on mapped ground.
 std::vector<Slab> house_with_opening() {
-  const float t = 0.3F;
-  return {{{-20, -20, -0.3F}, {20, 20, 0}}, {{0, 0, 0}, {6, t, 5}},       {{0, 6 - t, 0}, {6, 6, 5}},
-          {{6 - t, 0, 0}, {6, 6, 5}},       {{0, 0, 5 - t}, {6, 6, 5}},  {{0, 0, 0}, {t, 1.5F, 5}},
-          {{0, 4.5F, 0}, {t, 6, 5}},        {{0, 1.5F, 3.5F}, {t, 4.5F, 5}}};
+  std::vector<Slab> boxes = flyco::test::house(1.5F, 4.5F, 0.0F, 3.5F);
+  boxes.push_back(flyco::test::kTestGround);
+  return boxes;
 }
 
 // The prediction's surface points over the whole west wall, opening included, every 0.2 m.

@@ -27,16 +27,8 @@ topics::ClearanceGrid grid_of(const std::vector<Slab>& boxes, const std::functio
   return grid;
 }
 
-// A 6 x 6 x 5 m house of 0.3 m walls and roof on x, y in [0, 6], with an opening in its west
-// wall (x = 0) at y in [y0, y1], z in [z0, z1]; no floor of its own.
-std::vector<Slab> house(float y0, float y1, float z0, float z1) {
-  const float t = 0.3F;
-  return {{{0, 0, 0}, {6, t, 5}},          {{0, 6 - t, 0}, {6, 6, 5}},   {{6 - t, 0, 0}, {6, 6, 5}},
-          {{0, 0, 5 - t}, {6, 6, 5}},      {{0, 0, 0}, {t, y0, 5}},      {{0, y1, 0}, {t, 6, 5}},
-          {{0, y0, 0}, {t, y1, z0}},       {{0, y0, z1}, {t, y1, 5}}};
-}
-
-const Slab kGround{{-20, -20, -0.3F}, {20, 20, 0}};
+using flyco::test::house;
+const Slab kGround = flyco::test::kTestGround;
 
 // The house with a 1 x 1 m window, on mapped ground.
 topics::ClearanceGrid house_with_window() {

@@ -6,12 +6,12 @@
 
 namespace flyco::planning {
 
-bool ReachableSpace::passable(int x, int y, int z, const Eigen::Vector3f& drone) const {
+bool ReachableSpace::passable(int x, int y, int z) const {
   const Eigen::Vector3f centre = grid_->cell_centre(x, y, z);
   if (centre.z() < options_.floor_height) return false;
   const float clearance = grid_->cell_clearance(x, y, z);
   if (clearance >= options_.safe_radius) return true;
-  return clearance >= options_.min_radius && (centre - drone).squaredNorm() <= options_.escape_distance * options_.escape_distance;
+  return clearance >= options_.min_radius && (centre - drone_).squaredNorm() <= options_.escape_distance * options_.escape_distance;
 }
 
 std::size_t ReachableSpace::index(int x, int y, int z) const {
@@ -19,9 +19,9 @@ std::size_t ReachableSpace::index(int x, int y, int z) const {
   return std::size_t(x) + std::size_t(n.x()) * (std::size_t(y) + std::size_t(n.y()) * std::size_t(z));
 }
 
-void ReachableSpace::visit(int x, int y, int z, const Eigen::Vector3f& drone, std::uint16_t steps, bool observed_only) {
+void ReachableSpace::visit(int x, int y, int z, std::uint16_t steps, bool observed_only) {
   const std::size_t i = index(x, y, z);
-  if (steps_[i] != kUnreached || (observed_only && !grid_->cell_known(x, y, z)) || !passable(x, y, z, drone)) return;
+  if (steps_[i] != kUnreached || (observed_only && !grid_->cell_known(x, y, z)) || !passable(x, y, z)) return;
   steps_[i] = steps;
   queue_.push_back(std::uint32_t(i));
 }
@@ -59,12 +59,12 @@ void ReachableSpace::fill(const topics::ClearanceGrid& grid, const Eigen::Vector
       if (grid.cell_clearance(x, y, z) >= options_.safe_radius) safe_found = true;
       if (x == 0 || y == 0 || x == n.x() - 1 || y == n.y() - 1 || z == n.z() - 1) reached_face_ = true;
       const auto next = std::uint16_t(std::min<int>(steps_[i] + 1, kUnreached - 1));
-      if (x > 0) visit(x - 1, y, z, drone, next);
-      if (x + 1 < n.x()) visit(x + 1, y, z, drone, next);
-      if (y > 0) visit(x, y - 1, z, drone, next);
-      if (y + 1 < n.y()) visit(x, y + 1, z, drone, next);
-      if (z > 0) visit(x, y, z - 1, drone, next);
-      if (z + 1 < n.z()) visit(x, y, z + 1, drone, next);
+      if (x > 0) visit(x - 1, y, z, next);
+      if (x + 1 < n.x()) visit(x + 1, y, z, next);
+      if (y > 0) visit(x, y - 1, z, next);
+      if (y + 1 < n.y()) visit(x, y + 1, z, next);
+      if (z > 0) visit(x, y, z - 1, next);
+      if (z + 1 < n.z()) visit(x, y, z + 1, next);
     }
     if (!reached_face_ || faces_seeded) break;
     // Out of the box on one side, in again on any other: every passable observed cell of the
@@ -75,7 +75,7 @@ void ReachableSpace::fill(const topics::ClearanceGrid& grid, const Eigen::Vector
         const bool whole_row = z == n.z() - 1 || y == 0 || y == n.y() - 1;
         for (int x = 0; x < n.x(); x += whole_row ? 1 : std::max(1, n.x() - 1)) {
           const float straight = (grid.cell_centre(x, y, z) - drone).norm() / resolution_;
-          visit(x, y, z, drone, std::uint16_t(std::min(straight, float(kUnreached - 1))), true);
+          visit(x, y, z, std::uint16_t(std::min(straight, float(kUnreached - 1))), true);
         }
       }
   }

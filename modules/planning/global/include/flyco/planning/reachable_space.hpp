@@ -72,10 +72,10 @@ class ReachableSpace {
 
  private:
   std::size_t index(int x, int y, int z) const;  // into steps_, x fastest as the grid's own
-  bool passable(int x, int y, int z, const Eigen::Vector3f& drone) const;
+  bool passable(int x, int y, int z) const;  // from drone_, as the A* passes cells
   // Marks the cell reached `steps` from the drone and queues it, if it is passable (and, with
   // observed_only, observed) and not reached yet.
-  void visit(int x, int y, int z, const Eigen::Vector3f& drone, std::uint16_t steps, bool observed_only = false);
+  void visit(int x, int y, int z, std::uint16_t steps, bool observed_only = false);
 
   ReachableSpaceOptions options_;
   const topics::ClearanceGrid* grid_ = nullptr;  // during fill() only
