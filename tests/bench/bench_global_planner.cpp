@@ -7,7 +7,9 @@
 //  3. full cycles on the 18 m office building, stage by stage, on one core and with a worker;
 //  4. consistency on and off: the office planned, its mesh refined by up to 4 cm, planned again;
 //  5. the reachable space's flood fill over the closed loop's obstacle grid (134 x 134 x 50
-//     cells of 0.3 m), against section 3's full cycle.
+//     cells of 0.3 m), against section 3's full cycle;
+//  6. the camera record's recheck of a new prediction's unmarked targets against kept views
+//     (flyco-sim --recheck-views), on the fire station, against section 3's full cycle.
 // Timings are medians over repetitions on one core (no worker threads).
 //
 //   ./build/host-release/tests/bench/bench_global_planner [repetitions, default 7]
@@ -18,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "flyco/planning/camera_coverage_record.hpp"
 #include "flyco/planning/global_planner.hpp"
 #include "flyco/planning/reachable_space.hpp"
 #include "flyco/platform/clock.hpp"
@@ -182,6 +185,73 @@ flyco::topics::ClearanceGrid hall_grid() {
   return grid;
 }
 
+// A 640 x 360 camera with an 84 degree horizontal field at `eye`, its optical axis on `target`
+// (x right, y down, z forward).
+planning::PinholeView view_towards(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+  planning::PinholeView v;
+  const Eigen::Vector3d axis = (target - eye).normalized();
+  const Eigen::Vector3d right = axis.cross(Eigen::Vector3d::UnitZ()).normalized();
+  v.world_from_camera.linear().col(0) = right;
+  v.world_from_camera.linear().col(1) = axis.cross(right);
+  v.world_from_camera.linear().col(2) = axis;
+  v.world_from_camera.translation() = eye;
+  v.width = 640;
+  v.height = 360;
+  v.fx = v.fy = 320.0 / std::tan(42.0 * M_PI / 180.0);
+  v.cx = 320;
+  v.cy = 180;
+  return v;
+}
+
+// Section 6: `views` camera frames on a spiral 5 m off the fire station's walls (x +-10.8 m,
+// y +-6 m, 0-12 m), each looking at the wall point level with it.
+void recheck_cost(const planning::SurfaceMesh& fire, int views, int reps, double cycle_ms) {
+  planning::TriangleBvh bvh;
+  bvh.build(fire);
+  const planning::CoverageTargets targets = planning::sample_surface(fire, planning::GlobalPlannerConfig{}.effective_target_spacing());
+  std::vector<planning::PinholeView> frames;
+  for (int k = 0; k < views; ++k) {
+    const double a = 2 * M_PI * 3 * k / views;  // three turns, rising from 2 m to 12 m
+    const Eigen::Vector3d wall(10.8 * std::cos(a), 6.0 * std::sin(a), 2.0 + 10.0 * k / views);
+    const Eigen::Vector3d out(std::cos(a) / 10.8, std::sin(a) / 6.0, 0);
+    frames.push_back(view_towards(wall + 5.0 * out.normalized(), wall));
+  }
+  // The next prediction: the west face 0.8 m further out, as the fire station's upper west wall
+  // came in seed 3 (issue 8's note, session 37).
+  planning::SurfaceMesh moved = fire;
+  for (auto& v : moved.vertices)
+    if (v.x() < -9.0F) v.x() -= 0.8F;
+  planning::TriangleBvh moved_bvh;
+  moved_bvh.build(moved);
+  const planning::CoverageTargets moved_targets = planning::sample_surface(moved, planning::GlobalPlannerConfig{}.effective_target_spacing());
+  planning::CameraCoverageConfig config;
+  config.view_log = std::size_t(views);
+  std::vector<double> cold_ms, moved_ms;
+  std::size_t cold_gain = 0, moved_gain = 0;
+  double share_before = 0, share_after = 0;
+  for (int r = 0; r < std::max(reps, 5); ++r) {
+    // Cold: every view kept, none marked (the most a recheck can have to do).
+    planning::CameraCoverageRecord cold(config);
+    for (const auto& f : frames) cold.log_view(f);
+    platform::Nanos t0 = platform::cpu_stopwatch_now();
+    cold_gain = cold.recheck(targets, bvh);
+    cold_ms.push_back(ms_since(t0));
+    // The mission's case: the views marked the mesh they came with; the next one moved a face.
+    planning::CameraCoverageRecord record(config);
+    for (const auto& f : frames) record.add_view(f, targets, bvh);
+    share_before = record.covered_share(moved_targets);
+    t0 = platform::cpu_stopwatch_now();
+    moved_gain = record.recheck(moved_targets, moved_bvh);
+    moved_ms.push_back(ms_since(t0));
+    share_after = record.covered_share(moved_targets);
+  }
+  std::printf("  %zu targets, %d kept views; cold (nothing marked): %.2f ms median of %zu, %zu targets gained\n", targets.points.size(),
+              views, median(cold_ms), cold_ms.size(), cold_gain);
+  std::printf("  west face moved 0.8 m: %.2f ms (%.1f%% of section 3's cycle, %.1f ms), %zu targets gained, "
+              "seen by two views %.1f%% -> %.1f%%\n",
+              median(moved_ms), 100 * median(moved_ms) / cycle_ms, cycle_ms, moved_gain, 100 * share_before, 100 * share_after);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -256,5 +326,8 @@ int main(int argc, char** argv) {
                 fill, fill_ms.size(), 100 * fill / o.total_ms, o.total_ms, space.reached_cells(), grid.size().prod(),
                 space.reachable(Eigen::Vector3f(10, 6, 3)) ? "reached (wrong)" : "not reached");
   }
+
+  std::printf("\n6. Camera record recheck (--recheck-views): a new prediction's unmarked targets against the kept views\n");
+  for (const int views : {300, 1200}) recheck_cost(fire, views, reps, o.total_ms);
   return 0;
 }

@@ -206,5 +206,84 @@ TEST(CameraCoverageRecord, CompletionCountsATargetOnlyOnceTwoViewsHaveSeenIt) {
   for (std::size_t i = 0; i < front.points.size(); ++i) EXPECT_EQ(record.views_of(front.points[i], front.normals[i]), 2);
 }
 
+TEST(CameraCoverageRecord, RecheckCreditsAMovedFaceToTheViewsThatSeeItWhereItIsNow) {
+  // Two views of the front face at x = -2; the next prediction has it 1 m out, at x = -3 (three
+  // cells of 0.35 m): no mark reaches it. Asked again, both views see it there.
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  TriangleBvh bvh;
+  bvh.build(box);
+  const CoverageTargets seen_targets = sample_surface(box, 0.5F);
+  SurfaceMesh moved = box;
+  for (auto& v : moved.vertices)
+    if (v.x() < 0) v.x() -= 1.0F;
+  TriangleBvh moved_bvh;
+  moved_bvh.build(moved);
+  const CoverageTargets front = front_face_of(sample_surface(moved, 0.5F));
+  ASSERT_FALSE(front.points.empty());
+  CameraCoverageConfig kept;
+  kept.view_log = 8;
+  CameraCoverageRecord without(CameraCoverageConfig{}), with(kept);
+  for (CameraCoverageRecord* r : {&without, &with}) {
+    ASSERT_GT(r->add_view(looking_along_x({-7.0, 0.0, 2.0}), seen_targets, bvh), 0U);
+    ASSERT_GT(r->add_view(looking_along_x({-7.5, 0.2, 2.1}), seen_targets, bvh), 0U);
+  }
+  EXPECT_DOUBLE_EQ(without.covered_share(front), 0.0) << "the marks are 1 m behind the moved face";
+  EXPECT_EQ(without.recheck(front, moved_bvh), 0U) << "no view kept";
+  EXPECT_EQ(with.logged_views(), 2U);
+  // A target credited marks its cell, which then counts for its neighbours: fewer gain than are seen.
+  const std::size_t gained = with.recheck(front, moved_bvh);
+  EXPECT_GT(gained, 0U);
+  EXPECT_LE(gained, front.points.size());
+  EXPECT_DOUBLE_EQ(with.covered_share(front), 1.0);
+  for (std::size_t i = 0; i < front.points.size(); ++i) EXPECT_EQ(with.views_of(front.points[i], front.normals[i]), 2);
+  EXPECT_EQ(with.recheck(front, moved_bvh), 0U) << "nothing more to gain: the views are counted once";
+}
+
+TEST(CameraCoverageRecord, RecheckDoesNotCreditWhatTheKeptViewsCouldNotSee) {
+  // The moved face is checked like a new view's targets: out of range, hidden or behind the
+  // camera, it gains nothing.
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  TriangleBvh bvh;
+  bvh.build(box);
+  CameraCoverageConfig kept;
+  kept.view_log = 8;
+  kept.completion_views = 1;
+  CameraCoverageRecord record(kept);
+  const CoverageTargets all = sample_surface(box, 0.5F);
+  record.log_view(looking_along_x({-10.5, 0.0, 2.0}));  // 8.5 m off the face: beyond max_range
+  record.log_view(looking_along_x({7.0, 0.0, 2.0}));    // behind the box, looking away from it
+  PinholeView bad = looking_along_x({-7.0, 0.0, 2.0});
+  bad.fx = 0;
+  record.log_view(bad);  // not a camera: not kept
+  EXPECT_EQ(record.logged_views(), 2U);
+  EXPECT_EQ(record.recheck(all, bvh), 0U);
+  EXPECT_DOUBLE_EQ(record.covered_share(all), 0.0);
+  // From the far side, looking back at the box: the back face, not the front one.
+  PinholeView back = looking_along_x({7.0, 0.0, 2.0});
+  back.world_from_camera.linear().col(0) *= -1;
+  back.world_from_camera.linear().col(2) *= -1;
+  record.log_view(back);
+  EXPECT_GT(record.recheck(all, bvh), 0U);
+  for (std::size_t i = 0; i < all.points.size(); ++i) {
+    if (all.normals[i].x() > -0.9F) continue;
+    EXPECT_EQ(record.views_of(all.points[i], all.normals[i]), 0) << all.points[i].transpose();
+  }
+}
+
+TEST(CameraCoverageRecord, TheViewLogKeepsTheNewestWhenFull) {
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  TriangleBvh bvh;
+  bvh.build(box);
+  CameraCoverageConfig kept;
+  kept.view_log = 2;
+  kept.completion_views = 1;
+  CameraCoverageRecord record(kept);
+  record.log_view(looking_along_x({-7.0, 0.0, 2.0}));  // sees the front face: made way for the next two
+  record.log_view(looking_along_x({-10.5, 0.0, 2.0}));
+  record.log_view(looking_along_x({-10.6, 0.0, 2.0}));
+  EXPECT_EQ(record.logged_views(), 2U);
+  EXPECT_EQ(record.recheck(front_face_of(sample_surface(box, 0.5F)), bvh), 0U);
+}
+
 }  // namespace
 }  // namespace flyco::planning

@@ -8,27 +8,58 @@ namespace flyco::planning {
 
 float CameraCoverageRecord::cos_max_incidence() const { return std::cos(c_.max_incidence_deg * float(M_PI) / 180.0F); }
 
+bool CameraCoverageRecord::usable(const PinholeView& view) {
+  return view.world_from_camera.matrix().allFinite() && view.fx > 0 && view.fy > 0 && view.width > 0 && view.height > 0;
+}
+
+CameraCoverageRecord::ViewGeometry CameraCoverageRecord::geometry_of(const PinholeView& view) {
+  ViewGeometry g;
+  g.camera_from_world = view.world_from_camera.inverse(Eigen::Isometry);
+  g.eye = view.world_from_camera.translation().cast<float>();
+  g.fx = view.fx;
+  g.fy = view.fy;
+  g.cx = view.cx;
+  g.cy = view.cy;
+  g.width = view.width;
+  g.height = view.height;
+  return g;
+}
+
+bool CameraCoverageRecord::sees(const ViewGeometry& view, const Eigen::Vector3f& p, const Eigen::Vector3f& normal, const TriangleBvh& bvh,
+                                float cos_max) const {
+  const Eigen::Vector3f to_eye = view.eye - p;
+  const float range = to_eye.norm();
+  if (!(range >= c_.min_range && range <= c_.max_range)) return false;
+  if (normal.dot(to_eye) < cos_max * range) return false;
+  const Eigen::Vector3d c = view.camera_from_world * p.cast<double>();
+  if (c.z() <= 0) return false;
+  const double u = view.fx * c.x() / c.z() + view.cx, v = view.fy * c.y() / c.z() + view.cy;
+  if (!(u >= 0 && v >= 0 && u < view.width && v < view.height)) return false;
+  // Occlusion: from just off the surface (the target's own triangle is not in the way).
+  const Eigen::Vector3f start = p + 0.05F * normal;
+  return bvh.first_crossing(start, view.eye) > 1.0F;
+}
+
+void CameraCoverageRecord::log_view(const PinholeView& view) {
+  if (c_.view_log == 0 || !usable(view)) return;
+  if (log_.size() < c_.view_log) {
+    log_.push_back(geometry_of(view));  // within the capacity reserved at construction
+  } else {
+    log_[log_next_] = geometry_of(view);
+    log_next_ = (log_next_ + 1) % c_.view_log;
+  }
+}
+
 std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const CoverageTargets& targets, const TriangleBvh& bvh) {
-  if (!view.world_from_camera.matrix().allFinite() || !(view.fx > 0 && view.fy > 0) || view.width <= 0 || view.height <= 0) return 0;
-  const Eigen::Isometry3d camera_from_world = view.world_from_camera.inverse(Eigen::Isometry);
-  const Eigen::Vector3f eye = view.world_from_camera.translation().cast<float>();
+  if (!usable(view)) return 0;
+  log_view(view);
+  const ViewGeometry g = geometry_of(view);
   const float cos_max = cos_max_incidence();
   const std::uint64_t this_view = ++views_added_;
   std::size_t seen = 0;
   for (std::size_t i = 0; i < targets.points.size(); ++i) {
-    const Eigen::Vector3f& p = targets.points[i];
-    const Eigen::Vector3f to_eye = eye - p;
-    const float range = to_eye.norm();
-    if (!(range >= c_.min_range && range <= c_.max_range)) continue;
-    if (targets.normals[i].dot(to_eye) < cos_max * range) continue;
-    const Eigen::Vector3d c = camera_from_world * p.cast<double>();
-    if (c.z() <= 0) continue;
-    const double u = view.fx * c.x() / c.z() + view.cx, v = view.fy * c.y() / c.z() + view.cy;
-    if (!(u >= 0 && v >= 0 && u < view.width && v < view.height)) continue;
-    // Occlusion: from just off the surface (the target's own triangle is not in the way).
-    const Eigen::Vector3f start = p + 0.05F * targets.normals[i];
-    if (bvh.first_crossing(start, eye) <= 1.0F) continue;
-    Mark& mark = cells_.at(p, targets.normals[i]);
+    if (!sees(g, targets.points[i], targets.normals[i], bvh, cos_max)) continue;
+    Mark& mark = cells_.at(targets.points[i], targets.normals[i]);
     if (mark.last_view != this_view) {
       mark.last_view = this_view;
       ++mark.views;
@@ -36,6 +67,33 @@ std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const Covera
     ++seen;
   }
   return seen;
+}
+
+std::size_t CameraCoverageRecord::recheck(const CoverageTargets& targets, const TriangleBvh& bvh) {
+  if (log_.empty()) return 0;
+  const float cos_max = cos_max_incidence();
+  const float near2 = c_.min_range * c_.min_range, far2 = c_.max_range * c_.max_range;
+  const auto wanted = std::uint32_t(std::max(c_.completion_views, 1));
+  std::size_t gained = 0;
+  for (std::size_t i = 0; i < targets.points.size(); ++i) {
+    const Eigen::Vector3f& p = targets.points[i];
+    const Eigen::Vector3f& n = targets.normals[i];
+    const auto have = std::uint32_t(views_of(p, n));
+    if (have >= wanted) continue;
+    // Distinct kept views that see the target where it is now; a mark's count is the views
+    // that saw its cell, so the target's own cell takes the larger of the two.
+    std::uint32_t now = 0;
+    for (const ViewGeometry& view : log_) {
+      const float d2 = (view.eye - p).squaredNorm();  // the cheap test first: most views are far
+      if (d2 < near2 || d2 > far2) continue;
+      if (sees(view, p, n, bvh, cos_max) && ++now >= wanted) break;
+    }
+    if (now <= have) continue;
+    Mark& mark = cells_.at(p, n);
+    mark.views = std::max(mark.views, now);
+    ++gained;
+  }
+  return gained;
 }
 
 int CameraCoverageRecord::views_of(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {

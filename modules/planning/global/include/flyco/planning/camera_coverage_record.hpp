@@ -14,8 +14,16 @@
 // the completion measure counts what completion_views views have seen, as the paper's
 // completeness does (two images); with one, the mission ended with a corner of the shed seen
 // by no image and the estimate at 95%.
+//
+// A variant keeps the views too (CameraCoverageConfig::view_log) and, for a new prediction,
+// asks them again about its targets that no mark credits (recheck): the marks are where the
+// targets were when the views came, and a prediction that moves a seen wall by 0.5-1 m, a few
+// cells, leaves the moved wall unseen. On the fire station (seed 3, 326-351 s) 80 % of the
+// route's targets were such: on the true surface, seen by two delivered images, yet unmarked,
+// because the west wall's upper part was predicted 0.5-0.8 m out of where the views saw it.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <vector>
 
 #include "flyco/planning/camera_model.hpp"
 #include "flyco/planning/facing_cell_map.hpp"
@@ -45,15 +53,26 @@ struct CameraCoverageConfig {
   // Seeds 2 and 3 with 1 were flown on an AVX2 machine, the rest on AVX-512, where seed 3 with 1
   // gives 557.6 s / 97.7 %: to be flown again on one machine before it is judged.
   int planner_reach = 1;
+  // Views kept for recheck, as pose and intrinsics (about 180 bytes each; when full, the oldest
+  // make way: their marks stay). 0: none kept, no recheck.
+  std::size_t view_log = 0;
 };
 
 class CameraCoverageRecord final : public ObservedSurface {
  public:
-  explicit CameraCoverageRecord(CameraCoverageConfig config = {}) : c_(config), cells_(config.cell) {}
+  explicit CameraCoverageRecord(CameraCoverageConfig config = {}) : c_(config), cells_(config.cell) { log_.reserve(c_.view_log); }
 
   // Marks what `view` sees of `targets`, occluded by the triangles in `bvh` (the predicted
   // mesh). Returns how many targets it saw. A view that is not finite is ignored.
   std::size_t add_view(const PinholeView& view, const CoverageTargets& targets, const TriangleBvh& bvh);
+  // Keeps `view` for recheck without marking (a view before there is a mesh to mark on).
+  void log_view(const PinholeView& view);
+  // Asks the kept views about each of `targets` that has fewer than completion_views views
+  // (views_of): those that see it now, past `bvh`, are counted on its own cell. Returns how many
+  // targets gained. Costs targets x kept views range checks: the prediction's rate, not the
+  // camera's.
+  std::size_t recheck(const CoverageTargets& targets, const TriangleBvh& bvh);
+  std::size_t logged_views() const { return log_.size(); }
 
   // Seen by at least one view (what the planner no longer plans for).
   bool observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const override;
@@ -69,11 +88,25 @@ class CameraCoverageRecord final : public ObservedSurface {
     std::uint32_t views = 0;      // distinct views that marked the cell
     std::uint64_t last_view = 0;  // the latest of them (a view marks a cell once however many targets fall in it)
   };
+  // A view as the visibility test needs it.
+  struct ViewGeometry {
+    Eigen::Isometry3d camera_from_world = Eigen::Isometry3d::Identity();
+    Eigen::Vector3f eye = Eigen::Vector3f::Zero();
+    double fx = 0, fy = 0, cx = 0, cy = 0;
+    int width = 0, height = 0;
+  };
+  static bool usable(const PinholeView& view);
+  static ViewGeometry geometry_of(const PinholeView& view);
+  // In range, within the incidence limit, in the image and in line of sight past `bvh`.
+  bool sees(const ViewGeometry& view, const Eigen::Vector3f& p, const Eigen::Vector3f& normal, const TriangleBvh& bvh,
+            float cos_max) const;
   float cos_max_incidence() const;
 
   CameraCoverageConfig c_;
   FacingCellMap<Mark> cells_;
   std::uint64_t views_added_ = 0;
+  std::vector<ViewGeometry> log_;  // ring of at most view_log, allocated at construction
+  std::size_t log_next_ = 0;
 };
 
 }  // namespace flyco::planning
