@@ -38,7 +38,7 @@ const char* kUsage =
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
     "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M]\n"
-    "                 [--min-opening M] [--min-new-targets N] [--reachable-viewpoints] [--record-requests DIR] [--record-route-targets]\n"
+    "                 [--min-opening M] [--min-new-targets N] [--reachable-viewpoints] [--recheck-views] [--delivered-views] [--record-requests DIR] [--record-route-targets]\n"
     "                 [--coverage-threshold F] [--completion-window S]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
@@ -64,6 +64,8 @@ const char* kUsage =
     "  --match-radius M      a last route's group is matched only to one within M m chamfer distance (default 2)\n"
     "  --min-new-targets N   a viewpoint is kept only if it sees at least N open targets (default 3)\n"
     "  --reachable-viewpoints variant: no viewpoint where no way leads from the drone (a room behind a window)\n"
+    "  --recheck-views       variant: each new prediction's targets no camera mark credits are checked against the views so far\n"
+    "  --delivered-views     variant: the camera record counts only the frames the image recorder keeps as views\n"
     "  --coverage-threshold F share of the predicted surface seen at which scanning may end, with the prediction settled (default 0.98)\n"
     "  --completion-window S variant: completion takes the best coverage of the predictions of the last S s, and that many settled among them\n"
     "  --record-requests DIR every prediction request sent to the ground is also written to DIR (for bench_prediction --replay)\n"
@@ -126,6 +128,10 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.depth_consensus = true;
     } else if (a == "--reachable-viewpoints") {
       o.mission.reachable_viewpoints_only = true;
+    } else if (a == "--delivered-views") {
+      o.mission.delivered_views = true;
+    } else if (a == "--recheck-views") {
+      o.mission.recheck_views = true;
     } else if (a == "--record-route-targets") {
       o.mission.record_route_targets = true;
     } else if (takes_value(a) && i + 1 < argc) {

@@ -48,6 +48,7 @@ ScanLoop::ScanLoop(ScanLoopConfig config, prediction::PredictionLink& link, perc
       hold_(config_.new_surface_hold) {
   if (config_.exploration) explorer_.emplace(*config_.exploration);
   if (config_.reachable_viewpoints_only) reachable_.emplace(config_.obstacle_grid, config_.reachable);
+  if (config_.views_as_delivered) view_policy_.emplace(*config_.views_as_delivered);
 }
 
 void ScanLoop::after_mapping(const mapping::MappingStage& mapping, const hal::FcTelemetry& t, Nanos now) {
@@ -114,6 +115,7 @@ void ScanLoop::take_mesh(planning::SurfaceMesh mesh) {
   bvh_.build(mesh_);
   const float spacing = config_.target_spacing > 0 ? config_.target_spacing : config_.planner.effective_target_spacing();
   targets_ = planning::sample_surface(mesh_, spacing);
+  coverage_.recheck(targets_, bvh_);  // nothing without a view log (CameraCoverageConfig::view_log)
   // What completion counts: the surface less its bottom, the faces that close it along the
   // ground and face down. No camera above the ground sees them (with the true shed they were a
   // quarter of the surface, and the measure stopped at 77%).
@@ -160,7 +162,11 @@ void ScanLoop::record_frames() {
     view.cy = f.view.intrinsics.cy;
     view.width = f.view.intrinsics.width;
     view.height = f.view.intrinsics.height;
-    if (!mesh_.triangles.empty()) coverage_.add_view(view, targets_, bvh_);
+    // With views_as_delivered, only the frames the image recorder's rule would keep are views.
+    if (!view_policy_ || view_policy_->take(f.view.world_from_camera, delivery::mask_share(f.mask))) {
+      if (mesh_.triangles.empty()) coverage_.log_view(view);  // for recheck, once there is a mesh
+      else coverage_.add_view(view, targets_, bvh_);
+    }
     if (explorer_) explorer_->see(f.view);
     last_frame_ = std::max(last_frame_, f.frame);
     frames_seen_ = true;

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "flyco/delivery/image_recorder.hpp"
 #include "flyco/hal/flight_controller.hpp"
 #include "flyco/mapping/mapping_stage.hpp"
 #include "flyco/mapping/seen_free_grid.hpp"
@@ -74,6 +75,11 @@ struct ScanLoopConfig {
     return c;
   }();
   planning::CameraCoverageConfig coverage;
+  // Set: the camera record takes only the frames this capture policy keeps, the delivered
+  // images' rule (delivery::ImageRecorder), so that its "two views" are two delivered images as
+  // the paper's completeness counts them. Unset: every segmented frame (about 9 a second, ten
+  // times the images delivered) is a view, and two frames a tenth of a second apart count twice.
+  std::optional<delivery::CaptureConfig> views_as_delivered;
   topics::ClearanceGridConfig obstacle_grid{0.3F, {134, 134, 50}};  // 40 x 40 x 15 m around the drone
   float target_spacing = 0;  // m, coverage targets on the predicted mesh; 0: the planner's
   // Surface only the newest predictions have waits before it is planned for; off by default.
@@ -202,6 +208,7 @@ class ScanLoop {
   std::vector<perception::SegmentedFrame> coverage_frames_;
   std::uint64_t prediction_id_ = 0, last_frame_ = 0;
   bool frames_seen_ = false;
+  std::optional<delivery::CapturePolicy> view_policy_;  // with views_as_delivered
   GridObstacles obstacles_;
   // For the planner's viewpoints, with reachable_viewpoints_only (its 1.8 MB grid copy otherwise not held).
   std::optional<ReachableWithPrediction> reachable_;

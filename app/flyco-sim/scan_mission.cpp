@@ -47,6 +47,8 @@ constexpr platform::Nanos kGroundPredictionTime = 600ms;
 constexpr platform::Nanos kGlobalPlanningTime = 309ms;
 // Longer than any kick-bounded search takes: the bound that never ends one.
 constexpr std::chrono::nanoseconds kUnboundedAtspTime = std::chrono::seconds(10);
+// Views the camera record keeps for --recheck-views: more than a 900 s scan's segmented frames.
+constexpr std::size_t kRecheckViews = 4096;
 
 platform::Nanos seconds(double s) { return std::chrono::duration_cast<platform::Nanos>(std::chrono::duration<double>(s)); }
 
@@ -200,6 +202,8 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   if (opt.match_radius_m) scan_config.planner.match_radius = float(*opt.match_radius_m);
   if (opt.min_new_targets) scan_config.planner.viewpoints.min_new_targets = std::size_t(*opt.min_new_targets);
   scan_config.coverage.planner_reach = opt.observed_reach_cells;
+  if (opt.recheck_views) scan_config.coverage.view_log = kRecheckViews;
+  if (opt.delivered_views) scan_config.views_as_delivered = delivery::RecorderConfig{}.capture;  // the recorder's below
   scan_config.new_surface_hold.predictions = opt.new_surface_predictions;
   scan_config.new_surface_hold.tolerance = float(opt.new_surface_tolerance_m);
   scan_config.release_passed_lead = !opt.viewpoints_fixed;

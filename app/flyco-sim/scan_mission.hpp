@@ -57,6 +57,13 @@ struct ScanMissionOptions {
   // was slower at the default settings (491.1 s against 469.4 s, 5 seeds; issue 8's note,
   // session 35), and with --min-new-targets 10 seed 1 still ended in the planner failsafe.
   bool reachable_viewpoints_only = false;
+  // Variant: the camera record keeps its views and asks them again about each new prediction's
+  // unmarked targets (planning::CameraCoverageConfig::view_log), so a seen wall the prediction
+  // moves by a few cells still counts as seen.
+  bool recheck_views = false;
+  // Variant: the camera record's views are the frames the image recorder keeps, not every
+  // segmented frame (ScanLoopConfig::views_as_delivered).
+  bool delivered_views = false;
   // Open targets a viewpoint must see to be kept (ViewpointOptions::min_new_targets); unset: its default.
   std::optional<int> min_new_targets;
   // Both predictors close the planner's mesh over openings narrower than this

@@ -21,10 +21,6 @@ bool write_whole(const fs::path& path, const std::string& text) {
   return bool(out);
 }
 
-double mask_share(const cv::Mat1b& mask) {
-  return mask.empty() ? 0.0 : double(cv::countNonZero(mask)) / double(mask.total());
-}
-
 std::string image_name(std::uint32_t id) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%06u.jpg", id);
@@ -32,6 +28,10 @@ std::string image_name(std::uint32_t id) {
 }
 
 }  // namespace
+
+double mask_share(const cv::Mat1b& mask) {
+  return mask.empty() ? 0.0 : double(cv::countNonZero(mask)) / double(mask.total());
+}
 
 ImageRecorder::ImageRecorder(RecorderConfig config, fs::path dir)
     : config_(config), dir_(std::move(dir)), policy_(config.capture) {}

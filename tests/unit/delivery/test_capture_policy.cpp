@@ -30,6 +30,17 @@ TEST(CapturePolicy, KeepsAFramePerBaselineOrTurn) {
   EXPECT_EQ(policy.kept_count(), 2);
 }
 
+TEST(CapturePolicy, TakeKeepsWhatWantsWouldAndMovesTheReference) {
+  // Frames every 0.1 m along a line: one a metre, as the recorder keeps them.
+  CapturePolicy policy({});
+  int taken = 0;
+  for (int k = 0; k <= 30; ++k) taken += policy.take(camera_at(0.1001 * k), 0.2) ? 1 : 0;
+  EXPECT_EQ(taken, 4) << "at 0, 1.0, 2.0 and 3.0 m";
+  EXPECT_EQ(policy.kept_count(), 4);
+  EXPECT_FALSE(policy.take(camera_at(10), 0.0)) << "no target in the frame";
+  EXPECT_EQ(policy.kept_count(), 4);
+}
+
 TEST(CapturePolicy, RefusesFramesWithoutTheTargetOrWithABadPose) {
   CapturePolicy policy({});
   EXPECT_FALSE(policy.wants(camera_at(0), 0.005)) << "below 1% of the image";

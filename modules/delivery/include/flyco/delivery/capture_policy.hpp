@@ -29,6 +29,13 @@ class CapturePolicy {
   // The frame was kept (written): its pose becomes the reference for the next. Separate from
   // wants() so a frame that failed to store does not block the next one.
   void kept(const Eigen::Isometry3d& world_from_camera);
+  // wants() and, when it does, kept(): for a reader that follows the rule without storing
+  // anything, such as the onboard camera record taking the views the recorder delivers.
+  bool take(const Eigen::Isometry3d& world_from_camera, double target_share) {
+    if (!wants(world_from_camera, target_share)) return false;
+    kept(world_from_camera);
+    return true;
+  }
 
   int kept_count() const { return kept_; }
   const CaptureConfig& config() const { return config_; }

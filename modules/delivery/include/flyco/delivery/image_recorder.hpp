@@ -40,6 +40,9 @@ struct RecorderStats {
   std::uint64_t bytes = 0;
 };
 
+// The share of a frame's pixels in its target mask (what CapturePolicy::wants weighs).
+double mask_share(const cv::Mat1b& mask);
+
 class ImageRecorder {
  public:
   // `dir` receives images/, cameras.txt, images.txt and points3D.txt.
