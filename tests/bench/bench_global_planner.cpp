@@ -25,6 +25,7 @@
 #include "flyco/planning/reachable_space.hpp"
 #include "flyco/platform/clock.hpp"
 #include "box_clearance_grid.hpp"
+#include "pinhole_view.hpp"
 #include "planner_scene.hpp"
 #include "route_consistency.hpp"
 
@@ -185,24 +186,6 @@ flyco::topics::ClearanceGrid hall_grid() {
   return grid;
 }
 
-// A 640 x 360 camera with an 84 degree horizontal field at `eye`, its optical axis on `target`
-// (x right, y down, z forward).
-planning::PinholeView view_towards(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  planning::PinholeView v;
-  const Eigen::Vector3d axis = (target - eye).normalized();
-  const Eigen::Vector3d right = axis.cross(Eigen::Vector3d::UnitZ()).normalized();
-  v.world_from_camera.linear().col(0) = right;
-  v.world_from_camera.linear().col(1) = axis.cross(right);
-  v.world_from_camera.linear().col(2) = axis;
-  v.world_from_camera.translation() = eye;
-  v.width = 640;
-  v.height = 360;
-  v.fx = v.fy = 320.0 / std::tan(42.0 * M_PI / 180.0);
-  v.cx = 320;
-  v.cy = 180;
-  return v;
-}
-
 // Section 6: `views` camera frames on a spiral 5 m off the fire station's walls (x +-10.8 m,
 // y +-6 m, 0-12 m), each looking at the wall point level with it.
 void recheck_cost(const planning::SurfaceMesh& fire, int views, int reps, double cycle_ms) {
@@ -214,7 +197,7 @@ void recheck_cost(const planning::SurfaceMesh& fire, int views, int reps, double
     const double a = 2 * M_PI * 3 * k / views;  // three turns, rising from 2 m to 12 m
     const Eigen::Vector3d wall(10.8 * std::cos(a), 6.0 * std::sin(a), 2.0 + 10.0 * k / views);
     const Eigen::Vector3d out(std::cos(a) / 10.8, std::sin(a) / 6.0, 0);
-    frames.push_back(view_towards(wall + 5.0 * out.normalized(), wall));
+    frames.push_back(flyco::test::pinhole_towards(wall + 5.0 * out.normalized(), wall));
   }
   // The next prediction: the west face 0.8 m further out, as the fire station's upper west wall
   // came in seed 3 (issue 8's note, session 37).

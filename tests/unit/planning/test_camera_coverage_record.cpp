@@ -7,27 +7,14 @@
 #include <cmath>
 
 #include "flyco/planning/camera_coverage_record.hpp"
+#include "pinhole_view.hpp"
 #include "voxel_solids.hpp"
 
 namespace flyco::planning {
 namespace {
 
-// A 640 x 360 camera with an 84 degree horizontal field at `eye`, looking along +x.
-PinholeView looking_along_x(const Eigen::Vector3d& eye) {
-  PinholeView v;
-  Eigen::Matrix3d r;
-  r.col(0) = Eigen::Vector3d(0, -1, 0);  // image x: right of the heading
-  r.col(1) = Eigen::Vector3d(0, 0, -1);  // image y: down
-  r.col(2) = Eigen::Vector3d(1, 0, 0);   // optical axis
-  v.world_from_camera.linear() = r;
-  v.world_from_camera.translation() = eye;
-  v.width = 640;
-  v.height = 360;
-  v.fx = v.fy = 320.0 / std::tan(42.0 * M_PI / 180.0);
-  v.cx = 320;
-  v.cy = 180;
-  return v;
-}
+// The camera at `eye`, looking along +x.
+PinholeView looking_along_x(const Eigen::Vector3d& eye) { return flyco::test::pinhole_towards(eye, eye + Eigen::Vector3d::UnitX()); }
 
 TEST(CameraCoverageRecord, MarksTheFaceInViewAndNotTheHiddenOrGrazingOnes) {
   const SurfaceMesh box = test::box_block(4, 4, 4);  // x, y in [-2, 2], z in [0, 4]
@@ -58,16 +45,7 @@ TEST(CameraCoverageRecord, MarksTheFaceInViewAndNotTheHiddenOrGrazingOnes) {
   EXPECT_NEAR(share, 1.0 / 6.0, 0.01);
 }
 
-// The same camera at `eye`, its optical axis on `target`.
-PinholeView looking_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  PinholeView v = looking_along_x(eye);
-  const Eigen::Vector3d axis = (target - eye).normalized();
-  const Eigen::Vector3d right = axis.cross(Eigen::Vector3d::UnitZ()).normalized();
-  v.world_from_camera.linear().col(0) = right;
-  v.world_from_camera.linear().col(1) = axis.cross(right);
-  v.world_from_camera.linear().col(2) = axis;
-  return v;
-}
+PinholeView looking_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) { return flyco::test::pinhole_towards(eye, target); }
 
 TEST(CameraCoverageRecord, AViewBeyondThePlannedIncidenceIsNotCreditedOneWithinItIs) {
   // The front face (x = -2, normal -x) seen 7 m from its centre, at 68 degrees and at 50: the
@@ -206,6 +184,14 @@ TEST(CameraCoverageRecord, CompletionCountsATargetOnlyOnceTwoViewsHaveSeenIt) {
   for (std::size_t i = 0; i < front.points.size(); ++i) EXPECT_EQ(record.views_of(front.points[i], front.normals[i]), 2);
 }
 
+// A record that keeps `views` views for recheck and counts a target seen by one.
+CameraCoverageConfig one_view_keeping(std::size_t views) {
+  CameraCoverageConfig c;
+  c.view_log = views;
+  c.completion_views = 1;
+  return c;
+}
+
 TEST(CameraCoverageRecord, RecheckCreditsAMovedFaceToTheViewsThatSeeItWhereItIsNow) {
   // Two views of the front face at x = -2; the next prediction has it 1 m out, at x = -3 (three
   // cells of 0.35 m): no mark reaches it. Asked again, both views see it there.
@@ -245,10 +231,7 @@ TEST(CameraCoverageRecord, RecheckDoesNotCreditWhatTheKeptViewsCouldNotSee) {
   const SurfaceMesh box = test::box_block(4, 4, 4);
   TriangleBvh bvh;
   bvh.build(box);
-  CameraCoverageConfig kept;
-  kept.view_log = 8;
-  kept.completion_views = 1;
-  CameraCoverageRecord record(kept);
+  CameraCoverageRecord record(one_view_keeping(8));
   const CoverageTargets all = sample_surface(box, 0.5F);
   record.log_view(looking_along_x({-10.5, 0.0, 2.0}));  // 8.5 m off the face: beyond max_range
   record.log_view(looking_along_x({7.0, 0.0, 2.0}));    // behind the box, looking away from it
@@ -259,10 +242,7 @@ TEST(CameraCoverageRecord, RecheckDoesNotCreditWhatTheKeptViewsCouldNotSee) {
   EXPECT_EQ(record.recheck(all, bvh), 0U);
   EXPECT_DOUBLE_EQ(record.covered_share(all), 0.0);
   // From the far side, looking back at the box: the back face, not the front one.
-  PinholeView back = looking_along_x({7.0, 0.0, 2.0});
-  back.world_from_camera.linear().col(0) *= -1;
-  back.world_from_camera.linear().col(2) *= -1;
-  record.log_view(back);
+  record.log_view(looking_at({7.0, 0.0, 2.0}, {0.0, 0.0, 2.0}));
   EXPECT_GT(record.recheck(all, bvh), 0U);
   for (std::size_t i = 0; i < all.points.size(); ++i) {
     if (all.normals[i].x() > -0.9F) continue;
@@ -274,10 +254,7 @@ TEST(CameraCoverageRecord, TheViewLogKeepsTheNewestWhenFull) {
   const SurfaceMesh box = test::box_block(4, 4, 4);
   TriangleBvh bvh;
   bvh.build(box);
-  CameraCoverageConfig kept;
-  kept.view_log = 2;
-  kept.completion_views = 1;
-  CameraCoverageRecord record(kept);
+  CameraCoverageRecord record(one_view_keeping(2));
   record.log_view(looking_along_x({-7.0, 0.0, 2.0}));  // sees the front face: made way for the next two
   record.log_view(looking_along_x({-10.5, 0.0, 2.0}));
   record.log_view(looking_along_x({-10.6, 0.0, 2.0}));

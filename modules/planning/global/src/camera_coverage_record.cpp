@@ -13,31 +13,23 @@ bool CameraCoverageRecord::usable(const PinholeView& view) {
 }
 
 CameraCoverageRecord::ViewGeometry CameraCoverageRecord::geometry_of(const PinholeView& view) {
-  ViewGeometry g;
-  g.camera_from_world = view.world_from_camera.inverse(Eigen::Isometry);
-  g.eye = view.world_from_camera.translation().cast<float>();
-  g.fx = view.fx;
-  g.fy = view.fy;
-  g.cx = view.cx;
-  g.cy = view.cy;
-  g.width = view.width;
-  g.height = view.height;
-  return g;
+  return {view, view.world_from_camera.inverse(Eigen::Isometry), view.world_from_camera.translation().cast<float>()};
 }
 
-bool CameraCoverageRecord::sees(const ViewGeometry& view, const Eigen::Vector3f& p, const Eigen::Vector3f& normal, const TriangleBvh& bvh,
+bool CameraCoverageRecord::sees(const ViewGeometry& g, const Eigen::Vector3f& p, const Eigen::Vector3f& normal, const TriangleBvh& bvh,
                                 float cos_max) const {
-  const Eigen::Vector3f to_eye = view.eye - p;
+  const PinholeView& view = g.view;
+  const Eigen::Vector3f to_eye = g.eye - p;
   const float range = to_eye.norm();
   if (!(range >= c_.min_range && range <= c_.max_range)) return false;
   if (normal.dot(to_eye) < cos_max * range) return false;
-  const Eigen::Vector3d c = view.camera_from_world * p.cast<double>();
+  const Eigen::Vector3d c = g.camera_from_world * p.cast<double>();
   if (c.z() <= 0) return false;
   const double u = view.fx * c.x() / c.z() + view.cx, v = view.fy * c.y() / c.z() + view.cy;
   if (!(u >= 0 && v >= 0 && u < view.width && v < view.height)) return false;
   // Occlusion: from just off the surface (the target's own triangle is not in the way).
   const Eigen::Vector3f start = p + 0.05F * normal;
-  return bvh.first_crossing(start, view.eye) > 1.0F;
+  return bvh.first_crossing(start, g.eye) > 1.0F;
 }
 
 void CameraCoverageRecord::log_view(const PinholeView& view) {

@@ -53,7 +53,7 @@ struct CameraCoverageConfig {
   // Seeds 2 and 3 with 1 were flown on an AVX2 machine, the rest on AVX-512, where seed 3 with 1
   // gives 557.6 s / 97.7 %: to be flown again on one machine before it is judged.
   int planner_reach = 1;
-  // Views kept for recheck, as pose and intrinsics (about 180 bytes each; when full, the oldest
+  // Views kept for recheck, as pose and intrinsics (about 300 bytes each; when full, the oldest
   // make way: their marks stay). 0: none kept, no recheck.
   std::size_t view_log = 0;
 };
@@ -88,12 +88,11 @@ class CameraCoverageRecord final : public ObservedSurface {
     std::uint32_t views = 0;      // distinct views that marked the cell
     std::uint64_t last_view = 0;  // the latest of them (a view marks a cell once however many targets fall in it)
   };
-  // A view as the visibility test needs it.
+  // A view with what the visibility test derives from its pose.
   struct ViewGeometry {
+    PinholeView view;
     Eigen::Isometry3d camera_from_world = Eigen::Isometry3d::Identity();
     Eigen::Vector3f eye = Eigen::Vector3f::Zero();
-    double fx = 0, fy = 0, cx = 0, cy = 0;
-    int width = 0, height = 0;
   };
   static bool usable(const PinholeView& view);
   static ViewGeometry geometry_of(const PinholeView& view);
