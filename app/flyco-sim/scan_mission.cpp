@@ -47,7 +47,7 @@ constexpr platform::Nanos kGroundPredictionTime = 600ms;
 constexpr platform::Nanos kGlobalPlanningTime = 309ms;
 // Longer than any kick-bounded search takes: the bound that never ends one.
 constexpr std::chrono::nanoseconds kUnboundedAtspTime = std::chrono::seconds(10);
-// Views the camera record keeps for --recheck-views: more than a 900 s scan's segmented frames.
+// Views the record keeps for --recheck-views: a 900 s scan's images (every frame: its last ~450 s).
 constexpr std::size_t kRecheckViews = 4096;
 
 platform::Nanos seconds(double s) { return std::chrono::duration_cast<platform::Nanos>(std::chrono::duration<double>(s)); }
