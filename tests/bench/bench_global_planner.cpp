@@ -191,7 +191,8 @@ flyco::topics::ClearanceGrid hall_grid() {
 void recheck_cost(const planning::SurfaceMesh& fire, int views, int reps, double cycle_ms) {
   planning::TriangleBvh bvh;
   bvh.build(fire);
-  const planning::CoverageTargets targets = planning::sample_surface(fire, planning::GlobalPlannerConfig{}.effective_target_spacing());
+  const float spacing = planning::GlobalPlannerConfig{}.effective_target_spacing();
+  const planning::CoverageTargets targets = planning::sample_surface(fire, spacing);
   std::vector<planning::PinholeView> frames;
   for (int k = 0; k < views; ++k) {
     const double a = 2 * M_PI * 3 * k / views;  // three turns, rising from 2 m to 12 m
@@ -206,7 +207,7 @@ void recheck_cost(const planning::SurfaceMesh& fire, int views, int reps, double
     if (v.x() < -9.0F) v.x() -= 0.8F;
   planning::TriangleBvh moved_bvh;
   moved_bvh.build(moved);
-  const planning::CoverageTargets moved_targets = planning::sample_surface(moved, planning::GlobalPlannerConfig{}.effective_target_spacing());
+  const planning::CoverageTargets moved_targets = planning::sample_surface(moved, spacing);
   planning::CameraCoverageConfig config;
   config.view_log = std::size_t(views);
   std::vector<double> cold_ms, moved_ms;

@@ -32,20 +32,24 @@ bool CameraCoverageRecord::sees(const ViewGeometry& g, const Eigen::Vector3f& p,
   return bvh.first_crossing(start, g.eye) > 1.0F;
 }
 
-void CameraCoverageRecord::log_view(const PinholeView& view) {
-  if (c_.view_log == 0 || !usable(view)) return;
+void CameraCoverageRecord::keep(const ViewGeometry& view) {
+  if (c_.view_log == 0) return;
   if (log_.size() < c_.view_log) {
-    log_.push_back(geometry_of(view));  // within the capacity reserved at construction
+    log_.push_back(view);  // within the capacity reserved at construction
   } else {
-    log_[log_next_] = geometry_of(view);
+    log_[log_next_] = view;
     log_next_ = (log_next_ + 1) % c_.view_log;
   }
 }
 
+void CameraCoverageRecord::log_view(const PinholeView& view) {
+  if (usable(view)) keep(geometry_of(view));
+}
+
 std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const CoverageTargets& targets, const TriangleBvh& bvh) {
   if (!usable(view)) return 0;
-  log_view(view);
   const ViewGeometry g = geometry_of(view);
+  keep(g);
   const float cos_max = cos_max_incidence();
   const std::uint64_t this_view = ++views_added_;
   std::size_t seen = 0;
@@ -64,8 +68,10 @@ std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const Covera
 std::size_t CameraCoverageRecord::recheck(const CoverageTargets& targets, const TriangleBvh& bvh) {
   if (log_.empty()) return 0;
   const float cos_max = cos_max_incidence();
-  const float near2 = c_.min_range * c_.min_range, far2 = c_.max_range * c_.max_range;
   const auto wanted = std::uint32_t(std::max(c_.completion_views, 1));
+  // A cheap squared-distance test before the call to sees(): most kept views are far from most
+  // targets; section 6 of bench_global_planner takes a quarter to a third less time with it.
+  const float near2 = c_.min_range * c_.min_range, far2 = c_.max_range * c_.max_range;
   std::size_t gained = 0;
   for (std::size_t i = 0; i < targets.points.size(); ++i) {
     const Eigen::Vector3f& p = targets.points[i];
@@ -76,7 +82,7 @@ std::size_t CameraCoverageRecord::recheck(const CoverageTargets& targets, const 
     // that saw its cell, so the target's own cell takes the larger of the two.
     std::uint32_t now = 0;
     for (const ViewGeometry& view : log_) {
-      const float d2 = (view.eye - p).squaredNorm();  // the cheap test first: most views are far
+      const float d2 = (view.eye - p).squaredNorm();
       if (d2 < near2 || d2 > far2) continue;
       if (sees(view, p, n, bvh, cos_max) && ++now >= wanted) break;
     }

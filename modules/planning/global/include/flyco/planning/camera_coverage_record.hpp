@@ -96,6 +96,7 @@ class CameraCoverageRecord final : public ObservedSurface {
   };
   static bool usable(const PinholeView& view);
   static ViewGeometry geometry_of(const PinholeView& view);
+  void keep(const ViewGeometry& view);  // into the ring, when view_log > 0
   // In range, within the incidence limit, in the image and in line of sight past `bvh`.
   bool sees(const ViewGeometry& view, const Eigen::Vector3f& p, const Eigen::Vector3f& normal, const TriangleBvh& bvh,
             float cos_max) const;
