@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include <opencv2/imgcodecs.hpp>
@@ -38,7 +39,7 @@ const char* kUsage =
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
     "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M]\n"
-    "                 [--min-opening M] [--min-new-targets N] [--reachable-viewpoints] [--recheck-views] [--delivered-views] [--record-requests DIR] [--record-route-targets]\n"
+    "                 [--min-opening M] [--min-new-targets N] [--reachable-viewpoints] [--recheck-views [--recheck-support M]] [--mark-support M] [--delivered-views] [--record-requests DIR] [--record-route-targets]\n"
     "                 [--coverage-threshold F] [--completion-window S]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
@@ -65,6 +66,8 @@ const char* kUsage =
     "  --min-new-targets N   a viewpoint is kept only if it sees at least N open targets (default 3)\n"
     "  --reachable-viewpoints variant: no viewpoint where no way leads from the drone (a room behind a window)\n"
     "  --recheck-views       variant: each new prediction's targets no camera mark credits are checked against the views so far\n"
+    "  --recheck-support M   with --recheck-views: only the targets within M m of a mapped target point are checked\n"
+    "  --mark-support M      variant: camera views mark (and recheck) only the targets within M m of a mapped target point\n"
     "  --delivered-views     variant: the camera record counts only the frames the image recorder keeps as views\n"
     "  --coverage-threshold F share of the predicted surface seen at which scanning may end, with the prediction settled (default 0.98)\n"
     "  --completion-window S variant: completion takes the best coverage of the predictions of the last S s, and that many settled among them\n"
@@ -94,14 +97,22 @@ bool whole_number(const std::string& option, const std::string& v, int lo, int h
   return true;
 }
 
+// A length in metres, lo < v < hi, for an option that is unset until given.
+bool metres(const std::string& option, const std::string& v, double lo, double hi, std::optional<double>& out) {
+  double m = 0;
+  if (!number(option, v, lo, hi, m, "metres")) return false;
+  out = m;
+  return true;
+}
+
 // The options followed by a value (each is read in parse's value branch).
 bool takes_value(const std::string& option) {
-  static constexpr std::array<const char*, 21> kValued = {
+  static constexpr std::array<const char*, 23> kValued = {
       "--scene",          "--hover",          "--out",          "--max-time",         "--max-scan",
       "--link-outage",    "--seed",           "--true-mesh",    "--box",              "--explore",
       "--lidar-mount",    "--new-surface-hold", "--observed-reach", "--record-requests", "--rise-persistence",
       "--matched-groups", "--match-radius",   "--min-opening",  "--min-new-targets",  "--coverage-threshold",
-      "--completion-window"};
+      "--completion-window", "--recheck-support", "--mark-support"};
   for (const char* v : kValued)
     if (option == v) return true;
   return false;
@@ -190,16 +201,10 @@ bool parse(int argc, char** argv, Options& o) {
         if (!whole_number(a, v, 0, 8, "groups", n)) return false;
         o.mission.matched_groups = n;
       }
-      if (a == "--match-radius") {
-        double r = 0;
-        if (!number(a, v, 0.1, 50, r, "metres")) return false;
-        o.mission.match_radius_m = r;
-      }
-      if (a == "--min-opening") {
-        double m = 0;
-        if (!number(a, v, 0.5, 20, m, "metres")) return false;
-        o.mission.min_opening_m = m;
-      }
+      if (a == "--match-radius" && !metres(a, v, 0.1, 50, o.mission.match_radius_m)) return false;
+      if (a == "--min-opening" && !metres(a, v, 0.5, 20, o.mission.min_opening_m)) return false;
+      if (a == "--recheck-support" && !metres(a, v, 0, 20, o.mission.recheck_support_m)) return false;
+      if (a == "--mark-support" && !metres(a, v, 0, 20, o.mission.mark_support_m)) return false;
       if (a == "--min-new-targets") {
         int n = 0;
         if (!whole_number(a, v, 1, 1000, "targets", n)) return false;
@@ -230,6 +235,14 @@ bool parse(int argc, char** argv, Options& o) {
       std::fprintf(stderr, "flyco-sim: unknown or incomplete option '%s'\n%s", a.c_str(), kUsage);
       return false;
     }
+  }
+  if (o.mission.recheck_support_m && !o.mission.recheck_views) {
+    std::fprintf(stderr, "flyco-sim: --recheck-support limits --recheck-views, which is not given\n");
+    return false;
+  }
+  if (o.mission.recheck_support_m && o.mission.mark_support_m) {
+    std::fprintf(stderr, "flyco-sim: --mark-support sets the recheck's radius too; give one of it and --recheck-support\n");
+    return false;
   }
   return true;
 }

@@ -78,6 +78,10 @@ void ScanLoop::after_mapping(const mapping::MappingStage& mapping, const hal::Fc
     }
     s.version = version;
     snapshots_.publish();
+    if (support_radius() > 0) {
+      mapped_points_.back() = s.points;
+      mapped_points_.publish();
+    }
     target_voxels_.store(voxels_.size(), std::memory_order_relaxed);
   }
   topics::ClearanceGrid& grid = obstacle_grids_.back();
@@ -115,7 +119,8 @@ void ScanLoop::take_mesh(planning::SurfaceMesh mesh) {
   bvh_.build(mesh_);
   const float spacing = config_.target_spacing > 0 ? config_.target_spacing : config_.planner.effective_target_spacing();
   targets_ = planning::sample_surface(mesh_, spacing);
-  coverage_.recheck(targets_, bvh_);  // nothing without a view log (CameraCoverageConfig::view_log)
+  find_supported();
+  recheck_views();
   // What completion counts: the surface less its bottom, the faces that close it along the
   // ground and face down. No camera above the ground sees them (with the true shed they were a
   // quarter of the surface, and the measure stopped at 77%).
@@ -128,6 +133,18 @@ void ScanLoop::take_mesh(planning::SurfaceMesh mesh) {
     completion_targets_.normals.push_back(targets_.normals[i]);
     completion_targets_.areas.push_back(targets_.areas[i]);
   }
+}
+
+void ScanLoop::find_supported() {
+  supported_.clear();  // empty: every target counts (no support radius)
+  if (support_radius() <= 0) return;
+  const bool fresh = mapped_points_.fresh();
+  if (const std::vector<Eigen::Vector3f>* mapped = mapped_points_.acquire(); mapped != nullptr && fresh) mapped_tree_.build(*mapped);
+  mapped_tree_.near_mask(targets_.points, support_radius(), supported_);
+}
+
+void ScanLoop::recheck_views() {
+  if (config_.coverage.view_log > 0) coverage_.recheck(targets_, bvh_, supported_);  // nothing kept: nothing to ask
 }
 
 void ScanLoop::take_prediction(const prediction::PublishedPrediction& p) {
@@ -165,7 +182,7 @@ void ScanLoop::record_frames() {
     // With views_as_delivered, only the frames the image recorder's rule would keep are views.
     if (!view_policy_ || view_policy_->take(f.view.world_from_camera, delivery::mask_share(f.mask))) {
       if (mesh_.triangles.empty()) coverage_.log_view(view);  // for recheck, once there is a mesh
-      else coverage_.add_view(view, targets_, bvh_);
+      else coverage_.add_view(view, targets_, bvh_, config_.mark_support > 0 ? std::span<const std::uint8_t>(supported_) : std::span<const std::uint8_t>());
     }
     if (explorer_) explorer_->see(f.view);
     last_frame_ = std::max(last_frame_, f.frame);

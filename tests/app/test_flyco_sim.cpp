@@ -98,6 +98,11 @@ TEST(FlycoSim, RefusesBadInput) {
       {"--min-new-targets 0", "--min-new-targets"},
       {"--coverage-threshold 1.5", "--coverage-threshold: expected a share"},
       {"--completion-window 0", "--completion-window"},
+      {"--recheck-views --recheck-support -1", "--recheck-support: expected metres"},
+      {"--mark-support x", "--mark-support"},
+      // A limit on a variant not asked for, and two radii for one recheck.
+      {"--recheck-support 1", "--recheck-support limits --recheck-views"},
+      {"--recheck-views --recheck-support 1 --mark-support 1", "give one of it and --recheck-support"},
   };
   for (const auto& c : cases) {
     std::string log;

@@ -9,7 +9,8 @@
 //  5. the reachable space's flood fill over the closed loop's obstacle grid (134 x 134 x 50
 //     cells of 0.3 m), against section 3's full cycle;
 //  6. the camera record's recheck of a new prediction's unmarked targets against kept views
-//     (flyco-sim --recheck-views), on the fire station, against section 3's full cycle.
+//     (flyco-sim --recheck-views), on the fire station, against section 3's full cycle, and
+//     the choice of the targets near mapped points that --recheck-support limits it to.
 // Timings are medians over repetitions on one core (no worker threads).
 //
 //   ./build/host-release/tests/bench/bench_global_planner [repetitions, default 7]
@@ -22,6 +23,7 @@
 
 #include "flyco/planning/camera_coverage_record.hpp"
 #include "flyco/planning/global_planner.hpp"
+#include "flyco/planning/point_kd_tree.hpp"
 #include "flyco/planning/reachable_space.hpp"
 #include "flyco/platform/clock.hpp"
 #include "box_clearance_grid.hpp"
@@ -236,6 +238,31 @@ void recheck_cost(const planning::SurfaceMesh& fire, int views, int reps, double
               median(moved_ms), 100 * median(moved_ms) / cycle_ms, cycle_ms, moved_gain, 100 * share_before, 100 * share_after);
 }
 
+// Section 6, with --recheck-support: which of the new prediction's targets lie within 1 m of a
+// mapped target point (the scan loop's PointKdTree over the target voxels, built once per
+// prediction). The mapped points: the fire station's surface at the map's 0.1 m voxels, about
+// what its target map holds at the end of a scan (165,000 voxels in the trial's seed 3).
+void recheck_support_cost(const planning::SurfaceMesh& fire, int reps, double cycle_ms) {
+  const std::vector<Eigen::Vector3f> mapped = planning::sample_surface(fire, 0.1F).points;
+  const planning::CoverageTargets targets = planning::sample_surface(fire, planning::GlobalPlannerConfig{}.effective_target_spacing());
+  std::vector<double> build_ms, mask_ms;
+  std::vector<std::uint8_t> eligible;
+  for (int r = 0; r < std::max(reps, 5); ++r) {
+    planning::PointKdTree tree;
+    platform::Nanos t0 = platform::cpu_stopwatch_now();
+    tree.build(mapped);
+    build_ms.push_back(ms_since(t0));
+    t0 = platform::cpu_stopwatch_now();
+    tree.near_mask(targets.points, 1.0F, eligible);
+    mask_ms.push_back(ms_since(t0));
+  }
+  std::size_t near = 0;
+  for (const std::uint8_t e : eligible) near += e;
+  std::printf("  support within 1 m of %zu mapped points: tree %.2f ms + %zu targets %.2f ms (%.1f%% of section 3's cycle), %zu near\n",
+              mapped.size(), median(build_ms), targets.points.size(), median(mask_ms),
+              100 * (median(build_ms) + median(mask_ms)) / cycle_ms, near);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -313,5 +340,6 @@ int main(int argc, char** argv) {
 
   std::printf("\n6. Camera record recheck (--recheck-views): a new prediction's unmarked targets against the kept views\n");
   for (const int views : {300, 1200}) recheck_cost(fire, views, reps, o.total_ms);
+  recheck_support_cost(fire, reps, o.total_ms);
   return 0;
 }

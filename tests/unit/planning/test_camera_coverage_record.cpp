@@ -135,6 +135,17 @@ CoverageTargets front_face_of(const CoverageTargets& all) {
   return front;
 }
 
+// The 4 m box of these tests with its front face's targets (x = -2, normal -x).
+struct BoxFront {
+  SurfaceMesh box = test::box_block(4, 4, 4);
+  TriangleBvh bvh;
+  CoverageTargets front;
+  BoxFront() {
+    bvh.build(box);
+    front = front_face_of(sample_surface(box, 0.5F));
+  }
+};
+
 TEST(CameraCoverageRecord, ThePlannersReachWidensObservedAndLeavesTheCompletionMeasure) {
   // A prediction that moves the front face 0.8 m back (two cells of 0.35 m): the marks of the
   // old face reach its targets only with planner_reach = 2; the completion measure still looks
@@ -165,10 +176,9 @@ TEST(CameraCoverageRecord, ThePlannersReachWidensObservedAndLeavesTheCompletionM
 TEST(CameraCoverageRecord, CompletionCountsATargetOnlyOnceTwoViewsHaveSeenIt) {
   // The paper's completeness counts a cell seen by two images; the planner plans for what no
   // image has seen. One view of the front face satisfies the planner, not the completion measure.
-  const SurfaceMesh box = test::box_block(4, 4, 4);
-  TriangleBvh bvh;
-  bvh.build(box);
-  const CoverageTargets front = front_face_of(sample_surface(box, 0.5F));
+  const BoxFront scene;
+  const TriangleBvh& bvh = scene.bvh;
+  const CoverageTargets& front = scene.front;
   ASSERT_FALSE(front.points.empty());
   CameraCoverageRecord record;
   record.add_view(looking_along_x({-7.0, 0.0, 2.0}), front, bvh);
@@ -248,6 +258,58 @@ TEST(CameraCoverageRecord, RecheckDoesNotCreditWhatTheKeptViewsCouldNotSee) {
     if (all.normals[i].x() > -0.9F) continue;
     EXPECT_EQ(record.views_of(all.points[i], all.normals[i]), 0) << all.points[i].transpose();
   }
+}
+
+TEST(CameraCoverageRecord, RecheckSkipsTheTargetsNotMarkedEligible) {
+  // The front face seen by one kept view; only its upper half is eligible (the part a measured
+  // point supports): only that half gains. A mask that is not one entry per target rechecks none.
+  const BoxFront scene;
+  const TriangleBvh& bvh = scene.bvh;
+  const CoverageTargets& front = scene.front;
+  ASSERT_FALSE(front.points.empty());
+  CameraCoverageRecord record(one_view_keeping(8));
+  record.log_view(looking_along_x({-7.0, 0.0, 2.0}));
+  EXPECT_EQ(record.recheck(front, bvh, std::vector<std::uint8_t>(front.points.size() + 1, 1)), 0U);
+  std::vector<std::uint8_t> upper(front.points.size(), 0);
+  std::size_t eligible = 0;
+  for (std::size_t i = 0; i < front.points.size(); ++i)
+    if (front.points[i].z() > 3.0F) eligible += (upper[i] = 1);
+  ASSERT_GT(eligible, 0U);
+  ASSERT_LT(eligible, front.points.size());
+  EXPECT_GT(record.recheck(front, bvh, upper), 0U);
+  for (std::size_t i = 0; i < front.points.size(); ++i) {
+    // A credited cell counts for its neighbours one cell (0.35 m) around: the band just below
+    // the eligible part may read seen, nothing lower.
+    const int views = record.views_of(front.points[i], front.normals[i]);
+    if (front.points[i].z() > 3.0F) {
+      EXPECT_EQ(views, 1) << front.points[i].transpose();
+    } else if (front.points[i].z() < 2.5F) {
+      EXPECT_EQ(views, 0) << front.points[i].transpose();
+    }
+  }
+}
+
+TEST(CameraCoverageRecord, AViewMarksOnlyTheEligibleTargetsAndIsKeptForTheRest) {
+  // The front face in view; only its upper half eligible (mapped): only that half is marked.
+  // Once the whole face is eligible, the recheck credits the lower half to the kept view.
+  const BoxFront scene;
+  const TriangleBvh& bvh = scene.bvh;
+  const CoverageTargets& front = scene.front;
+  std::vector<std::uint8_t> upper(front.points.size(), 0);
+  for (std::size_t i = 0; i < front.points.size(); ++i) upper[i] = front.points[i].z() > 3.0F;
+  CameraCoverageRecord record(one_view_keeping(8));
+  const std::size_t seen = record.add_view(looking_along_x({-7.0, 0.0, 2.0}), front, bvh, upper);
+  EXPECT_GT(seen, 0U);
+  EXPECT_LT(seen, front.points.size());
+  EXPECT_EQ(record.logged_views(), 1U);
+  for (std::size_t i = 0; i < front.points.size(); ++i) {
+    if (front.points[i].z() < 2.5F) {
+      EXPECT_EQ(record.views_of(front.points[i], front.normals[i]), 0) << front.points[i].transpose();
+    }
+  }
+  EXPECT_LT(record.covered_share(front), 0.5);
+  EXPECT_GT(record.recheck(front, bvh, std::vector<std::uint8_t>(front.points.size(), 1)), 0U);
+  EXPECT_DOUBLE_EQ(record.covered_share(front), 1.0);
 }
 
 TEST(CameraCoverageRecord, TheViewLogKeepsTheNewestWhenFull) {

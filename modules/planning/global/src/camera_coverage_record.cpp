@@ -46,14 +46,17 @@ void CameraCoverageRecord::log_view(const PinholeView& view) {
   if (usable(view)) keep(geometry_of(view));
 }
 
-std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const CoverageTargets& targets, const TriangleBvh& bvh) {
+std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const CoverageTargets& targets, const TriangleBvh& bvh,
+                                           std::span<const std::uint8_t> eligible) {
   if (!usable(view)) return 0;
   const ViewGeometry g = geometry_of(view);
   keep(g);
+  if (!eligible.empty() && eligible.size() != targets.points.size()) return 0;  // not this mesh's: nothing to go by
   const float cos_max = cos_max_incidence();
   const std::uint64_t this_view = ++views_added_;
   std::size_t seen = 0;
   for (std::size_t i = 0; i < targets.points.size(); ++i) {
+    if (!eligible.empty() && eligible[i] == 0) continue;
     if (!sees(g, targets.points[i], targets.normals[i], bvh, cos_max)) continue;
     Mark& mark = cells_.at(targets.points[i], targets.normals[i]);
     if (mark.last_view != this_view) {
@@ -65,8 +68,10 @@ std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const Covera
   return seen;
 }
 
-std::size_t CameraCoverageRecord::recheck(const CoverageTargets& targets, const TriangleBvh& bvh) {
+std::size_t CameraCoverageRecord::recheck(const CoverageTargets& targets, const TriangleBvh& bvh,
+                                          std::span<const std::uint8_t> eligible) {
   if (log_.empty()) return 0;
+  if (!eligible.empty() && eligible.size() != targets.points.size()) return 0;  // not this mesh's: nothing to go by
   const float cos_max = cos_max_incidence();
   const auto wanted = std::uint32_t(std::max(c_.completion_views, 1));
   // A cheap squared-distance test before the call to sees(): most kept views are far from most
@@ -74,6 +79,7 @@ std::size_t CameraCoverageRecord::recheck(const CoverageTargets& targets, const 
   const float near2 = c_.min_range * c_.min_range, far2 = c_.max_range * c_.max_range;
   std::size_t gained = 0;
   for (std::size_t i = 0; i < targets.points.size(); ++i) {
+    if (!eligible.empty() && eligible[i] == 0) continue;
     const Eigen::Vector3f& p = targets.points[i];
     const Eigen::Vector3f& n = targets.normals[i];
     const auto have = std::uint32_t(views_of(p, n));

@@ -23,6 +23,7 @@
 // because the west wall's upper part was predicted 0.5-0.8 m out of where the views saw it.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "flyco/planning/camera_model.hpp"
@@ -63,15 +64,20 @@ class CameraCoverageRecord final : public ObservedSurface {
   explicit CameraCoverageRecord(CameraCoverageConfig config = {}) : c_(config), cells_(config.cell) { log_.reserve(c_.view_log); }
 
   // Marks what `view` sees of `targets`, occluded by the triangles in `bvh` (the predicted
-  // mesh). Returns how many targets it saw. A view that is not finite is ignored.
-  std::size_t add_view(const PinholeView& view, const CoverageTargets& targets, const TriangleBvh& bvh);
+  // mesh). Returns how many targets it saw. A view that is not finite is ignored. `eligible`,
+  // when not empty (one entry per target, as recheck's), limits the marks to the targets whose
+  // entry is not 0; the view is kept for recheck either way.
+  std::size_t add_view(const PinholeView& view, const CoverageTargets& targets, const TriangleBvh& bvh,
+                       std::span<const std::uint8_t> eligible = {});
   // Keeps `view` for recheck without marking (a view before there is a mesh to mark on).
   void log_view(const PinholeView& view);
   // Asks the kept views about each of `targets` that has fewer than completion_views views
   // (views_of): those that see it now, past `bvh`, are counted on its own cell. Returns how many
   // targets gained. Costs targets x kept views range checks: the prediction's rate, not the
-  // camera's.
-  std::size_t recheck(const CoverageTargets& targets, const TriangleBvh& bvh);
+  // camera's. `eligible`, when not empty (one entry per target), limits the recheck to the
+  // targets whose entry is not 0: a kept view credits where the surface is now, and where the
+  // surface is only guessed (no target point measured near it), it credits the guess.
+  std::size_t recheck(const CoverageTargets& targets, const TriangleBvh& bvh, std::span<const std::uint8_t> eligible = {});
   std::size_t logged_views() const { return log_.size(); }
 
   // Seen by at least one view (what the planner no longer plans for).

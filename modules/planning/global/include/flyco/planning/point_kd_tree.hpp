@@ -26,6 +26,9 @@ class PointKdTree {
   std::size_t nearest(const Eigen::Vector3f& q) const;
   // Indices of the points within `radius` of q (unordered), written over `out`.
   void within(const Eigen::Vector3f& q, float radius, std::vector<std::uint32_t>& out) const;
+  // out[i] = 1 where a point lies within `radius` of queries[i], else 0 (all 0 for an empty
+  // tree); `out` is resized to the queries.
+  void near_mask(std::span<const Eigen::Vector3f> queries, float radius, std::vector<std::uint8_t>& out) const;
 
  private:
   struct Index;  // on the heap, so that the tree's pointer to its points survives a move
