@@ -182,7 +182,7 @@ void ScanLoop::record_frames() {
     // With views_as_delivered, only the frames the image recorder's rule would keep are views.
     if (!view_policy_ || view_policy_->take(f.view.world_from_camera, delivery::mask_share(f.mask))) {
       if (mesh_.triangles.empty()) coverage_.log_view(view);  // for recheck, once there is a mesh
-      else coverage_.add_view(view, targets_, bvh_, config_.mark_support > 0 ? std::span<const std::uint8_t>(supported_) : std::span<const std::uint8_t>());
+      else coverage_.add_view(view, targets_, bvh_, marks_allowed());
     }
     if (explorer_) explorer_->see(f.view);
     last_frame_ = std::max(last_frame_, f.frame);

@@ -24,6 +24,7 @@
 #include <atomic>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -184,6 +185,10 @@ class ScanLoop {
   void take_mesh(planning::SurfaceMesh mesh);
   float support_radius() const { return config_.mark_support > 0 ? config_.mark_support : config_.recheck_support; }
   void find_supported();  // supported_ for targets_, from the newest mapped points
+  // The targets a view may mark: with mark_support, the supported ones; else all (empty).
+  std::span<const std::uint8_t> marks_allowed() const {
+    return config_.mark_support > 0 ? std::span<const std::uint8_t>(supported_) : std::span<const std::uint8_t>();
+  }
   void recheck_views();   // the record's recheck of targets_, of the supported ones with a support radius
   void record_frames();
   void record_coverage();      // the share of the surface's completion targets the camera saw, published

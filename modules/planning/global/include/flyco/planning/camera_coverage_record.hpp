@@ -65,8 +65,8 @@ class CameraCoverageRecord final : public ObservedSurface {
 
   // Marks what `view` sees of `targets`, occluded by the triangles in `bvh` (the predicted
   // mesh). Returns how many targets it saw. A view that is not finite is ignored. `eligible`,
-  // when not empty (one entry per target, as recheck's), limits the marks to the targets whose
-  // entry is not 0; the view is kept for recheck either way.
+  // when not empty (one entry per target, as recheck's; of another length, nothing is marked),
+  // limits the marks to the targets whose entry is not 0; the view is kept for recheck either way.
   std::size_t add_view(const PinholeView& view, const CoverageTargets& targets, const TriangleBvh& bvh,
                        std::span<const std::uint8_t> eligible = {});
   // Keeps `view` for recheck without marking (a view before there is a mesh to mark on).
@@ -74,9 +74,10 @@ class CameraCoverageRecord final : public ObservedSurface {
   // Asks the kept views about each of `targets` that has fewer than completion_views views
   // (views_of): those that see it now, past `bvh`, are counted on its own cell. Returns how many
   // targets gained. Costs targets x kept views range checks: the prediction's rate, not the
-  // camera's. `eligible`, when not empty (one entry per target), limits the recheck to the
-  // targets whose entry is not 0: a kept view credits where the surface is now, and where the
-  // surface is only guessed (no target point measured near it), it credits the guess.
+  // camera's. `eligible`, when not empty (one entry per target; of another length, nothing is
+  // rechecked), limits the recheck to the targets whose entry is not 0: a kept view credits
+  // where the surface is now, and where it is only guessed (no target point measured near it),
+  // it credits the guess.
   std::size_t recheck(const CoverageTargets& targets, const TriangleBvh& bvh, std::span<const std::uint8_t> eligible = {});
   std::size_t logged_views() const { return log_.size(); }
 
