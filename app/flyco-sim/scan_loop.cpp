@@ -78,7 +78,7 @@ void ScanLoop::after_mapping(const mapping::MappingStage& mapping, const hal::Fc
     }
     s.version = version;
     snapshots_.publish();
-    if (support_radius() > 0) {
+    if (uses_support()) {
       mapped_points_.back() = s.points;
       mapped_points_.publish();
     }
@@ -136,11 +136,11 @@ void ScanLoop::take_mesh(planning::SurfaceMesh mesh) {
 }
 
 void ScanLoop::find_supported() {
-  supported_.clear();  // empty: every target counts (no support radius)
-  if (support_radius() <= 0) return;
+  supported_.clear();  // empty: every target counts
+  if (!uses_support()) return;
   const bool fresh = mapped_points_.fresh();
   if (const std::vector<Eigen::Vector3f>* mapped = mapped_points_.acquire(); mapped != nullptr && fresh) mapped_tree_.build(*mapped);
-  mapped_tree_.near_mask(targets_.points, support_radius(), supported_);
+  mapped_tree_.near_mask(targets_.points, config_.support_radius, supported_);
 }
 
 void ScanLoop::recheck_views() {

@@ -82,16 +82,15 @@ struct ScanLoopConfig {
   // the paper's completeness counts them. Unset: every segmented frame (about 9 a second, ten
   // times the images delivered) is a view, and two frames a tenth of a second apart count twice.
   std::optional<delivery::CaptureConfig> views_as_delivered;
-  // m; > 0, with the record's view log (coverage.view_log): a new prediction's targets are
-  // rechecked only within this distance of a mapped target point. Elsewhere the surface is the
-  // predictor's guess, and old views credit the guess (the shed's seed 5, with trial B's flags:
-  // 87.7 % completeness without it, 96.9 % with 1 m; issue 8, session 38). 0: all rechecked.
-  float recheck_support = 0;
-  // m; > 0: the camera's views mark only the targets within this distance of a mapped target
-  // point, and the recheck (with a view log) likewise, in place of recheck_support. A view of
-  // surface the predictor only guessed leaves no mark to outlive the guess; the kept views
-  // credit that surface once the LiDAR has mapped it. 0: every target is marked.
-  float mark_support = 0;
+  // m; > 0: only the targets within this distance of a mapped target point are rechecked
+  // (with the record's view log, coverage.view_log) and, with support_marks, marked by views.
+  // Elsewhere the surface is the predictor's guess, and views credit the guess (the shed's
+  // seed 5, with trial B's flags: 87.7 % completeness with every target rechecked, 96.9 % with
+  // 1 m; issue 8, session 38). With support_marks a view of guessed surface leaves no mark to
+  // outlive the guess; the kept views credit that surface once the LiDAR has mapped it.
+  // 0: every target is rechecked and marked.
+  float support_radius = 0;
+  bool support_marks = false;
   topics::ClearanceGridConfig obstacle_grid{0.3F, {134, 134, 50}};  // 40 x 40 x 15 m around the drone
   float target_spacing = 0;  // m, coverage targets on the predicted mesh; 0: the planner's
   // Surface only the newest predictions have waits before it is planned for; off by default.
@@ -183,11 +182,14 @@ class ScanLoop {
   void update_seen_free(const mapping::OccupancyMap& map, const Eigen::AlignedBox3f& target, const Eigen::Vector3f& drone);
   void take_prediction(const prediction::PublishedPrediction& p);
   void take_mesh(planning::SurfaceMesh mesh);
-  float support_radius() const { return config_.mark_support > 0 ? config_.mark_support : config_.recheck_support; }
+  // Whether anything reads supported_: the recheck (with a view log) or the marks.
+  bool uses_support() const {
+    return config_.support_radius > 0 && (config_.support_marks || config_.coverage.view_log > 0);
+  }
   void find_supported();  // supported_ for targets_, from the newest mapped points
-  // The targets a view may mark: with mark_support, the supported ones; else all (empty).
+  // The targets a view may mark: with support_marks, the supported ones; else all (empty).
   std::span<const std::uint8_t> marks_allowed() const {
-    return config_.mark_support > 0 ? std::span<const std::uint8_t>(supported_) : std::span<const std::uint8_t>();
+    return config_.support_marks ? std::span<const std::uint8_t>(supported_) : std::span<const std::uint8_t>();
   }
   void recheck_views();   // the record's recheck of targets_, of the supported ones with a support radius
   void record_frames();
@@ -201,7 +203,7 @@ class ScanLoop {
   // Mapping thread.
   platform::TripleBuffer<TargetSnapshot> snapshots_;
   platform::TripleBuffer<topics::ClearanceGrid> obstacle_grids_;
-  // The target voxels' centres for the global thread, with a support radius (support_radius()).
+  // The target voxels' centres for the global thread, when it uses them (uses_support()).
   platform::TripleBuffer<std::vector<Eigen::Vector3f>> mapped_points_;
   std::vector<mapping::TargetVoxel> voxels_;
   std::vector<Eigen::Vector3f> observers_;
@@ -230,7 +232,7 @@ class ScanLoop {
   std::uint64_t prediction_id_ = 0, last_frame_ = 0;
   bool frames_seen_ = false;
   std::optional<delivery::CapturePolicy> view_policy_;  // with views_as_delivered
-  planning::PointKdTree mapped_tree_;    // mapped_points_' newest, with a support radius
+  planning::PointKdTree mapped_tree_;    // mapped_points_' newest, with uses_support()
   std::vector<std::uint8_t> supported_;  // per target of targets_: a mapped point within the support radius
   GridObstacles obstacles_;
   // For the planner's viewpoints, with reachable_viewpoints_only (its 1.8 MB grid copy otherwise not held).

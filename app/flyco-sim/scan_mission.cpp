@@ -203,8 +203,11 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   if (opt.min_new_targets) scan_config.planner.viewpoints.min_new_targets = std::size_t(*opt.min_new_targets);
   scan_config.coverage.planner_reach = opt.observed_reach_cells;
   if (opt.recheck_views) scan_config.coverage.view_log = kRecheckViews;
-  if (opt.recheck_support_m) scan_config.recheck_support = float(*opt.recheck_support_m);
-  if (opt.mark_support_m) scan_config.mark_support = float(*opt.mark_support_m);
+  if (opt.recheck_support_m) scan_config.support_radius = float(*opt.recheck_support_m);
+  if (opt.mark_support_m) {
+    scan_config.support_radius = float(*opt.mark_support_m);
+    scan_config.support_marks = true;
+  }
   if (opt.delivered_views) scan_config.views_as_delivered = delivery::RecorderConfig{}.capture;  // the recorder's below
   scan_config.new_surface_hold.predictions = opt.new_surface_predictions;
   scan_config.new_surface_hold.tolerance = float(opt.new_surface_tolerance_m);

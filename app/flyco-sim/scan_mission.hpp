@@ -62,10 +62,10 @@ struct ScanMissionOptions {
   // moves by a few cells still counts as seen.
   bool recheck_views = false;
   // With recheck_views: only the targets within this many metres of a mapped target point are
-  // rechecked (ScanLoopConfig::recheck_support); unset: all of them.
+  // rechecked (ScanLoopConfig::support_radius); unset: all of them.
   std::optional<double> recheck_support_m;
   // Views mark (and, with recheck_views, recheck) only the targets within this many metres of a
-  // mapped target point (ScanLoopConfig::mark_support); unset: all of them.
+  // mapped target point (ScanLoopConfig::support_marks); unset: all of them.
   std::optional<double> mark_support_m;
   // Variant: the camera record's views are the frames the image recorder keeps, not every
   // segmented frame (ScanLoopConfig::views_as_delivered).

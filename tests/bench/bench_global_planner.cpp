@@ -190,11 +190,11 @@ flyco::topics::ClearanceGrid hall_grid() {
 
 // Section 6: `views` camera frames on a spiral 5 m off the fire station's walls (x +-10.8 m,
 // y +-6 m, 0-12 m), each looking at the wall point level with it.
-void recheck_cost(const planning::SurfaceMesh& fire, int views, int reps, double cycle_ms) {
+// `targets`: the fire station's at the planner's spacing.
+void recheck_cost(const planning::SurfaceMesh& fire, const planning::CoverageTargets& targets, int views, int reps, double cycle_ms) {
   planning::TriangleBvh bvh;
   bvh.build(fire);
   const float spacing = planning::GlobalPlannerConfig{}.effective_target_spacing();
-  const planning::CoverageTargets targets = planning::sample_surface(fire, spacing);
   std::vector<planning::PinholeView> frames;
   for (int k = 0; k < views; ++k) {
     const double a = 2 * M_PI * 3 * k / views;  // three turns, rising from 2 m to 12 m
@@ -242,9 +242,8 @@ void recheck_cost(const planning::SurfaceMesh& fire, int views, int reps, double
 // mapped target point (the scan loop's PointKdTree over the target voxels, built once per
 // prediction). The mapped points: the fire station's surface at the map's 0.1 m voxels, about
 // what its target map holds at the end of a scan (165,000 voxels in the trial's seed 3).
-void recheck_support_cost(const planning::SurfaceMesh& fire, int reps, double cycle_ms) {
+void recheck_support_cost(const planning::SurfaceMesh& fire, const planning::CoverageTargets& targets, int reps, double cycle_ms) {
   const std::vector<Eigen::Vector3f> mapped = planning::sample_surface(fire, 0.1F).points;
-  const planning::CoverageTargets targets = planning::sample_surface(fire, planning::GlobalPlannerConfig{}.effective_target_spacing());
   std::vector<double> build_ms, mask_ms;
   std::vector<std::uint8_t> eligible;
   for (int r = 0; r < std::max(reps, 5); ++r) {
@@ -339,7 +338,8 @@ int main(int argc, char** argv) {
   }
 
   std::printf("\n6. Camera record recheck (--recheck-views): a new prediction's unmarked targets against the kept views\n");
-  for (const int views : {300, 1200}) recheck_cost(fire, views, reps, o.total_ms);
-  recheck_support_cost(fire, reps, o.total_ms);
+  const planning::CoverageTargets fire_targets = planning::sample_surface(fire, planning::GlobalPlannerConfig{}.effective_target_spacing());
+  for (const int views : {300, 1200}) recheck_cost(fire, fire_targets, views, reps, o.total_ms);
+  recheck_support_cost(fire, fire_targets, reps, o.total_ms);
   return 0;
 }

@@ -5,6 +5,16 @@
 #include <cmath>
 
 namespace flyco::planning {
+namespace {
+
+// add_view's and recheck's `eligible`: empty lets every target through; otherwise it must have
+// one entry per target (of another length it belongs to another mesh, and lets none through).
+bool mask_fits(std::span<const std::uint8_t> eligible, const CoverageTargets& targets) {
+  return eligible.empty() || eligible.size() == targets.points.size();
+}
+bool passes(std::span<const std::uint8_t> eligible, std::size_t i) { return eligible.empty() || eligible[i] != 0; }
+
+}  // namespace
 
 float CameraCoverageRecord::cos_max_incidence() const { return std::cos(c_.max_incidence_deg * float(M_PI) / 180.0F); }
 
@@ -51,12 +61,12 @@ std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const Covera
   if (!usable(view)) return 0;
   const ViewGeometry g = geometry_of(view);
   keep(g);
-  if (!eligible.empty() && eligible.size() != targets.points.size()) return 0;  // not this mesh's: nothing to go by
+  if (!mask_fits(eligible, targets)) return 0;
   const float cos_max = cos_max_incidence();
   const std::uint64_t this_view = ++views_added_;
   std::size_t seen = 0;
   for (std::size_t i = 0; i < targets.points.size(); ++i) {
-    if (!eligible.empty() && eligible[i] == 0) continue;
+    if (!passes(eligible, i)) continue;
     if (!sees(g, targets.points[i], targets.normals[i], bvh, cos_max)) continue;
     Mark& mark = cells_.at(targets.points[i], targets.normals[i]);
     if (mark.last_view != this_view) {
@@ -71,7 +81,7 @@ std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const Covera
 std::size_t CameraCoverageRecord::recheck(const CoverageTargets& targets, const TriangleBvh& bvh,
                                           std::span<const std::uint8_t> eligible) {
   if (log_.empty()) return 0;
-  if (!eligible.empty() && eligible.size() != targets.points.size()) return 0;  // not this mesh's: nothing to go by
+  if (!mask_fits(eligible, targets)) return 0;
   const float cos_max = cos_max_incidence();
   const auto wanted = std::uint32_t(std::max(c_.completion_views, 1));
   // A cheap squared-distance test before the call to sees(): most kept views are far from most
@@ -79,7 +89,7 @@ std::size_t CameraCoverageRecord::recheck(const CoverageTargets& targets, const 
   const float near2 = c_.min_range * c_.min_range, far2 = c_.max_range * c_.max_range;
   std::size_t gained = 0;
   for (std::size_t i = 0; i < targets.points.size(); ++i) {
-    if (!eligible.empty() && eligible[i] == 0) continue;
+    if (!passes(eligible, i)) continue;
     const Eigen::Vector3f& p = targets.points[i];
     const Eigen::Vector3f& n = targets.normals[i];
     const auto have = std::uint32_t(views_of(p, n));
