@@ -39,7 +39,7 @@ const char* kUsage =
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
     "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M]\n"
-    "                 [--min-opening M] [--min-new-targets N] [--reachable-viewpoints] [--recheck-views [--recheck-support M]] [--mark-support M] [--delivered-views] [--record-requests DIR] [--record-route-targets]\n"
+    "                 [--min-opening M] [--min-new-targets N] [--reachable-viewpoints] [--recheck-views [--recheck-support M]] [--mark-support M [--imaged-guess-observed]] [--support-cell M] [--delivered-views] [--record-requests DIR] [--record-route-targets]\n"
     "                 [--coverage-threshold F] [--completion-window S]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
@@ -68,6 +68,8 @@ const char* kUsage =
     "  --recheck-views       variant: each new prediction's targets no camera mark credits are checked against the views so far\n"
     "  --recheck-support M   with --recheck-views: only the targets within M m of a mapped target point are checked\n"
     "  --mark-support M      variant: camera views mark (and recheck) only the targets within M m of a mapped target point\n"
+    "  --imaged-guess-observed with --mark-support: the planner leaves alone what views imaged where no target point is mapped yet\n"
+    "  --support-cell M      with a support radius: the support is one mapped point per M m cell, not every target voxel\n"
     "  --delivered-views     variant: the camera record counts only the frames the image recorder keeps as views\n"
     "  --coverage-threshold F share of the predicted surface seen at which scanning may end, with the prediction settled (default 0.98)\n"
     "  --completion-window S variant: completion takes the best coverage of the predictions of the last S s, and that many settled among them\n"
@@ -107,12 +109,12 @@ bool metres(const std::string& option, const std::string& v, double lo, double h
 
 // The options followed by a value (each is read in parse's value branch).
 bool takes_value(const std::string& option) {
-  static constexpr std::array<const char*, 23> kValued = {
+  static constexpr std::array<const char*, 24> kValued = {
       "--scene",          "--hover",          "--out",          "--max-time",         "--max-scan",
       "--link-outage",    "--seed",           "--true-mesh",    "--box",              "--explore",
       "--lidar-mount",    "--new-surface-hold", "--observed-reach", "--record-requests", "--rise-persistence",
       "--matched-groups", "--match-radius",   "--min-opening",  "--min-new-targets",  "--coverage-threshold",
-      "--completion-window", "--recheck-support", "--mark-support"};
+      "--completion-window", "--recheck-support", "--mark-support", "--support-cell"};
   for (const char* v : kValued)
     if (option == v) return true;
   return false;
@@ -141,6 +143,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.reachable_viewpoints_only = true;
     } else if (a == "--delivered-views") {
       o.mission.delivered_views = true;
+    } else if (a == "--imaged-guess-observed") {
+      o.mission.imaged_guess_observed = true;
     } else if (a == "--recheck-views") {
       o.mission.recheck_views = true;
     } else if (a == "--record-route-targets") {
@@ -205,6 +209,7 @@ bool parse(int argc, char** argv, Options& o) {
       if (a == "--min-opening" && !metres(a, v, 0.5, 20, o.mission.min_opening_m)) return false;
       if (a == "--recheck-support" && !metres(a, v, 0, 20, o.mission.recheck_support_m)) return false;
       if (a == "--mark-support" && !metres(a, v, 0, 20, o.mission.mark_support_m)) return false;
+      if (a == "--support-cell" && !metres(a, v, 0, 5, o.mission.support_cell_m)) return false;
       if (a == "--min-new-targets") {
         int n = 0;
         if (!whole_number(a, v, 1, 1000, "targets", n)) return false;
@@ -242,6 +247,14 @@ bool parse(int argc, char** argv, Options& o) {
   }
   if (o.mission.recheck_support_m && o.mission.mark_support_m) {
     std::fprintf(stderr, "flyco-sim: --mark-support sets the recheck's radius too; give one of it and --recheck-support\n");
+    return false;
+  }
+  if (o.mission.imaged_guess_observed && !o.mission.mark_support_m) {
+    std::fprintf(stderr, "flyco-sim: --imaged-guess-observed needs --mark-support, whose radius says what is mapped\n");
+    return false;
+  }
+  if (o.mission.support_cell_m && !o.mission.recheck_support_m && !o.mission.mark_support_m) {
+    std::fprintf(stderr, "flyco-sim: --support-cell thins the support of --recheck-support or --mark-support, neither given\n");
     return false;
   }
   return true;

@@ -139,7 +139,10 @@ void ScanLoop::find_supported() {
   supported_.clear();  // empty: every target counts
   if (!uses_support()) return;
   const bool fresh = mapped_points_.fresh();
-  if (const std::vector<Eigen::Vector3f>* mapped = mapped_points_.acquire(); mapped != nullptr && fresh) mapped_tree_.build(*mapped);
+  if (const std::vector<Eigen::Vector3f>* mapped = mapped_points_.acquire(); mapped != nullptr && fresh) {
+    support_thinner_.thin(*mapped, support_points_);
+    mapped_tree_.build(support_points_);
+  }
   mapped_tree_.near_mask(targets_.points, config_.support_radius, supported_);
 }
 
@@ -215,7 +218,7 @@ void ScanLoop::global_cycle(const planning::Viewpoint& drone, const planning::Lo
   record_coverage();
   planning::PlannerInput in;
   in.mesh = &mesh_;
-  hold_.set_seen(&coverage_);
+  hold_.set_seen(guesses_observed() ? static_cast<const planning::ObservedSurface*>(&imaged_guess_) : &coverage_);
   in.observed = &hold_;
   in.obstacles = &obstacles_;
   in.drone = drone;

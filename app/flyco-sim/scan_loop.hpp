@@ -34,8 +34,10 @@
 #include "flyco/mapping/seen_free_grid.hpp"
 #include "flyco/perception/segmented_frame_buffer.hpp"
 #include "flyco/planning/camera_coverage_record.hpp"
+#include "flyco/planning/cell_thinner.hpp"
 #include "flyco/planning/clearance_grid_map.hpp"
 #include "flyco/planning/global_planning_stage.hpp"
+#include "flyco/planning/imaged_guess_observed.hpp"
 #include "flyco/planning/local_planner.hpp"
 #include "flyco/planning/local_planning_stage.hpp"
 #include "flyco/planning/new_surface_hold.hpp"
@@ -91,6 +93,14 @@ struct ScanLoopConfig {
   // 0: every target is rechecked and marked.
   float support_radius = 0;
   bool support_marks = false;
+  // m; > 0: the mask is made from one mapped point per cell of this size (planning::CellThinner),
+  // not from every target voxel: the k-d tree of all of them (165,000-230,000 on the fire
+  // station) took 35 ms to build once per prediction, about a full planning cycle. 0: all.
+  float support_cell = 0;
+  // With support_marks: the planner reads imaged guessed surface (seen by a view, no mapped
+  // point within support_radius) as observed (planning::ImagedGuessObserved), so that it does
+  // not keep viewpoints for what the camera has imaged and the LiDAR not yet reached.
+  bool imaged_guess_observed = false;
   topics::ClearanceGridConfig obstacle_grid{0.3F, {134, 134, 50}};  // 40 x 40 x 15 m around the drone
   float target_spacing = 0;  // m, coverage targets on the predicted mesh; 0: the planner's
   // Surface only the newest predictions have waits before it is planned for; off by default.
@@ -126,6 +136,9 @@ struct ScanLoopConfig {
 class ScanLoop {
  public:
   ScanLoop(ScanLoopConfig config, prediction::PredictionLink& link, perception::SegmentedFrameBuffer& frames);
+  // Members point at members (imaged_guess_ at coverage_ and mapped_tree_): it stays where it is made.
+  ScanLoop(const ScanLoop&) = delete;
+  ScanLoop& operator=(const ScanLoop&) = delete;
 
   // Mapping thread, after each cycle.
   void after_mapping(const mapping::MappingStage& mapping, const hal::FcTelemetry& t, platform::Nanos now);
@@ -191,6 +204,9 @@ class ScanLoop {
   std::span<const std::uint8_t> marks_allowed() const {
     return config_.support_marks ? std::span<const std::uint8_t>(supported_) : std::span<const std::uint8_t>();
   }
+  // Whether the planner reads imaged guessed surface as observed (imaged_guess_observed; it
+  // needs the marks' mask).
+  bool guesses_observed() const { return config_.imaged_guess_observed && config_.support_marks && config_.support_radius > 0; }
   void recheck_views();   // the record's recheck of targets_, of the supported ones with a support radius
   void record_frames();
   void record_coverage();      // the share of the surface's completion targets the camera saw, published
@@ -232,7 +248,11 @@ class ScanLoop {
   std::uint64_t prediction_id_ = 0, last_frame_ = 0;
   bool frames_seen_ = false;
   std::optional<delivery::CapturePolicy> view_policy_;  // with views_as_delivered
-  planning::PointKdTree mapped_tree_;    // mapped_points_' newest, with uses_support()
+  planning::CellThinner support_thinner_{config_.support_cell};
+  std::vector<Eigen::Vector3f> support_points_;  // mapped_points_' newest, one a support_cell
+  planning::PointKdTree mapped_tree_;            // support_points_, with uses_support()
+  // What the planner reads of coverage_ with imaged_guess_observed.
+  planning::ImagedGuessObserved imaged_guess_{&coverage_, &mapped_tree_, config_.support_radius};
   std::vector<std::uint8_t> supported_;  // per target of targets_: a mapped point within the support radius
   GridObstacles obstacles_;
   // For the planner's viewpoints, with reachable_viewpoints_only (its 1.8 MB grid copy otherwise not held).

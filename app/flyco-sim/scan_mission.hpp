@@ -67,6 +67,12 @@ struct ScanMissionOptions {
   // Views mark (and, with recheck_views, recheck) only the targets within this many metres of a
   // mapped target point (ScanLoopConfig::support_marks); unset: all of them.
   std::optional<double> mark_support_m;
+  // With a support radius: the mask from one mapped point per cell of this many metres
+  // (ScanLoopConfig::support_cell); unset: from every target voxel.
+  std::optional<double> support_cell_m;
+  // With mark_support_m: the planner reads imaged, still unmapped surface as observed
+  // (ScanLoopConfig::imaged_guess_observed).
+  bool imaged_guess_observed = false;
   // Variant: the camera record's views are the frames the image recorder keeps, not every
   // segmented frame (ScanLoopConfig::views_as_delivered).
   bool delivered_views = false;

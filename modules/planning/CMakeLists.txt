@@ -6,6 +6,7 @@ flyco_library(planning_global
     global/src/surface_mesh.cpp
     global/src/triangle_bvh.cpp
     global/src/point_kd_tree.cpp
+    global/src/cell_thinner.cpp
     global/src/inside_tests.cpp
     global/src/camera_model.cpp
     global/src/viewpoint_generation.cpp

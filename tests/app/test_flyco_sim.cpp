@@ -103,6 +103,9 @@ TEST(FlycoSim, RefusesBadInput) {
       // A limit on a variant not asked for, and two radii for one recheck.
       {"--recheck-support 1", "--recheck-support limits --recheck-views"},
       {"--recheck-views --recheck-support 1 --mark-support 1", "give one of it and --recheck-support"},
+      {"--imaged-guess-observed", "--imaged-guess-observed needs --mark-support"},
+      {"--support-cell 0.25", "--support-cell thins the support"},
+      {"--mark-support 1 --support-cell 0", "--support-cell: expected metres"},
   };
   for (const auto& c : cases) {
     std::string log;

@@ -10,7 +10,8 @@
 //     cells of 0.3 m), against section 3's full cycle;
 //  6. the camera record's recheck of a new prediction's unmarked targets against kept views
 //     (flyco-sim --recheck-views), on the fire station, against section 3's full cycle, and
-//     the choice of the targets near mapped points that --recheck-support limits it to.
+//     the choice of the targets near mapped points that --recheck-support limits it to, from
+//     every mapped voxel and from one a 0.25 m cell (--support-cell).
 // Timings are medians over repetitions on one core (no worker threads).
 //
 //   ./build/host-release/tests/bench/bench_global_planner [repetitions, default 7]
@@ -23,6 +24,7 @@
 
 #include "flyco/planning/camera_coverage_record.hpp"
 #include "flyco/planning/global_planner.hpp"
+#include "flyco/planning/cell_thinner.hpp"
 #include "flyco/planning/point_kd_tree.hpp"
 #include "flyco/planning/reachable_space.hpp"
 #include "flyco/platform/clock.hpp"
@@ -240,26 +242,41 @@ void recheck_cost(const planning::SurfaceMesh& fire, const planning::CoverageTar
 
 // Section 6, with --recheck-support: which of the new prediction's targets lie within 1 m of a
 // mapped target point (the scan loop's PointKdTree over the target voxels, built once per
-// prediction). The mapped points: the fire station's surface at the map's 0.1 m voxels, about
-// what its target map holds at the end of a scan (165,000 voxels in the trial's seed 3).
+// prediction), from every voxel and from one a 0.25 m cell (--support-cell 0.25, CellThinner).
+// The mapped points: the fire station's surface at the map's 0.1 m voxels, about what its
+// target map holds at the end of a scan (165,000 voxels in the trial's seed 3).
 void recheck_support_cost(const planning::SurfaceMesh& fire, const planning::CoverageTargets& targets, int reps, double cycle_ms) {
   const std::vector<Eigen::Vector3f> mapped = planning::sample_surface(fire, 0.1F).points;
-  std::vector<double> build_ms, mask_ms;
-  std::vector<std::uint8_t> eligible;
-  for (int r = 0; r < std::max(reps, 5); ++r) {
-    planning::PointKdTree tree;
-    platform::Nanos t0 = platform::cpu_stopwatch_now();
-    tree.build(mapped);
-    build_ms.push_back(ms_since(t0));
-    t0 = platform::cpu_stopwatch_now();
-    tree.near_mask(targets.points, 1.0F, eligible);
-    mask_ms.push_back(ms_since(t0));
+  std::vector<std::uint8_t> every_voxel;  // the mask from all points, that thinning is compared with
+  for (const float cell : {0.0F, 0.25F}) {
+    std::vector<double> thin_ms, build_ms, mask_ms;
+    std::vector<std::uint8_t> eligible;
+    std::vector<Eigen::Vector3f> support;
+    planning::CellThinner thinner(cell);
+    for (int r = 0; r < std::max(reps, 5); ++r) {
+      planning::PointKdTree tree;
+      platform::Nanos t0 = platform::cpu_stopwatch_now();
+      thinner.thin(mapped, support);
+      thin_ms.push_back(ms_since(t0));
+      t0 = platform::cpu_stopwatch_now();
+      tree.build(support);
+      build_ms.push_back(ms_since(t0));
+      t0 = platform::cpu_stopwatch_now();
+      tree.near_mask(targets.points, 1.0F, eligible);
+      mask_ms.push_back(ms_since(t0));
+    }
+    if (cell <= 0) every_voxel = eligible;
+    std::size_t near = 0, changed = 0;
+    for (std::size_t i = 0; i < eligible.size(); ++i) {
+      near += eligible[i];
+      changed += eligible[i] != every_voxel[i];
+    }
+    const double total = (cell > 0 ? median(thin_ms) : 0.0) + median(build_ms) + median(mask_ms);
+    std::printf("  support within 1 m, %s: %zu points, thin %.2f ms + tree %.2f ms + %zu targets %.2f ms = %.1f%% of section 3's "
+                "cycle; %zu near, %zu changed\n",
+                cell > 0 ? "one per 0.25 m cell" : "every voxel", support.size(), cell > 0 ? median(thin_ms) : 0.0, median(build_ms),
+                targets.points.size(), median(mask_ms), 100 * total / cycle_ms, near, changed);
   }
-  std::size_t near = 0;
-  for (const std::uint8_t e : eligible) near += e;
-  std::printf("  support within 1 m of %zu mapped points: tree %.2f ms + %zu targets %.2f ms (%.1f%% of section 3's cycle), %zu near\n",
-              mapped.size(), median(build_ms), targets.points.size(), median(mask_ms),
-              100 * (median(build_ms) + median(mask_ms)) / cycle_ms, near);
 }
 
 }  // namespace

@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 // The onboard record of what the camera has seen of the predicted surface: the face a camera
 // looks at is marked, the faces it cannot see (behind, or at a grazing angle) are not, and the
-// marks still count for the next prediction's targets nearby.
+// marks still count for the next prediction's targets nearby; and the planner's view of it that
+// leaves imaged, still unmapped surface alone (ImagedGuessObserved).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "flyco/planning/camera_coverage_record.hpp"
+#include "flyco/planning/imaged_guess_observed.hpp"
+#include "flyco/planning/point_kd_tree.hpp"
 #include "pinhole_view.hpp"
 #include "voxel_solids.hpp"
 
@@ -305,11 +308,59 @@ TEST(CameraCoverageRecord, AViewMarksOnlyTheEligibleTargetsAndIsKeptForTheRest) 
   for (std::size_t i = 0; i < front.points.size(); ++i) {
     if (front.points[i].z() < 2.5F) {
       EXPECT_EQ(record.views_of(front.points[i], front.normals[i]), 0) << front.points[i].transpose();
+      EXPECT_FALSE(record.observed(front.points[i], front.normals[i])) << front.points[i].transpose();
     }
+    EXPECT_TRUE(record.imaged(front.points[i], front.normals[i])) << "seen, eligible or not: " << front.points[i].transpose();
   }
   EXPECT_LT(record.covered_share(front), 0.5);
   EXPECT_GT(record.recheck(front, bvh, std::vector<std::uint8_t>(front.points.size(), 1)), 0U);
   EXPECT_DOUBLE_EQ(record.covered_share(front), 1.0);
+}
+
+TEST(ImagedGuessObserved, ImagedUnmappedSurfaceReadsObservedUntilTheLidarMapsIt) {
+  // The front face in view, its upper half mapped (eligible) when the view came: to the planner
+  // the lower half, imaged but unmapped, reads observed; once points are mapped there it reads
+  // unobserved (no counting view) until the recheck credits it. The unseen back face never reads
+  // observed.
+  const BoxFront scene;
+  const CoverageTargets& front = scene.front;
+  std::vector<Eigen::Vector3f> mapped;
+  std::vector<std::uint8_t> upper(front.points.size(), 0);
+  for (std::size_t i = 0; i < front.points.size(); ++i) {
+    upper[i] = front.points[i].z() > 3.0F;
+    if (upper[i] != 0) mapped.push_back(front.points[i]);
+  }
+  CameraCoverageRecord record(one_view_keeping(8));
+  record.add_view(looking_along_x({-7.0, 0.0, 2.0}), front, scene.bvh, upper);
+  PointKdTree tree;
+  tree.build(mapped);
+  const ImagedGuessObserved planner_view(&record, &tree, 0.5F);
+  std::size_t lower = 0;
+  for (std::size_t i = 0; i < front.points.size(); ++i) {
+    // Between the halves a target may be mapped (within 0.5 m of the upper half) yet too far
+    // from its marks: only the parts well apart are certain.
+    const float z = front.points[i].z();
+    if (z < 2.0F || z > 3.0F) {
+      EXPECT_TRUE(planner_view.observed(front.points[i], front.normals[i])) << front.points[i].transpose();
+    }
+    if (z < 2.0F) {
+      EXPECT_FALSE(record.observed(front.points[i], front.normals[i])) << front.points[i].transpose();
+    }
+    lower += z < 2.0F;
+  }
+  ASSERT_GT(lower, 0U);
+  const Eigen::Vector3f back(2.0F, 0.0F, 2.0F), back_normal = Eigen::Vector3f::UnitX();
+  EXPECT_FALSE(planner_view.observed(back, back_normal));
+
+  tree.build(front.points);  // the LiDAR has mapped the whole face
+  for (std::size_t i = 0; i < front.points.size(); ++i) {
+    if (front.points[i].z() < 2.0F) {
+      EXPECT_FALSE(planner_view.observed(front.points[i], front.normals[i])) << front.points[i].transpose();
+    }
+  }
+  EXPECT_GT(record.recheck(front, scene.bvh, std::vector<std::uint8_t>(front.points.size(), 1)), 0U);
+  for (std::size_t i = 0; i < front.points.size(); ++i)
+    EXPECT_TRUE(planner_view.observed(front.points[i], front.normals[i])) << front.points[i].transpose();
 }
 
 TEST(CameraCoverageRecord, TheViewLogKeepsTheNewestWhenFull) {

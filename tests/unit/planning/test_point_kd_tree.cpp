@@ -60,6 +60,16 @@ TEST(PointKdTree, NearMaskMarksTheQueriesWithAPointWithinTheRadius) {
   EXPECT_LT(near, queries.size()) << "the radius splits the queries, or the test shows nothing";
 }
 
+TEST(PointKdTree, AnyWithinCountsAPointAtTheRadiusAndNotBeyondIt) {
+  const std::vector<Eigen::Vector3f> points = {{0.0F, 0.0F, 0.0F}, {3.0F, 0.0F, 0.0F}};
+  PointKdTree tree;
+  tree.build(points);
+  EXPECT_TRUE(tree.any_within({1.0F, 0.0F, 0.0F}, 1.0F));
+  EXPECT_TRUE(tree.any_within({2.5F, 0.0F, 0.0F}, 0.6F));
+  EXPECT_FALSE(tree.any_within({1.5F, 0.0F, 0.0F}, 1.4F));
+  EXPECT_FALSE(tree.any_within({0.0F, 0.0F, 5.0F}, 4.9F));
+}
+
 TEST(PointKdTree, AnEmptyTreeFindsNothingNear) {
   PointKdTree tree;
   tree.build({});
@@ -71,6 +81,7 @@ TEST(PointKdTree, AnEmptyTreeFindsNothingNear) {
   const std::vector<Eigen::Vector3f> queries = random_points(5, 5);
   tree.near_mask(queries, 10.0F, mask);
   EXPECT_EQ(mask, std::vector<std::uint8_t>(5, 0));
+  EXPECT_FALSE(tree.any_within(Eigen::Vector3f::Zero(), 10.0F));
 }
 
 }  // namespace

@@ -66,9 +66,10 @@ std::size_t CameraCoverageRecord::add_view(const PinholeView& view, const Covera
   const std::uint64_t this_view = ++views_added_;
   std::size_t seen = 0;
   for (std::size_t i = 0; i < targets.points.size(); ++i) {
-    if (!passes(eligible, i)) continue;
     if (!sees(g, targets.points[i], targets.normals[i], bvh, cos_max)) continue;
     Mark& mark = cells_.at(targets.points[i], targets.normals[i]);
+    mark.imaged = true;
+    if (!passes(eligible, i)) continue;
     if (mark.last_view != this_view) {
       mark.last_view = this_view;
       ++mark.views;
@@ -121,7 +122,13 @@ int CameraCoverageRecord::views_of(const Eigen::Vector3f& p, const Eigen::Vector
 
 bool CameraCoverageRecord::observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {
   bool any = false;
-  cells_.visit_near(p, normal, cos_max_incidence(), [&](const Mark&) { return any = true; }, c_.planner_reach);
+  cells_.visit_near(p, normal, cos_max_incidence(), [&](const Mark& m) { return any = m.views > 0; }, c_.planner_reach);
+  return any;
+}
+
+bool CameraCoverageRecord::imaged(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {
+  bool any = false;
+  cells_.visit_near(p, normal, cos_max_incidence(), [&](const Mark& m) { return any = m.imaged || m.views > 0; }, c_.planner_reach);
   return any;
 }
 

@@ -64,16 +64,17 @@ void PointKdTree::within(const Eigen::Vector3f& q, float radius, std::vector<std
   for (const auto& m : matches) out.push_back(m.first);
 }
 
+bool PointKdTree::any_within(const Eigen::Vector3f& q, float radius) const {
+  if (!index_) return false;
+  std::uint32_t index = 0;
+  float distance_sq = 0;
+  index_->tree.knnSearch(q.data(), 1, &index, &distance_sq);
+  return distance_sq <= radius * radius;
+}
+
 void PointKdTree::near_mask(std::span<const Eigen::Vector3f> queries, float radius, std::vector<std::uint8_t>& out) const {
   out.assign(queries.size(), 0);
-  if (!index_) return;
-  const float r2 = radius * radius;
-  for (std::size_t i = 0; i < queries.size(); ++i) {
-    std::uint32_t index = 0;
-    float distance_sq = 0;
-    index_->tree.knnSearch(queries[i].data(), 1, &index, &distance_sq);
-    out[i] = distance_sq <= r2 ? 1 : 0;
-  }
+  for (std::size_t i = 0; i < queries.size(); ++i) out[i] = any_within(queries[i], radius) ? 1 : 0;
 }
 
 }  // namespace flyco::planning

@@ -21,6 +21,10 @@
 // cells, leaves the moved wall unseen. On the fire station (seed 3, 326-351 s) 80 % of the
 // route's targets were such: on the true surface, seen by two delivered images, yet unmarked,
 // because the west wall's upper part was predicted 0.5-0.8 m out of where the views saw it.
+//
+// With a mask (add_view's `eligible`), only the views of eligible targets count; a cell a view
+// saw only ineligible targets in is imaged() and nothing more, for a planner that leaves imaged
+// guessed surface alone (ImagedGuessObserved). Without one, imaged() is observed().
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <span>
@@ -66,7 +70,8 @@ class CameraCoverageRecord final : public ObservedSurface {
   // Marks what `view` sees of `targets`, occluded by the triangles in `bvh` (the predicted
   // mesh). Returns how many targets it saw. A view that is not finite is ignored. `eligible`,
   // when not empty (one entry per target, as recheck's; of another length, nothing is marked),
-  // limits the marks to the targets whose entry is not 0; the view is kept for recheck either way.
+  // limits the marks that count (observed(), views_of()) to the targets whose entry is not 0; the
+  // others it sees are only imaged(). The view is kept for recheck either way.
   std::size_t add_view(const PinholeView& view, const CoverageTargets& targets, const TriangleBvh& bvh,
                        std::span<const std::uint8_t> eligible = {});
   // Keeps `view` for recheck without marking (a view before there is a mesh to mark on).
@@ -81,8 +86,10 @@ class CameraCoverageRecord final : public ObservedSurface {
   std::size_t recheck(const CoverageTargets& targets, const TriangleBvh& bvh, std::span<const std::uint8_t> eligible = {});
   std::size_t logged_views() const { return log_.size(); }
 
-  // Seen by at least one view (what the planner no longer plans for).
+  // Seen by at least one view that counts (what the planner no longer plans for).
   bool observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const override;
+  // Seen by at least one view, eligible or not (at observed()'s reach): without masks, observed().
+  bool imaged(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const;
   // The most views any mark next to `p` facing within the incidence of `normal` holds.
   int views_of(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const;
   // Area-weighted share of `targets` seen by completion_views views (0 for none).
@@ -92,7 +99,8 @@ class CameraCoverageRecord final : public ObservedSurface {
 
  private:
   struct Mark {
-    std::uint32_t views = 0;      // distinct views that marked the cell
+    std::uint32_t views = 0;      // distinct views that marked the cell (of eligible targets)
+    bool imaged = false;          // a view saw a target in the cell, eligible or not
     std::uint64_t last_view = 0;  // the latest of them (a view marks a cell once however many targets fall in it)
   };
   // A view with what the visibility test derives from its pose.

@@ -26,6 +26,8 @@ class PointKdTree {
   std::size_t nearest(const Eigen::Vector3f& q) const;
   // Indices of the points within `radius` of q (unordered), written over `out`.
   void within(const Eigen::Vector3f& q, float radius, std::vector<std::uint32_t>& out) const;
+  // Whether a point lies within `radius` of q (false for an empty tree). Allocates nothing.
+  bool any_within(const Eigen::Vector3f& q, float radius) const;
   // out[i] = 1 where a point lies within `radius` of queries[i], else 0 (all 0 for an empty
   // tree); `out` is resized to the queries.
   void near_mask(std::span<const Eigen::Vector3f> queries, float radius, std::vector<std::uint8_t>& out) const;
