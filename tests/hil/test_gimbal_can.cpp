@@ -110,11 +110,24 @@ TEST(GimbalOverCan, WorksWithLegacyRepliesInEitherAngleOrder) {
   }
 }
 
+// Whether `done()` came true within `limit` of wall time, looked at every 50 ms (a loaded
+// machine can hold the rig's threads back well past the time the driver itself needs).
+template <typename Done>
+bool within(std::chrono::milliseconds limit, Done&& done) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(50ms);
+  }
+  return true;
+}
+
 TEST(GimbalOverCan, SilentGimbalCountsTimeouts) {
   GimbalRig rig;
   rig.gimbal.set_silent(true);
-  std::this_thread::sleep_for(700ms);
-  EXPECT_GE(rig.driver.counters().timeouts, 2U);
+  // An attitude query every 100 ms, each given 100 ms: two timeouts come within about 400 ms
+  // unloaded. At a fixed 700 ms the test once failed while three flights shared the two cores.
+  EXPECT_TRUE(within(5000ms, [&] { return rig.driver.counters().timeouts >= 2U; })) << rig.driver.counters().timeouts << " timeouts";
   EXPECT_FALSE(rig.driver.attitude().valid);
 }
 
