@@ -39,7 +39,8 @@ const char* kUsage =
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
     "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M]\n"
-    "                 [--min-opening M] [--min-new-targets N] [--reachable-viewpoints] [--recheck-views [--recheck-support M]] [--mark-support M [--imaged-guess-observed]] [--support-cell M] [--delivered-views] [--record-requests DIR] [--record-route-targets]\n"
+    "                 [--min-opening M] [--min-new-targets N] [--no-reachable-viewpoints] [--no-recheck-views] [--mark-support M | --recheck-support M]\n"
+    "                 [--no-imaged-guess-observed] [--support-cell M] [--no-delivered-views] [--record-requests DIR] [--record-route-targets]\n"
     "                 [--coverage-threshold F] [--completion-window S]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
@@ -63,27 +64,31 @@ const char* kUsage =
     "  --min-opening M       the planner's mesh is closed over openings narrower than M m, so no route goes in through them (default 2)\n"
     "  --matched-groups N    groups of the last route's sequence held first, matched to this cycle's (Eq. 12's m; default 2)\n"
     "  --match-radius M      a last route's group is matched only to one within M m chamfer distance (default 2)\n"
-    "  --min-new-targets N   a viewpoint is kept only if it sees at least N open targets (default 3)\n"
-    "  --reachable-viewpoints variant: no viewpoint where no way leads from the drone (a room behind a window)\n"
-    "  --recheck-views       variant: each new prediction's targets no camera mark credits are checked against the views so far\n"
-    "  --recheck-support M   with --recheck-views: only the targets within M m of a mapped target point are checked\n"
-    "  --mark-support M      variant: camera views mark (and recheck) only the targets within M m of a mapped target point\n"
-    "  --imaged-guess-observed with --mark-support: the planner leaves alone what views imaged where no target point is mapped yet\n"
-    "  --support-cell M      with a support radius: the support is one mapped point per M m cell, not every target voxel\n"
-    "  --delivered-views     variant: the camera record counts only the frames the image recorder keeps as views\n"
-    "  --coverage-threshold F share of the predicted surface seen at which scanning may end, with the prediction settled (default 0.98)\n"
-    "  --completion-window S variant: completion takes the best coverage of the predictions of the last S s, and that many settled among them\n"
+    "  --min-new-targets N   a viewpoint is kept only if it sees at least N open targets (default 10)\n"
+    "  --no-reachable-viewpoints viewpoints also where no way leads from the drone (a room behind a window)\n"
+    "  --no-recheck-views    a new prediction's targets no camera mark credits are not checked against the views so far\n"
+    "  --mark-support M      camera views count (and recheck) only for targets within M m of a mapped target point (default 1; 0: all)\n"
+    "  --recheck-support M   variant: every view counts; only the recheck is limited to targets within M m of a mapped point\n"
+    "  --no-imaged-guess-observed the planner plans again for what views imaged where no target point is mapped yet\n"
+    "  --support-cell M      the support is one mapped point per M m cell (default 0.25; 0: every target voxel)\n"
+    "  --no-delivered-views  every segmented frame is a view for the camera record, not only the frames the image recorder keeps\n"
+    "  --coverage-threshold F share of the predicted surface seen at which scanning may end, with the prediction settled (default 0.97)\n"
+    "  --completion-window S completion takes the best coverage of the predictions of the last S s, and that many settled among them\n"
+    "                        (default 10; 0: the newest prediction, and that many settled in a row)\n"
     "  --record-requests DIR every prediction request sent to the ground is also written to DIR (for bench_prediction --replay)\n"
     "  --record-route-targets the delivery gets route_targets.csv: per global cycle, each route viewpoint and the surface points it covers\n"
     "  --two-stage           baseline (Plan3D paradigm): lawnmower over the target's area, then one offline coverage plan\n"
     "  --explore z1|z2       baseline (Star-Searcher paradigm): frontier exploration of a box 5 m (z1) or 15 m (z2) around the target\n"
     "  --hover S             fly the systems check (take-off, S s hover with a gimbal sweep, landing)\n";
 
-bool number(const std::string& option, const std::string& v, double lo, double hi, double& out, const char* unit = "seconds") {
+// A number lo < v < hi (lo <= v with lo_included: an option whose 0 turns its feature off).
+bool number(const std::string& option, const std::string& v, double lo, double hi, double& out, const char* unit = "seconds",
+            bool lo_included = false) {
   char* end = nullptr;
   out = std::strtod(v.c_str(), &end);
-  if (end == v.c_str() || *end != '\0' || !(out > lo && out < hi)) {
-    std::fprintf(stderr, "flyco-sim: %s: expected %s in (%g, %g), got '%s'\n", option.c_str(), unit, lo, hi, v.c_str());
+  if (end == v.c_str() || *end != '\0' || !((lo_included ? out >= lo : out > lo) && out < hi)) {
+    std::fprintf(stderr, "flyco-sim: %s: expected %s in %c%g, %g), got '%s'\n", option.c_str(), unit, lo_included ? '[' : '(', lo, hi,
+                 v.c_str());
     return false;
   }
   return true;
@@ -99,10 +104,10 @@ bool whole_number(const std::string& option, const std::string& v, int lo, int h
   return true;
 }
 
-// A length in metres, lo < v < hi, for an option that is unset until given.
-bool metres(const std::string& option, const std::string& v, double lo, double hi, std::optional<double>& out) {
+// A length in metres, lo < v < hi (lo <= v with lo_included), for an option that is unset until given.
+bool metres(const std::string& option, const std::string& v, double lo, double hi, std::optional<double>& out, bool lo_included = false) {
   double m = 0;
-  if (!number(option, v, lo, hi, m, "metres")) return false;
+  if (!number(option, v, lo, hi, m, "metres", lo_included)) return false;
   out = m;
   return true;
 }
@@ -139,14 +144,14 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.map_free_space = true;
     } else if (a == "--depth-consensus") {
       o.mission.depth_consensus = true;
-    } else if (a == "--reachable-viewpoints") {
-      o.mission.reachable_viewpoints_only = true;
-    } else if (a == "--delivered-views") {
-      o.mission.delivered_views = true;
-    } else if (a == "--imaged-guess-observed") {
-      o.mission.imaged_guess_observed = true;
-    } else if (a == "--recheck-views") {
-      o.mission.recheck_views = true;
+    } else if (a == "--no-reachable-viewpoints") {
+      o.mission.reachable_viewpoints_only = false;
+    } else if (a == "--no-delivered-views") {
+      o.mission.delivered_views = false;
+    } else if (a == "--no-imaged-guess-observed") {
+      o.mission.imaged_guess_observed = false;
+    } else if (a == "--no-recheck-views") {
+      o.mission.recheck_views = false;
     } else if (a == "--record-route-targets") {
       o.mission.record_route_targets = true;
     } else if (takes_value(a) && i + 1 < argc) {
@@ -208,8 +213,8 @@ bool parse(int argc, char** argv, Options& o) {
       if (a == "--match-radius" && !metres(a, v, 0.1, 50, o.mission.match_radius_m)) return false;
       if (a == "--min-opening" && !metres(a, v, 0.5, 20, o.mission.min_opening_m)) return false;
       if (a == "--recheck-support" && !metres(a, v, 0, 20, o.mission.recheck_support_m)) return false;
-      if (a == "--mark-support" && !metres(a, v, 0, 20, o.mission.mark_support_m)) return false;
-      if (a == "--support-cell" && !metres(a, v, 0, 5, o.mission.support_cell_m)) return false;
+      if (a == "--mark-support" && !metres(a, v, 0, 20, o.mission.mark_support_m, true)) return false;
+      if (a == "--support-cell" && !metres(a, v, 0, 5, o.mission.support_cell_m, true)) return false;
       if (a == "--min-new-targets") {
         int n = 0;
         if (!whole_number(a, v, 1, 1000, "targets", n)) return false;
@@ -217,7 +222,7 @@ bool parse(int argc, char** argv, Options& o) {
       }
       if (a == "--max-scan" && !number(a, v, 10, 36000, o.mission.mission.max_scan_s)) return false;
       if (a == "--coverage-threshold" && !number(a, v, 0.05, 1.0001, o.mission.mission.coverage_threshold, "a share")) return false;
-      if (a == "--completion-window" && !number(a, v, 0, 120.0001, o.mission.mission.completion_window_s)) return false;
+      if (a == "--completion-window" && !number(a, v, 0, 120.0001, o.mission.mission.completion_window_s, "seconds", true)) return false;
       if (a == "--seed") {
         char* end = nullptr;
         o.mission.seed = std::strtoull(v.c_str(), &end, 10);
@@ -242,19 +247,15 @@ bool parse(int argc, char** argv, Options& o) {
     }
   }
   if (o.mission.recheck_support_m && !o.mission.recheck_views) {
-    std::fprintf(stderr, "flyco-sim: --recheck-support limits --recheck-views, which is not given\n");
+    std::fprintf(stderr, "flyco-sim: --recheck-support limits the recheck, which --no-recheck-views turns off\n");
     return false;
   }
   if (o.mission.recheck_support_m && o.mission.mark_support_m) {
     std::fprintf(stderr, "flyco-sim: --mark-support sets the recheck's radius too; give one of it and --recheck-support\n");
     return false;
   }
-  if (o.mission.imaged_guess_observed && !o.mission.mark_support_m) {
-    std::fprintf(stderr, "flyco-sim: --imaged-guess-observed needs --mark-support, whose radius says what is mapped\n");
-    return false;
-  }
-  if (o.mission.support_cell_m && !o.mission.recheck_support_m && !o.mission.mark_support_m) {
-    std::fprintf(stderr, "flyco-sim: --support-cell thins the support of --recheck-support or --mark-support, neither given\n");
+  if (o.mission.support_cell_m && !o.mission.recheck_support_m && o.mission.mark_support_m == 0.0) {
+    std::fprintf(stderr, "flyco-sim: --support-cell thins the support, which --mark-support 0 turns off\n");
     return false;
   }
   return true;

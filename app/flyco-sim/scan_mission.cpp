@@ -200,15 +200,16 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   scan_config.planner.consistency = opt.consistency;
   if (opt.matched_groups) scan_config.planner.matched_groups = std::size_t(*opt.matched_groups);
   if (opt.match_radius_m) scan_config.planner.match_radius = float(*opt.match_radius_m);
-  if (opt.min_new_targets) scan_config.planner.viewpoints.min_new_targets = std::size_t(*opt.min_new_targets);
+  scan_config.planner.viewpoints.min_new_targets = std::size_t(opt.min_new_targets.value_or(kMinNewTargets));
   scan_config.coverage.planner_reach = opt.observed_reach_cells;
   if (opt.recheck_views) scan_config.coverage.view_log = kRecheckViews;
-  if (opt.recheck_support_m) scan_config.support_radius = float(*opt.recheck_support_m);
-  if (opt.mark_support_m) {
-    scan_config.support_radius = float(*opt.mark_support_m);
-    scan_config.support_marks = true;
+  if (opt.recheck_support_m) {
+    scan_config.support_radius = float(*opt.recheck_support_m);
+  } else {
+    scan_config.support_radius = float(opt.mark_support_m.value_or(kSupportRadiusM));
+    scan_config.support_marks = scan_config.support_radius > 0;
   }
-  if (opt.support_cell_m) scan_config.support_cell = float(*opt.support_cell_m);
+  scan_config.support_cell = float(opt.support_cell_m.value_or(kSupportCellM));
   scan_config.imaged_guess_observed = opt.imaged_guess_observed;
   if (opt.delivered_views) scan_config.views_as_delivered = delivery::RecorderConfig{}.capture;  // the recorder's below
   scan_config.new_surface_hold.predictions = opt.new_surface_predictions;

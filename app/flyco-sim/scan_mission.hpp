@@ -17,6 +17,10 @@
 
 namespace flyco::sim_app {
 
+inline constexpr double kSupportRadiusM = 1.0;  // ScanMissionOptions::mark_support_m when unset
+inline constexpr double kSupportCellM = 0.25;   // ScanMissionOptions::support_cell_m when unset
+inline constexpr int kMinNewTargets = 10;       // ScanMissionOptions::min_new_targets when unset
+
 struct ScanMissionOptions {
   std::string out = "flyco-sim-out";
   double max_time_s = 1500;  // simulated; the paper's success limit
@@ -52,31 +56,40 @@ struct ScanMissionOptions {
   // Eq. 12's m for the global planner (GlobalPlannerConfig::matched_groups); unset: its default.
   std::optional<int> matched_groups;
   std::optional<double> match_radius_m;  // GlobalPlannerConfig::match_radius; unset: its default
-  // Variant, off in the benchmark: the global planner places no viewpoint where the drone cannot
-  // get to from where it is (ScanLoopConfig::reachable_viewpoints_only). On the fire station it
-  // was slower at the default settings (491.1 s against 469.4 s, 5 seeds; issue 8's note,
-  // session 35), and with --min-new-targets 10 seed 1 still ended in the planner failsafe.
-  bool reachable_viewpoints_only = false;
-  // Variant: the camera record keeps its views and asks them again about each new prediction's
-  // unmarked targets (planning::CameraCoverageConfig::view_log), so a seen wall the prediction
-  // moves by a few cells still counts as seen.
-  bool recheck_views = false;
-  // With recheck_views: only the targets within this many metres of a mapped target point are
-  // rechecked (ScanLoopConfig::support_radius); unset: all of them.
-  std::optional<double> recheck_support_m;
-  // Views mark (and, with recheck_views, recheck) only the targets within this many metres of a
-  // mapped target point (ScanLoopConfig::support_marks); unset: all of them.
+  // The closed loop's defaults from here to min_new_targets, with mission::MissionConfig's windowed
+  // completion at 0.97, were adopted together after the support trial (issue 8, session 39;
+  // tests/bench/missions/results/trial-support/): ours 412.6 s / 97.4 % on the fire station
+  // (worst seed 95.3 %) and 120.8 s / 98.7 % on the shed (97.0 %), 1.10x and 1.16x the upper
+  // bound flown the same way, against 1.29x and 1.17x before. Each has a flag that turns it off.
+  //
+  // The global planner places no viewpoint where the drone cannot get to from where it is
+  // (ScanLoopConfig::reachable_viewpoints_only). Alone, at the old defaults, it was slower on the
+  // fire station (491.1 s against 469.4 s, 5 seeds; session 35); with min_new_targets 10 it keeps
+  // viewpoints out of the rooms behind the bay doors, where seed 1 had ended in the planner failsafe.
+  bool reachable_viewpoints_only = true;
+  // The camera record keeps its views and asks them again about each new prediction's unmarked
+  // targets (planning::CameraCoverageConfig::view_log), so a seen wall the prediction moves by a
+  // few cells still counts as seen.
+  bool recheck_views = true;
+  // Views count (and are rechecked) only for the targets within this many metres of a mapped
+  // target point (ScanLoopConfig::support_marks, support_radius); unset: kSupportRadiusM; 0: all
+  // targets, the views of the predictor's guesses too.
   std::optional<double> mark_support_m;
-  // With a support radius: the mask from one mapped point per cell of this many metres
-  // (ScanLoopConfig::support_cell); unset: from every target voxel.
+  // Variant, given instead of mark_support_m: every view counts, and only the recheck is limited
+  // to the targets within this many metres of a mapped target point.
+  std::optional<double> recheck_support_m;
+  // The support mask from one mapped point per cell of this many metres (ScanLoopConfig::
+  // support_cell); unset: kSupportCellM; 0: from every target voxel.
   std::optional<double> support_cell_m;
-  // With mark_support_m: the planner reads imaged, still unmapped surface as observed
+  // With mark support: the planner reads imaged, still unmapped surface as observed
   // (ScanLoopConfig::imaged_guess_observed).
-  bool imaged_guess_observed = false;
-  // Variant: the camera record's views are the frames the image recorder keeps, not every
-  // segmented frame (ScanLoopConfig::views_as_delivered).
-  bool delivered_views = false;
-  // Open targets a viewpoint must see to be kept (ViewpointOptions::min_new_targets); unset: its default.
+  bool imaged_guess_observed = true;
+  // The camera record's views are the frames the image recorder keeps, not every segmented frame
+  // (ScanLoopConfig::views_as_delivered), so "two views" are two delivered images.
+  bool delivered_views = true;
+  // Open targets a viewpoint must see to be kept (ViewpointOptions::min_new_targets); unset:
+  // kMinNewTargets. The planner library's 3 left the fire station's plateaus and ledges with
+  // groups of one or two viewpoints each seeing a handful of targets (session 34).
   std::optional<int> min_new_targets;
   // Both predictors close the planner's mesh over openings narrower than this
   // (GeometricPredictorConfig::planning_min_opening); unset: the predictor's default.

@@ -97,15 +97,15 @@ TEST(FlycoSim, RefusesBadInput) {
       {"--matched-groups 9", "--matched-groups"},
       {"--min-new-targets 0", "--min-new-targets"},
       {"--coverage-threshold 1.5", "--coverage-threshold: expected a share"},
-      {"--completion-window 0", "--completion-window"},
-      {"--recheck-views --recheck-support -1", "--recheck-support: expected metres"},
+      {"--completion-window -1", "--completion-window: expected seconds in [0"},
+      {"--recheck-support -1", "--recheck-support: expected metres"},
       {"--mark-support x", "--mark-support"},
-      // A limit on a variant not asked for, and two radii for one recheck.
-      {"--recheck-support 1", "--recheck-support limits --recheck-views"},
-      {"--recheck-views --recheck-support 1 --mark-support 1", "give one of it and --recheck-support"},
-      {"--imaged-guess-observed", "--imaged-guess-observed needs --mark-support"},
-      {"--support-cell 0.25", "--support-cell thins the support"},
-      {"--mark-support 1 --support-cell 0", "--support-cell: expected metres"},
+      {"--mark-support -0.5", "--mark-support: expected metres in [0"},
+      {"--support-cell -1", "--support-cell: expected metres in [0"},
+      // A limit on a variant turned off, two radii for one recheck, a thinning of no support.
+      {"--no-recheck-views --recheck-support 1", "which --no-recheck-views turns off"},
+      {"--recheck-support 1 --mark-support 1", "give one of it and --recheck-support"},
+      {"--mark-support 0 --support-cell 0.25", "which --mark-support 0 turns off"},
   };
   for (const auto& c : cases) {
     std::string log;

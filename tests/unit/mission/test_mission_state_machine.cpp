@@ -25,8 +25,17 @@ std::vector<MissionState> states(const MissionStateMachine& sm) {
   return out;
 }
 
+// Completion read off the newest prediction alone, at 0.98 (the defaults until issue 8's
+// session 39, which made the windowed rule at 0.97 the default): these tests are about that rule.
+MissionConfig newest_prediction_rule() {
+  MissionConfig c;
+  c.coverage_threshold = 0.98;
+  c.completion_window_s = 0;
+  return c;
+}
+
 TEST(MissionStateMachine, FliesEveryPhaseInOrderAndEndsWhenCoveredAndSettled) {
-  MissionHarness h;
+  MissionHarness h(newest_prediction_rule());
   h.auto_home = true;
   EXPECT_EQ(h.sm.action(), FlightAction::kStayOnGround);
   h.in.target_in_map = true;
@@ -58,7 +67,7 @@ TEST(MissionStateMachine, FliesEveryPhaseInOrderAndEndsWhenCoveredAndSettled) {
 }
 
 TEST(MissionStateMachine, KeepsScanningWhileThePredictionStillChanges) {
-  MissionHarness h;
+  MissionHarness h(newest_prediction_rule());
   h.in.target_in_map = true;
   h.fly_to_scanning();
   predict(h, 0.99, std::nan(""));
@@ -93,7 +102,7 @@ TEST(MissionStateMachine, TheWindowedCompletionRidesOverPredictionsThatFlicker) 
       predict(h, 0.65, 0.4);
     }
   };
-  MissionConfig newest_only;
+  MissionConfig newest_only = newest_prediction_rule();
   newest_only.coverage_threshold = 0.97;
   MissionHarness a(newest_only);
   scan_with_a_first_prediction(a);

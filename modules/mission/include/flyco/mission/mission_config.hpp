@@ -20,22 +20,24 @@ struct MissionConfig {
   // Above the 95 % the evaluation asks for: the onboard measure reads a few percent over the
   // truth (marks reach a cell around; the prediction is not the true surface). On the shed
   // (seed 1) 0.95 ended the scan at 96.3 % onboard with a corner unseen, 94.2 % evaluated;
-  // 0.98 flew on to it, 99.7 % evaluated, 6 s longer.
-  double coverage_threshold = 0.98;
+  // 0.98 flew on to it, 99.7 % evaluated, 6 s longer. 0.97 with the windowed completion below
+  // and the camera record counting only delivered images of mapped surface (issue 8, session
+  // 39): the shed's and the fire station's worst seeds 97.0 % and 95.3 % evaluated.
+  double coverage_threshold = 0.97;
   // Change between successive predictions counted as none: planning::surface_change, the mean
   // distance between the two surfaces (an unchanged one reads 0). Below the camera record's
   // 0.35 m cell, so that a settled prediction keeps the marks of what was seen; on the default
   // scene ours reads 0.05 / 0.12 / 0.23 m (p10 / median / p90) mid-scan.
   double settled_change_m = 0.2;
   std::int64_t settled_predictions = 3;  // that many successive unchanged predictions: settled
-  // 0: completion reads the newest prediction (the rule above). Above 0, a variant: the best
-  // coverage any prediction of the last completion_window_s reached, and settled_predictions
-  // unchanged ones among them (not necessarily successive). On the fire station every other
+  // Above 0 (the default since session 39): the best coverage any prediction of the last
+  // completion_window_s reached, and settled_predictions unchanged ones among them (not
+  // necessarily successive). 0: completion reads the newest prediction (the rule above). On the fire station every other
   // prediction holds the hollow rooms seen through the doors (5,000-7,000 more targets, which
   // no viewpoint sees) and reads 0.6-0.7 where the next reads 0.97; the newest-only rule waited
   // for three unchanged in a row, 20-50 s after the truth passed 98 % (issue 8's note,
   // session 36). At most kCompletionWindowPredictions predictions count.
-  double completion_window_s = 0;
+  double completion_window_s = 10;
   // Or saturated (the paper's "coverage saturated under its own stopping rule"): at least
   // saturated_coverage seen, and no new best saturation_gain over the last in
   // saturation_window_s (falls do not count: see MissionStateMachine::scanning). The last
