@@ -6,11 +6,11 @@
 
 #include <cmath>
 #include <limits>
-#include <random>
 #include <set>
 #include <tuple>
 
 #include "flyco/planning/cell_thinner.hpp"
+#include "uniform_points.hpp"
 
 namespace flyco::planning {
 namespace {
@@ -18,14 +18,6 @@ namespace {
 using Cell = std::tuple<int, int, int>;
 Cell cell_of(const Eigen::Vector3f& p, float cell) {
   return {int(std::floor(p.x() / cell)), int(std::floor(p.y() / cell)), int(std::floor(p.z() / cell))};
-}
-
-std::vector<Eigen::Vector3f> scattered_points(std::size_t n, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-3.0F, 3.0F);
-  std::vector<Eigen::Vector3f> points(n);
-  for (auto& p : points) p = {u(rng), u(rng), u(rng)};
-  return points;
 }
 
 // The first point of each cell, in order, by a std::set.
@@ -41,7 +33,7 @@ TEST(CellThinner, KeepsTheFirstPointOfEachCellInOrder) {
   CellThinner thinner(0.5F);
   std::vector<Eigen::Vector3f> out;
   for (const std::size_t n : {200U, 5000U, 40U}) {  // smaller, larger, smaller again: the table is reused
-    const std::vector<Eigen::Vector3f> points = scattered_points(n, std::uint32_t(n));
+    const std::vector<Eigen::Vector3f> points = test::uniform_points(n, std::uint32_t(n), 3.0F);
     thinner.thin(points, out);
     const std::vector<Eigen::Vector3f> expected = first_of_each_cell(points, 0.5F);
     ASSERT_EQ(out.size(), expected.size()) << n << " points";

@@ -5,20 +5,14 @@
 
 #include <algorithm>
 #include <limits>
-#include <random>
 
 #include "flyco/planning/point_kd_tree.hpp"
+#include "uniform_points.hpp"
 
 namespace flyco::planning {
 namespace {
 
-std::vector<Eigen::Vector3f> random_points(std::size_t n, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-5.0F, 5.0F);
-  std::vector<Eigen::Vector3f> points(n);
-  for (auto& p : points) p = {u(rng), u(rng), u(rng)};
-  return points;
-}
+std::vector<Eigen::Vector3f> random_points(std::size_t n, std::uint32_t seed) { return test::uniform_points(n, seed, 5.0F); }
 
 float brute_nearest(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& q) {
   float best = std::numeric_limits<float>::infinity();
