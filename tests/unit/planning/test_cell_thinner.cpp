@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // One point per cell: the first point of each cell is kept, in order; every cell that holds a
 // point keeps one; points that are not finite are dropped; a cell of 0 keeps them all; the
-// table kept between calls answers a larger set after a smaller one.
+// table kept between calls answers a larger set after a smaller one; points beyond the grid's
+// reach share its outermost cells.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -64,6 +65,17 @@ TEST(CellThinner, DropsPointsThatAreNotFiniteAndKeepsAllForNoCell) {
   EXPECT_EQ(out.size(), 2U);
   CellThinner(0.25F).thin({}, out);
   EXPECT_TRUE(out.empty());
+}
+
+TEST(CellThinner, PointsFarBeyondTheGridShareItsOutermostCells) {
+  // 1e30 m is finite but no cell index: such points fall on the outermost cells rather than
+  // overflow the conversion (UBSan's float-cast-overflow).
+  std::vector<Eigen::Vector3f> out;
+  CellThinner(0.25F).thin(std::vector<Eigen::Vector3f>{{1e30F, 0, 0}, {2e30F, 0, 0}, {-1e30F, 0, 0}, {0, 0, 0}}, out);
+  ASSERT_EQ(out.size(), 3U);
+  EXPECT_FLOAT_EQ(out[0].x(), 1e30F);
+  EXPECT_FLOAT_EQ(out[1].x(), -1e30F);
+  EXPECT_EQ(out[2], Eigen::Vector3f::Zero());
 }
 
 }  // namespace

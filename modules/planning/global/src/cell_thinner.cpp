@@ -8,10 +8,13 @@
 namespace flyco::planning {
 namespace {
 
-// 21 bits a coordinate: cells of 0.25 m reach 262 km either way of the origin.
+// 21 bits a coordinate: cells of 0.25 m reach 262 km either way of the origin. Farther points
+// are clamped onto the outermost cells (a float beyond the integer range would not convert).
 std::uint64_t cell_key(const Eigen::Vector3f& p, float cell) {
+  constexpr float kReach = float(1 << 20);
   const auto field = [cell](float v) {
-    return std::uint64_t(std::int64_t(std::floor(v / cell)) + (std::int64_t(1) << 20)) & 0x1FFFFF;
+    const float c = std::clamp(std::floor(v / cell), -kReach, kReach - 1.0F);
+    return std::uint64_t(std::int64_t(c) + (std::int64_t(1) << 20));
   };
   return field(p.x()) | (field(p.y()) << 21) | (field(p.z()) << 42);
 }
