@@ -106,6 +106,7 @@ std::size_t CameraCoverageRecord::recheck(const CoverageTargets& targets, const 
     if (now <= have) continue;
     Mark& mark = cells_.at(p, n);
     mark.views = std::max(mark.views, now);
+    mark.imaged = true;
     ++gained;
   }
   return gained;
@@ -120,16 +121,19 @@ int CameraCoverageRecord::views_of(const Eigen::Vector3f& p, const Eigen::Vector
   return static_cast<int>(most);  // at most the number of views added
 }
 
-bool CameraCoverageRecord::observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {
+template <typename Holds>
+bool CameraCoverageRecord::any_mark_near(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, Holds&& holds) const {
   bool any = false;
-  cells_.visit_near(p, normal, cos_max_incidence(), [&](const Mark& m) { return any = m.views > 0; }, c_.planner_reach);
+  cells_.visit_near(p, normal, cos_max_incidence(), [&](const Mark& m) { return any = holds(m); }, c_.planner_reach);
   return any;
 }
 
+bool CameraCoverageRecord::observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {
+  return any_mark_near(p, normal, [](const Mark& m) { return m.views > 0; });
+}
+
 bool CameraCoverageRecord::imaged(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {
-  bool any = false;
-  cells_.visit_near(p, normal, cos_max_incidence(), [&](const Mark& m) { return any = m.imaged || m.views > 0; }, c_.planner_reach);
-  return any;
+  return any_mark_near(p, normal, [](const Mark& m) { return m.imaged; });
 }
 
 double CameraCoverageRecord::covered_share(const CoverageTargets& targets) const {

@@ -100,7 +100,7 @@ class CameraCoverageRecord final : public ObservedSurface {
  private:
   struct Mark {
     std::uint32_t views = 0;      // distinct views that marked the cell (of eligible targets)
-    bool imaged = false;          // a view saw a target in the cell, eligible or not
+    bool imaged = false;          // a view saw a target in the cell, eligible or not (every mark with views has it)
     std::uint64_t last_view = 0;  // the latest of them (a view marks a cell once however many targets fall in it)
   };
   // A view with what the visibility test derives from its pose.
@@ -116,6 +116,9 @@ class CameraCoverageRecord final : public ObservedSurface {
   bool sees(const ViewGeometry& view, const Eigen::Vector3f& p, const Eigen::Vector3f& normal, const TriangleBvh& bvh,
             float cos_max) const;
   float cos_max_incidence() const;
+  // Whether a mark within planner_reach cells of `p`, facing within the incidence of `normal`, holds.
+  template <typename Holds>
+  bool any_mark_near(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, Holds&& holds) const;
 
   CameraCoverageConfig c_;
   FacingCellMap<Mark> cells_;
