@@ -5,10 +5,17 @@
 #include <unordered_map>
 
 #include "flyco/delivery/colmap_model.hpp"
+#include "flyco/planning/seeable_surface.hpp"
 
 namespace flyco::sim_app {
 namespace {
 constexpr std::size_t kMaxTruth = 20000;
+// The lowest a camera goes in any method's flight, for what the measure counts as seeable: a
+// 4.5 kg drone of 0.55 m radius does not scan with its camera nearer the ground than this (the
+// planner's viewpoints stay above 2.5 m). Method-blind: it rules out surface no camera can
+// image, not surface one method fails to reach.
+constexpr float kLowestCameraM = 1.0F;
+constexpr float kDroneRadiusM = 0.55F;  // a camera closer to the surface is a contact (the success rule)
 
 // The step that takes at most kMaxTruth of `size` points, evenly spread.
 std::size_t stride_for_at_most_max_truth(std::size_t size) { return std::max<std::size_t>(1, (size + kMaxTruth - 1) / kMaxTruth); }
@@ -47,7 +54,15 @@ platform::Status load_placed_mesh(const std::string& path, const hal::sim::Place
 
 hal::sim::CoverageEvaluator TruthSurface::evaluator(const hal::sim::CoverageConfig& config) const {
   hal::sim::CoverageEvaluator e = outer ? hal::sim::CoverageEvaluator(*world, *outer, config) : hal::sim::CoverageEvaluator(*world, target, config);
-  e.restrict_to([](const hal::sim::SurfaceSample& s) { return !(s.position[2] < 0.3F && s.normal[2] < -0.5F); });
+  const planning::CameraReach reach{.lowest_camera = kLowestCameraM,
+                                    .max_incidence = float(config.max_incidence_deg * M_PI / 180.0),
+                                    .min_range = kDroneRadiusM,
+                                    .max_range = float(config.max_range)};
+  e.restrict_to([&reach](const hal::sim::SurfaceSample& s) {
+    const Eigen::Vector3f p(s.position[0], s.position[1], s.position[2]), n(s.normal[0], s.normal[1], s.normal[2]);
+    const bool on_ground_facing_down = p.z() < 0.3F && n.z() < -0.5F;  // the measure's rule before the reach's
+    return !on_ground_facing_down && planning::seeable_from_above(p, n, reach);
+  });
   return e;
 }
 

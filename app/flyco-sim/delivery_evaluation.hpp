@@ -55,7 +55,10 @@ platform::Status load_placed_mesh(const std::string& path, const hal::sim::Place
 // The true target's surface as the evaluations count it: the scene's outer mesh of the target
 // when it has one (a building's mesh has floors and the inner side of its walls, which no
 // camera outside reaches), else the target's own mesh; always without the faces that lie on
-// the ground facing down. Occlusion is by the world as it is.
+// the ground facing down, nor those no camera at or above 1 m and at least the drone's radius
+// away could see within the incidence limit and range (planning::seeable_from_above: the house
+// row's floor undersides, 0.3-0.75 m up, were 6 % of its cells and capped every method at
+// 94 %). Occlusion is by the world as it is.
 struct TruthSurface {
   const hal::sim::World* world = nullptr;
   std::uint32_t target = 0;

@@ -123,12 +123,19 @@ void ScanLoop::take_mesh(planning::SurfaceMesh mesh) {
   recheck_views();
   // What completion counts: the surface less its bottom, the faces that close it along the
   // ground and face down. No camera above the ground sees them (with the true shed they were a
-  // quarter of the surface, and the measure stopped at 77%).
+  // quarter of the surface, and the measure stopped at 77%). With completion_within_reach, less
+  // too what no viewpoint could see.
   float ground = std::numeric_limits<float>::infinity();
   for (const auto& v : mesh_.vertices) ground = std::min(ground, v.z());
+  const planning::CameraModel& camera = config_.planner.camera;
+  const planning::CameraReach reach{.lowest_camera = config_.planner.viewpoints.min_height,
+                                    .max_incidence = camera.max_incidence,
+                                    .min_range = camera.min_range,
+                                    .max_range = camera.max_range};
   completion_targets_ = {};
   for (std::size_t i = 0; i < targets_.points.size(); ++i) {
     if (targets_.normals[i].z() < -0.5F && targets_.points[i].z() < ground + kBottomBand) continue;
+    if (config_.completion_within_reach && !planning::seeable_from_above(targets_.points[i], targets_.normals[i], reach)) continue;
     completion_targets_.points.push_back(targets_.points[i]);
     completion_targets_.normals.push_back(targets_.normals[i]);
     completion_targets_.areas.push_back(targets_.areas[i]);

@@ -42,6 +42,7 @@
 #include "flyco/planning/local_planning_stage.hpp"
 #include "flyco/planning/new_surface_hold.hpp"
 #include "flyco/planning/point_kd_tree.hpp"
+#include "flyco/planning/seeable_surface.hpp"
 #include "flyco/platform/triple_buffer.hpp"
 #include "flyco/prediction/geometric_predictor.hpp"
 #include "flyco/prediction/prediction_client.hpp"
@@ -101,6 +102,11 @@ struct ScanLoopConfig {
   // point within support_radius) as observed (planning::ImagedGuessObserved), so that it does
   // not keep viewpoints for what the camera has imaged and the LiDAR not yet reached.
   bool imaged_guess_observed = false;
+  // true: what completion counts leaves out the surface no viewpoint the planner may place
+  // could see (planning::seeable_from_above with the planner's camera and lowest viewpoint),
+  // besides the bottom along the ground: the house row's floor undersides, 0.3-0.75 m up, held
+  // ours' estimate under the threshold until the coverage saturated.
+  bool completion_within_reach = false;
   topics::ClearanceGridConfig obstacle_grid{0.3F, {134, 134, 50}};  // 40 x 40 x 15 m around the drone
   float target_spacing = 0;  // m, coverage targets on the predicted mesh; 0: the planner's
   // Surface only the newest predictions have waits before it is planned for; off by default.

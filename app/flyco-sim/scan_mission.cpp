@@ -211,6 +211,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   }
   scan_config.support_cell = float(opt.support_cell_m.value_or(kSupportCellM));
   scan_config.imaged_guess_observed = opt.imaged_guess_observed;
+  scan_config.completion_within_reach = opt.completion_within_reach;
   if (opt.delivered_views) scan_config.views_as_delivered = delivery::RecorderConfig{}.capture;  // the recorder's below
   scan_config.new_surface_hold.predictions = opt.new_surface_predictions;
   scan_config.new_surface_hold.tolerance = float(opt.new_surface_tolerance_m);

@@ -77,7 +77,7 @@ void write_scan_report(const std::filesystem::path& out, const ScanReport& r, co
          << "  \"success\": " << (r.success ? "true" : "false") << ",\n"
          << "  \"flight_time_s\": " << r.flight_s << ",\n  \"simulated_s\": " << r.simulated_s << ",\n  \"wall_s\": " << r.wall_s << ",\n"
          << "  \"completeness\": " << r.completeness << ",\n"
-         << "  \"completeness_definition\": \"0.05 m cells of the true surface seen by >= 2 delivered images, <= 70 deg incidence, within the camera range\",\n"
+         << "  \"completeness_definition\": \"0.05 m cells of the true surface a camera at or above 1 m could see, seen by >= 2 delivered images, <= 70 deg incidence, within the camera range\",\n"
          << "  \"surface_cells\": " << r.surface_cells << ",\n"
          << "  \"missed\": {\"share\": " << r.missed.all << ", \"facing_up\": " << r.missed.facing_up << ", \"facing_side\": " << r.missed.facing_side
          << ", \"facing_down\": " << r.missed.facing_down << ", \"seen_once\": " << r.missed.seen_once << "},\n"

@@ -25,7 +25,7 @@ endif()
 
 if(TARGET flyco-sim)
   flyco_test(sim_stack_tests SOURCES test_baselines.cpp test_planner_camera.cpp test_prediction_scorer.cpp test_return_height.cpp
-             test_sim_ground_link.cpp test_reachable_with_prediction.cpp DEPS flyco::sim_stack LABELS app)
+             test_sim_ground_link.cpp test_reachable_with_prediction.cpp test_truth_surface.cpp DEPS flyco::sim_stack LABELS app)
   target_include_directories(sim_stack_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   flyco_test(sim_app_tests SOURCES test_flyco_sim.cpp LABELS app scenario threads TIMEOUT 180)
   target_compile_definitions(sim_app_tests PRIVATE FLYCO_SIM_BINARY="$<TARGET_FILE:flyco-sim>" FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
