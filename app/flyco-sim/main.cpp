@@ -40,7 +40,7 @@ const char* kUsage =
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
     "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M]\n"
     "                 [--min-opening M] [--min-new-targets N] [--no-reachable-viewpoints] [--no-recheck-views] [--mark-support M | --recheck-support M]\n"
-    "                 [--no-imaged-guess-observed] [--support-cell M] [--no-completion-reach] [--no-delivered-views] [--record-requests DIR] [--record-route-targets]\n"
+    "                 [--no-imaged-guess-observed] [--support-cell M] [--completion-reach] [--no-delivered-views] [--record-requests DIR] [--record-route-targets]\n"
     "                 [--coverage-threshold F] [--completion-window S]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
@@ -71,7 +71,7 @@ const char* kUsage =
     "  --recheck-support M   variant: every view counts; only the recheck is limited to targets within M m of a mapped point\n"
     "  --no-imaged-guess-observed the planner plans again for what views imaged where no target point is mapped yet\n"
     "  --support-cell M      the support is one mapped point per M m cell (default 0.25; 0: every target voxel)\n"
-    "  --no-completion-reach completion counts also the surface no viewpoint could see (a floor's underside a hand's width up)\n"
+    "  --completion-reach    variant: completion leaves out the surface no viewpoint could see (a floor's underside a hand's width up)\n"
     "  --no-delivered-views  every segmented frame is a view for the camera record, not only the frames the image recorder keeps\n"
     "  --coverage-threshold F share of the predicted surface seen at which scanning may end, with the prediction settled (default 0.97)\n"
     "  --completion-window S completion takes the best coverage of the predictions of the last S s, and that many settled among them\n"
@@ -153,8 +153,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.imaged_guess_observed = false;
     } else if (a == "--no-recheck-views") {
       o.mission.recheck_views = false;
-    } else if (a == "--no-completion-reach") {
-      o.mission.completion_within_reach = false;
+    } else if (a == "--completion-reach") {
+      o.mission.completion_within_reach = true;
     } else if (a == "--record-route-targets") {
       o.mission.record_route_targets = true;
     } else if (takes_value(a) && i + 1 < argc) {

@@ -105,7 +105,7 @@ struct ScanLoopConfig {
   // true: what completion counts leaves out the surface no viewpoint the planner may place
   // could see (planning::seeable_from_above with the planner's camera and lowest viewpoint),
   // besides the bottom along the ground: the house row's floor undersides, 0.3-0.75 m up, held
-  // ours' estimate under the threshold until the coverage saturated.
+  // ours' estimate under the threshold until the coverage saturated (issue 8, session 40).
   bool completion_within_reach = false;
   topics::ClearanceGridConfig obstacle_grid{0.3F, {134, 134, 50}};  // 40 x 40 x 15 m around the drone
   float target_spacing = 0;  // m, coverage targets on the predicted mesh; 0: the planner's

@@ -84,9 +84,10 @@ struct ScanMissionOptions {
   // With mark support: the planner reads imaged, still unmapped surface as observed
   // (ScanLoopConfig::imaged_guess_observed).
   bool imaged_guess_observed = true;
-  // Completion counts only the surface a viewpoint could see (ScanLoopConfig::
-  // completion_within_reach).
-  bool completion_within_reach = true;
+  // Variant: completion counts only the surface a viewpoint could see (ScanLoopConfig::
+  // completion_within_reach). Not yet flown on five seeds: on the fire station's seed 1 it
+  // flew the same flight, with the final onboard estimate 0.08 points higher.
+  bool completion_within_reach = false;
   // The camera record's views are the frames the image recorder keeps, not every segmented frame
   // (ScanLoopConfig::views_as_delivered), so "two views" are two delivered images.
   bool delivered_views = true;
