@@ -15,7 +15,6 @@ constexpr std::size_t kMaxTruth = 20000;
 // planner's viewpoints stay above 2.5 m). Method-blind: it rules out surface no camera can
 // image, not surface one method fails to reach.
 constexpr float kLowestCameraM = 1.0F;
-constexpr float kDroneRadiusM = 0.55F;  // a camera closer to the surface is a contact (the success rule)
 
 // The step that takes at most kMaxTruth of `size` points, evenly spread.
 std::size_t stride_for_at_most_max_truth(std::size_t size) { return std::max<std::size_t>(1, (size + kMaxTruth - 1) / kMaxTruth); }
@@ -56,7 +55,7 @@ hal::sim::CoverageEvaluator TruthSurface::evaluator(const hal::sim::CoverageConf
   hal::sim::CoverageEvaluator e = outer ? hal::sim::CoverageEvaluator(*world, *outer, config) : hal::sim::CoverageEvaluator(*world, target, config);
   const planning::CameraReach reach{.lowest_camera = kLowestCameraM,
                                     .max_incidence = float(config.max_incidence_deg * M_PI / 180.0),
-                                    .min_range = kDroneRadiusM,
+                                    .min_range = float(kContactRadiusM),
                                     .max_range = float(config.max_range)};
   e.restrict_to([&reach](const hal::sim::SurfaceSample& s) {
     const Eigen::Vector3f p(s.position[0], s.position[1], s.position[2]), n(s.normal[0], s.normal[1], s.normal[2]);

@@ -20,6 +20,10 @@
 
 namespace flyco::sim_app {
 
+// m: a mesh closer than this to the drone is a contact (the paper's success rule, the issue's
+// drone radius); no camera sees the surface from nearer.
+inline constexpr double kContactRadiusM = 0.55;
+
 struct TimedValue {
   double t_s = 0;
   double value = 0;

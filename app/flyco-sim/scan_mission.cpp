@@ -479,7 +479,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   const bool landed = machine.state() == mission::MissionState::kDone && machine.outcome() != mission::Reason::kNone && !v.collided &&
                       v.flight == hal::FlightState::kOnGround;
   const double flight_s = runner.landed_time().count() > 0 ? platform::to_seconds(runner.landed_time() - runner.take_off_time()) : platform::to_seconds(end);
-  const bool success = landed && flight_s <= 1500.0 && !(min_clearance < 0.55);  // the paper's success, the contact radius
+  const bool success = landed && flight_s <= 1500.0 && !(min_clearance < kContactRadiusM);  // the paper's success
   ScanReport r;
   r.unseen = unseen_tally;
   r.scene = scene.name;

@@ -43,12 +43,7 @@ TEST(SeeableSurface, AgreesWithASearchOverTheConeAndTheRange) {
     // The search's grid is 1 degree and 1/20 of the range: close to the boundary it may miss
     // by that much, so only clear cases count against the closed form.
     const bool search = seeable_by_search(p, n, kReach);
-    if (closed != search) {
-      const float from_up = std::acos(n.z());
-      const float rise = std::cos(std::max(0.0F, from_up - kReach.max_incidence));
-      const float highest = p.z() + rise * (rise >= 0 ? kReach.max_range : kReach.min_range);
-      if (std::abs(highest - kReach.lowest_camera) > 0.2F) ++disagreements;
-    }
+    if (closed != search && std::abs(highest_camera(p, n, kReach) - kReach.lowest_camera) > 0.2F) ++disagreements;
   }
   EXPECT_EQ(disagreements, 0);
   EXPECT_GT(unseeable, 20) << "the draw must reach the unseeable side to test it";

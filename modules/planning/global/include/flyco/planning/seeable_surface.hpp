@@ -25,12 +25,16 @@ struct CameraReach {
   float max_range = 0;      // m
 };
 
-// `normal` unit, outward.
-inline bool seeable_from_above(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, const CameraReach& reach) {
+// The highest a camera within the reach's ranges and incidence could see `p` from (m, world z),
+// whatever its floor. `normal` unit, outward.
+inline float highest_camera(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, const CameraReach& reach) {
   const float from_up = std::acos(std::clamp(normal.z(), -1.0F, 1.0F));
   const float rise = std::cos(std::max(0.0F, from_up - reach.max_incidence));
-  const float highest = p.z() + rise * (rise >= 0 ? reach.max_range : reach.min_range);
-  return highest >= reach.lowest_camera;
+  return p.z() + rise * (rise >= 0 ? reach.max_range : reach.min_range);
+}
+
+inline bool seeable_from_above(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, const CameraReach& reach) {
+  return highest_camera(p, normal, reach) >= reach.lowest_camera;
 }
 
 }  // namespace flyco::planning
