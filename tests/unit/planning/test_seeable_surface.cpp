@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
+#include <cstdio>
 
 #include "flyco/planning/seeable_surface.hpp"
 
@@ -30,24 +30,31 @@ bool seeable_by_search(const Eigen::Vector3f& p, const Eigen::Vector3f& n, const
 }
 
 TEST(SeeableSurface, AgreesWithASearchOverTheConeAndTheRange) {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<float> unit(-1, 1), height(-1, 4);
+  // A grid, not a random draw: the answer depends on the point's height and the normal's
+  // elevation only, so a grid over both reaches either side by construction and gives the same
+  // cases on every build (a random draw through a float distribution does not: on aarch64 the
+  // contracted multiply-adds moved it). The azimuth turns with the row to exercise the rest.
   int disagreements = 0, unseeable = 0, tried = 0;
-  for (; tried < 400; ++tried) {
-    Eigen::Vector3f n(unit(rng), unit(rng), unit(rng) - 0.6F);  // leaning down, where the answer varies
-    if (n.norm() < 0.1F) continue;
-    n.normalize();
-    const Eigen::Vector3f p(0, 0, height(rng));
-    const bool closed = seeable_from_above(p, n, kReach);
-    unseeable += closed ? 0 : 1;
-    // The search's grid is 1 degree and 1/20 of the range: close to the boundary it may miss
-    // by that much, so only clear cases count against the closed form.
-    const bool search = seeable_by_search(p, n, kReach);
-    if (closed != search && std::abs(highest_camera(p, n, kReach) - kReach.lowest_camera) > 0.2F) ++disagreements;
-  }
+  for (int e = -90; e <= 30; e += 4)
+    for (int h = 0; h <= 10; ++h, ++tried) {
+      const float el = float(e) * kDeg, az = float(37 * e + 11 * h) * kDeg;
+      const Eigen::Vector3f n(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      const Eigen::Vector3f p(0, 0, -1.0F + 0.4F * float(h));
+      const bool closed = seeable_from_above(p, n, kReach);
+      unseeable += closed ? 0 : 1;
+      // The search's grid is 1 degree and 1/20 of the range: close to the boundary it may miss
+      // by that much, so only clear cases count against the closed form.
+      const bool search = seeable_by_search(p, n, kReach);
+      if (closed != search && std::abs(highest_camera(p, n, kReach) - kReach.lowest_camera) > 0.2F) {
+        ++disagreements;
+        ADD_FAILURE() << "height " << p.z() << " m, normal elevation " << e << " deg: closed form says "
+                      << closed << ", the search " << search;
+      }
+    }
   EXPECT_EQ(disagreements, 0);
-  EXPECT_GT(unseeable, 20) << "the draw must reach the unseeable side to test it";
-  EXPECT_LT(unseeable, tried - 20) << "and the seeable side";
+  EXPECT_GT(unseeable, 30) << "the grid must reach the unseeable side to test it";
+  EXPECT_LT(unseeable, tried - 30) << "and the seeable side";
+  std::printf("%d of %d cases unseeable\n", unseeable, tried);
 }
 
 TEST(SeeableSurface, LowUndersidesAreOutAndWhatACameraCanReachIsIn) {
