@@ -26,6 +26,12 @@ void for_each_offset(int r, Visit&& visit) {
 }
 
 constexpr int kZBufferScale = 4;  // the occlusion test's depth buffer is a quarter resolution
+// A thin member's ridge (prepare_mask): DIST_MASK_5 puts an edge neighbour of the outside at 1
+// and a corner neighbour at 1.4, so 1.4 leaves out a line two pixels wide or less (noise); the
+// slack lets a member that narrows with perspective keep its middle line, while across it the
+// depth falls by a whole pixel.
+constexpr float kRidgeMinPx = 1.4F;
+constexpr float kRidgeSlackPx = 0.5F;
 
 }  // namespace
 
@@ -35,7 +41,8 @@ GeometricClusters::GeometricClusters(ClusterConfig config)
       // A 3 m block holds hundreds of 0.2 m surface cells: a sixteenth is ample.
       target_blocks_(std::max<std::size_t>(config.capacity / 16, 1024)),
       margin_kernel_(cv::getStructuringElement(
-          cv::MORPH_ELLIPSE, cv::Size(2 * labelling_.margin_px + 1, 2 * labelling_.margin_px + 1))) {
+          cv::MORPH_ELLIPSE, cv::Size(2 * labelling_.margin_px + 1, 2 * labelling_.margin_px + 1))),
+      ridge_kernel_(cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3))) {
   // Per-cell scratch at full capacity: a frame never grows it.
   cells_.reserve(cells_by_key_.capacity());
   visible_.reserve(cells_by_key_.capacity());
@@ -67,7 +74,7 @@ bool GeometricClusters::near_target(std::uint64_t key) const {
   return near;
 }
 
-void GeometricClusters::prepare_mask(const cv::Mat1b& mask) {
+void GeometricClusters::prepare_mask(const cv::Mat1b& mask, bool thin_parts_inside) {
   if (mask.empty() || cv::countNonZero(mask) == 0) {
     inner_.release();
     outer_.release();
@@ -75,6 +82,32 @@ void GeometricClusters::prepare_mask(const cv::Mat1b& mask) {
   }
   cv::erode(mask, inner_, margin_kernel_);
   cv::dilate(mask, outer_, margin_kernel_);
+  if (!thin_parts_inside) return;
+  // Where the mask is narrower than the erosion's kernel the erosion leaves nothing: a truss
+  // leg 5-9 px wide at 28 m (the water tower's seed 2, whose every LiDAR cell fell in the band,
+  // so the target was never found). Such a member has no band: all of it is inside. It is
+  // found by its ridge, the pixels at least as deep (distance to the outside), within
+  // kRidgeSlackPx, as every neighbour, no deeper than the margin (deeper: the erosion keeps
+  // it), grown back by the margin within the mask. In a wide region the only ridge is its
+  // deepest line (towards a corner the depth keeps rising), which is deeper than the margin,
+  // so wide masks label as before. The ridge is sought on the mask with its speckle smoothed
+  // out (a 5 x 5 median, which keeps a member 3 px wide or more): a boundary pixel flipped
+  // on or off makes a little ridge of its own, and would take the band out along every edge.
+  cv::medianBlur(mask, smoothed_, 5);
+  cv::distanceTransform(smoothed_, depth_px_, cv::DIST_L2, cv::DIST_MASK_5);
+  cv::dilate(depth_px_, deepest_near_, ridge_kernel_);
+  thin_.create(mask.size());
+  const auto margin = float(labelling_.margin_px);
+  for (int v = 0; v < mask.rows; ++v) {
+    const float* depth = depth_px_.ptr<float>(v);
+    const float* deepest = deepest_near_.ptr<float>(v);
+    std::uint8_t* thin = thin_.ptr<std::uint8_t>(v);
+    for (int u = 0; u < mask.cols; ++u)
+      thin[u] = depth[u] >= kRidgeMinPx && depth[u] <= margin + kRidgeSlackPx && depth[u] + kRidgeSlackPx >= deepest[u] ? 255 : 0;
+  }
+  cv::dilate(thin_, thin_, margin_kernel_);
+  cv::bitwise_and(thin_, mask, thin_);
+  cv::bitwise_or(inner_, thin_, inner_);
 }
 
 CellLabel GeometricClusters::mask_label(const cv::Point2f& px) const {
@@ -176,7 +209,10 @@ void GeometricClusters::initialise(std::span<const Eigen::Vector3f> points, cons
   }
   // Labels from the first mask, cluster by cluster.
   compute_visibility(view);
-  prepare_mask(mask);
+  // The first mask comes from the user's prompt, which starts the model over clean: its thin
+  // parts are the target's own. Later masks may leak, and a leak into a look-alike is thin
+  // where it starts, so they keep the band everywhere (tests/scenario/test_perception_ablation).
+  prepare_mask(mask, true);
   std::vector<std::uint32_t> inside(std::size_t(next_cluster_), 0), outside(std::size_t(next_cluster_), 0);
   for (std::size_t i = 0; i < cells_.size(); ++i) {
     const Cell& c = *cells_by_key_.find(cells_[i]);
@@ -229,7 +265,7 @@ CellLabel GeometricClusters::nearest_label(std::uint64_t key) const {
 }
 
 void GeometricClusters::add(std::span<const Eigen::Vector3f> points, const CameraView& view, const cv::Mat1b& mask) {
-  prepare_mask(mask);
+  prepare_mask(mask, false);
   const bool seeing = view.valid();
   const CameraView::Projector projector = view.projector();
   for (const Eigen::Vector3f& p : points) {
@@ -256,7 +292,7 @@ void GeometricClusters::add(std::span<const Eigen::Vector3f> points, const Camer
 }
 
 void GeometricClusters::relabel_visible(const CameraView& view, const cv::Mat1b& mask) {
-  prepare_mask(mask);
+  prepare_mask(mask, false);
   if (inner_.empty()) return;  // an empty mask corrects nothing
   compute_visibility(view);
   for (std::size_t i = 0; i < cells_.size(); ++i) {

@@ -133,5 +133,28 @@ TEST(GeometricClusters, ATreeAFewMetresOffTheTargetStaysOutUnderALeakingMask) {
   EXPECT_TRUE(leaked_tree(3.0F)) << "at the old 3 m the mask alone takes it in";
 }
 
+// A leg 0.24 m wide at 10 m is 5-6 px here: the 7 px erosion leaves none of its mask, and every
+// cell fell in the uncertain band (the water tower's seed 2: the target was never found). Its
+// middle line is target; the wall 4 m behind it, which the leg's mask edge touches in the
+// image, stays other.
+TEST(GeometricClusters, AThinLegIsTargetAndTheWallBehindItStaysOut) {
+  std::vector<Eigen::Vector3f> pts;
+  for (float y = -0.12F; y <= 0.121F; y += 0.04F)
+    for (float z = 0.4F; z <= 4.0F; z += 0.05F) pts.emplace_back(10.0F, y, z);
+  for (float y = -3.0F; y <= 3.0F; y += 0.07F)
+    for (float z = 0.4F; z <= 4.0F; z += 0.07F) pts.emplace_back(14.0F, y, z);
+  const CameraView view = looking_east();
+  const cv::Mat1b leg = mask_of(view, -0.12F, 0.12F);
+  cv::Mat1b eroded;
+  cv::erode(leg, eroded, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
+  ASSERT_EQ(cv::countNonZero(eroded), 0) << "the case: the erosion alone leaves nothing of the leg";
+  GeometricClusters clusters;
+  clusters.initialise(pts, view, leg);
+  EXPECT_EQ(clusters.label_at({10, 0, 2}), CellLabel::kTarget);
+  EXPECT_EQ(clusters.label_at({10, 0, 3.5F}), CellLabel::kTarget);
+  EXPECT_EQ(clusters.label_at({14, 0, 2}), CellLabel::kOther) << "behind the leg";
+  EXPECT_EQ(clusters.label_at({14, 1.5F, 2}), CellLabel::kOther);
+}
+
 }  // namespace
 }  // namespace flyco::perception

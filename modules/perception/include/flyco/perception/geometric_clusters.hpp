@@ -42,7 +42,9 @@ struct ClusterConfig {
 enum class CellLabel : std::uint8_t { kUnknown = 0, kTarget = 1, kOther = 2, kGround = 3 };
 
 // How to label cells from a mask: inside the mask eroded by `margin_px` is target, outside it
-// dilated by `margin_px` is other, the band between is left as it was.
+// dilated by `margin_px` is other, the band between is left as it was. In the first, prompted
+// mask, a part too thin to survive the erosion (a leg, a strut far off) has no band: all of it
+// is target.
 struct MaskLabelling {
   int margin_px = 3;
 };
@@ -101,9 +103,11 @@ class GeometricClusters {
   CellLabel nearest_label(std::uint64_t key) const;
   // Which cells this view sees unoccluded, and where (fills visible_, pixel_).
   void compute_visibility(const CameraView& view);
-  // Target / other / unchanged for a pixel, from the eroded and dilated mask (see MaskLabelling).
+  // Target / other / unchanged for a pixel, from the eroded (or thin, its ridge) and dilated
+  // mask (see MaskLabelling).
   CellLabel mask_label(const cv::Point2f& px) const;
-  void prepare_mask(const cv::Mat1b& mask);
+  // thin_parts_inside: parts too thin for the erosion are inside whole (the prompted mask only).
+  void prepare_mask(const cv::Mat1b& mask, bool thin_parts_inside);
 
   ClusterConfig config_;
   MaskLabelling labelling_;
@@ -118,7 +122,10 @@ class GeometricClusters {
   std::vector<float> depth_;
   cv::Mat1f zbuffer_;
   cv::Mat1b inner_, outer_;
+  cv::Mat1f depth_px_, deepest_near_;  // the mask's distance to its outside, and its 3 x 3 maximum
+  cv::Mat1b smoothed_, thin_;          // the mask without speckle; its parts too thin for the erosion
   cv::Mat margin_kernel_;  // MaskLabelling's margin as a structuring element
+  cv::Mat ridge_kernel_;   // the 3 x 3 neighbourhood a ridge pixel is deepest in
 };
 
 }  // namespace flyco::perception
