@@ -54,6 +54,7 @@ if(FLYCO_BUILD_SIM AND TARGET flyco_prediction AND CGAL_FOUND AND NOT FLYCO_SANI
   flyco_bench(bench_prediction SOURCES bench_prediction.cpp convex_hull.cpp
               DEPS flyco::prediction flyco::hal_sim flyco::planning_global flyco::opencv_imgcodecs flyco::opencv_imgproc CGAL::CGAL)
   target_compile_definitions(bench_prediction PRIVATE FLYCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(bench_prediction PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # planner_scene.hpp (--truth)
 endif()
 if(TARGET flyco_prediction)
   #   ./build/host-release/tests/bench/bench_request_builder

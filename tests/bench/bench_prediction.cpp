@@ -9,6 +9,7 @@
 //   ./build/host-release/tests/bench/bench_prediction --replay DIR [--lidar-mount upright|inverted] [--depth-consensus] [--no-mask-rise]
 //                                                   [--rise-persistence N] [--closure-hold N] [--depth-per-width W]
 //                                                   [--carving-rounds N] [--min-opening M] [--dump DIR]
+//                                                   [--truth MESH --truth-at X,Y,Z]
 //
 // --replay DIR: instead, the requests a flight recorded (flyco-sim --record-requests DIR), in
 // order, through one predictor as the ground station answered them, one line of
@@ -25,6 +26,11 @@
 // --min-opening M: the planner mesh is closed over openings narrower than M m (planning_min_opening).
 // --dump DIR (with --replay): each prediction's planner mesh, in the world frame as the planner
 // gets it, to DIR/prediction-<id>.obj (to look at a flip in a mesh viewer or a script).
+// --truth MESH --truth-at X,Y,Z (with --replay): each planner mesh against the target's true
+// outer surface (tests/data/closed/, placed where the scene puts the target): its area, the
+// share within 0.5 m of the truth and how far its normals turn there (planner_mesh_fidelity.hpp),
+// then the medians over the flight.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -33,12 +39,15 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <string>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "convex_hull.hpp"
+#include "planner_mesh_fidelity.hpp"
+#include "planner_scene.hpp"
 #include "flyco/hal/lidar.hpp"
 #include "flyco/planning/surface_mesh.hpp"
 #include "flyco/prediction/geometric_predictor.hpp"
@@ -94,7 +103,8 @@ void write_obj(const std::string& path, const prediction::PredictedSurface& surf
 }
 
 // --replay: see the header.
-int replay(const std::string& dir, prediction::GeometricPredictorConfig config, const char* dump) {
+int replay(const std::string& dir, prediction::GeometricPredictorConfig config, const char* dump,
+           const test::TrueOuterSurface* truth) {
   std::map<std::uint64_t, std::filesystem::path> files;
   std::error_code listed;
   for (const auto& entry : std::filesystem::directory_iterator(dir, listed)) {
@@ -111,6 +121,7 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config, 
               "map_free", "silhouet", "depth", "solid", "opening", "op_held", "seen_mt", "points", "triangles");
   std::size_t replayed = 0, swings = 0, failed = 0;
   double previous_solid = 0;
+  std::vector<double> areas, near_shares, normal_p50s, normal_p90s, over_30s;
   prediction::GeometricPredictor predictor(config);
   for (const auto& [id, path] : files) {
     std::ifstream in(path, std::ios::binary);
@@ -127,9 +138,18 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config, 
       ++failed;
       continue;
     }
-    if (dump != nullptr) {
-      prediction::denormalise(request.normalisation, out);
-      write_obj(std::string(dump) + "/prediction-" + std::to_string(id) + ".obj", out);
+    if (dump != nullptr || truth != nullptr) prediction::denormalise(request.normalisation, out);
+    if (dump != nullptr) write_obj(std::string(dump) + "/prediction-" + std::to_string(id) + ".obj", out);
+    if (truth != nullptr && !out.triangles.empty()) {
+      const test::MeshFidelity f = truth->compare(planning::SurfaceMesh{out.vertices, out.triangles});
+      std::printf("%-7llu planner mesh %.0f m2, %.0f %% within %.1f m of the truth; normals off there by %.0f / %.0f deg (p50 / p90), %.0f %% by more than 30\n",
+                  static_cast<unsigned long long>(id), f.area_m2, 100 * f.near_share, double(test::TrueOuterSurface::kNearM),
+                  f.normal_error_p50_deg, f.normal_error_p90_deg, 100 * f.normal_over_30_share);
+      areas.push_back(f.area_m2);
+      near_shares.push_back(f.near_share);
+      normal_p50s.push_back(f.normal_error_p50_deg);
+      normal_p90s.push_back(f.normal_error_p90_deg);
+      over_30s.push_back(f.normal_over_30_share);
     }
     const prediction::GeometricPredictionStats& st = predictor.last_stats();
     const std::string cells = std::to_string(st.cells[0]) + "x" + std::to_string(st.cells[1]) + "x" + std::to_string(st.cells[2]);
@@ -142,6 +162,10 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config, 
   }
   std::printf("replayed %zu requests (%zu failed); the solid changed by more than 10 %% from one to the next %zu times\n", replayed,
               failed, swings);
+  if (!areas.empty())
+    std::printf("planner mesh against the truth, medians over %zu predictions: %.0f m2, %.0f %% near, normals off by %.0f / %.0f deg (p50 / p90), "
+                "%.0f %% by more than 30\n",
+                areas.size(), median(areas), 100 * median(near_shares), median(normal_p50s), median(normal_p90s), 100 * median(over_30s));
   return failed == 0 ? 0 : 1;
 }
 
@@ -160,6 +184,8 @@ int main(int argc, char** argv) {
   const char* dump = nullptr;
   const char* replay_dir = nullptr;
   const char* mount = "inverted";
+  const char* truth_mesh = nullptr;
+  const char* truth_at = "0,0,0";
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--trials") == 0 && i + 1 < argc) trials = std::atoi(argv[++i]);
     else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
@@ -174,6 +200,8 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--dump") == 0 && i + 1 < argc) dump = argv[++i];
     else if (std::strcmp(argv[i], "--replay") == 0 && i + 1 < argc) replay_dir = argv[++i];
     else if (std::strcmp(argv[i], "--lidar-mount") == 0 && i + 1 < argc) mount = argv[++i];
+    else if (std::strcmp(argv[i], "--truth") == 0 && i + 1 < argc) truth_mesh = argv[++i];
+    else if (std::strcmp(argv[i], "--truth-at") == 0 && i + 1 < argc) truth_at = argv[++i];
   }
   if (replay_dir != nullptr) {
     hal::LidarMount m{};
@@ -193,7 +221,21 @@ int main(int argc, char** argv) {
     config.depth_per_width = depth_per_width;
     config.carving_rounds = carving_rounds;
     config.planning_min_opening = min_opening;
-    return replay(replay_dir, config, dump);
+    std::unique_ptr<test::TrueOuterSurface> truth;
+    if (truth_mesh != nullptr) {
+      Eigen::Vector3f at;
+      if (std::sscanf(truth_at, "%f,%f,%f", &at.x(), &at.y(), &at.z()) != 3 || !at.allFinite()) {
+        std::fprintf(stderr, "bench_prediction: --truth-at: expected X,Y,Z in metres, got '%s'\n", truth_at);
+        return 1;
+      }
+      planning::SurfaceMesh mesh;
+      if (auto s = test::load_surface(truth_mesh, mesh, at); !s.is_ok()) {
+        std::fprintf(stderr, "bench_prediction: --truth %s: %s\n", truth_mesh, s.message().c_str());
+        return 1;
+      }
+      truth = std::make_unique<test::TrueOuterSurface>(mesh);
+    }
+    return replay(replay_dir, config, dump, truth.get());
   }
   const std::string data = std::string(FLYCO_SOURCE_DIR) + "/../shared/data/structures/";
   std::printf("%-16s | %-15s | %-15s | %-15s | %-8s | %-9s %-9s %-9s %-9s\n", "structure", "ours CD / F", "observed CD / F",

@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// How close a predicted planner mesh is to the target's true outer surface, as the global
+// planner feels it: its area, the share of that area within kNearM of the truth, and how far
+// its facet normals there turn from the true surface's (area-weighted). The planner decides
+// from the normals where a patch can be seen from (70 degrees incidence, paper, "Comparisons
+// with State-of-the-Art Methods"), so a patch in the right place with a normal 45 degrees off
+// asks for a viewpoint the real surface does not need. For bench_prediction --replay --truth.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "flyco/planning/point_kd_tree.hpp"
+#include "flyco/planning/surface_mesh.hpp"
+#include "flyco/planning/viewpoint_generation.hpp"
+
+namespace flyco::test {
+
+struct MeshFidelity {
+  double area_m2 = 0;
+  double near_share = 0;          // of the area, within kNearM of the truth
+  double normal_error_p50_deg = 0;  // over the near area
+  double normal_error_p90_deg = 0;
+  double normal_over_30_share = 0;  // of the near area, normals more than 30 degrees off
+};
+
+class TrueOuterSurface {
+ public:
+  static constexpr float kNearM = 0.5F;
+  static constexpr float kTruthSpacingM = 0.05F;  // the evaluation's grid
+  static constexpr float kPredictedSpacingM = 0.25F;
+
+  explicit TrueOuterSurface(const planning::SurfaceMesh& truth) : samples_(planning::sample_surface(truth, kTruthSpacingM)) {
+    tree_.build(samples_.points);
+  }
+
+  MeshFidelity compare(const planning::SurfaceMesh& predicted) const {
+    const planning::CoverageTargets patches = planning::sample_surface(predicted, kPredictedSpacingM);
+    struct Near {
+      double degrees, area;
+    };
+    std::vector<Near> near;
+    MeshFidelity f;
+    double near_area = 0;
+    for (std::size_t i = 0; i < patches.points.size(); ++i) {
+      const double area = patches.areas[i];
+      f.area_m2 += area;
+      const std::size_t j = tree_.nearest(patches.points[i]);
+      if ((samples_.points[j] - patches.points[i]).norm() > kNearM) continue;
+      // The outer mesh is closed and oriented outwards, and so is the prediction: the sign counts.
+      const double c = std::clamp(double(patches.normals[i].dot(samples_.normals[j])), -1.0, 1.0);
+      near.push_back({std::acos(c) * 180.0 / M_PI, area});
+      near_area += area;
+    }
+    if (f.area_m2 > 0) f.near_share = near_area / f.area_m2;
+    if (near.empty()) return f;
+    std::sort(near.begin(), near.end(), [](const Near& a, const Near& b) { return a.degrees < b.degrees; });
+    double below = 0;
+    bool have_p50 = false;
+    for (const Near& n : near) {
+      below += n.area;
+      if (!have_p50 && below >= 0.5 * near_area) {
+        f.normal_error_p50_deg = n.degrees;
+        have_p50 = true;
+      }
+      if (below >= 0.9 * near_area) {
+        f.normal_error_p90_deg = n.degrees;
+        break;
+      }
+    }
+    for (const Near& n : near)
+      if (n.degrees > 30) f.normal_over_30_share += n.area / near_area;
+    return f;
+  }
+
+ private:
+  planning::CoverageTargets samples_;
+  planning::PointKdTree tree_;
+};
+
+}  // namespace flyco::test
