@@ -38,7 +38,7 @@ const char* kUsage =
     "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--box X0,Y0,X1,Y1]\n"
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
-    "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M]\n"
+    "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M] [--normal-radius M]\n"
     "                 [--min-opening M] [--min-new-targets N] [--no-reachable-viewpoints] [--no-recheck-views] [--mark-support M | --recheck-support M]\n"
     "                 [--no-imaged-guess-observed] [--support-cell M] [--completion-reach] [--no-delivered-views] [--record-requests DIR] [--record-route-targets]\n"
     "                 [--coverage-threshold F] [--completion-window S]\n"
@@ -64,6 +64,7 @@ const char* kUsage =
     "  --min-opening M       the planner's mesh is closed over openings narrower than M m, so no route goes in through them (default 2)\n"
     "  --matched-groups N    groups of the last route's sequence held first, matched to this cycle's (Eq. 12's m; default 2)\n"
     "  --match-radius M      a last route's group is matched only to one within M m chamfer distance (default 2)\n"
+    "  --normal-radius M     variant: the planner judges each target by its normal averaged over the targets within M m (default 0: facet normals)\n"
     "  --min-new-targets N   a viewpoint is kept only if it sees at least N open targets (default 10)\n"
     "  --no-reachable-viewpoints viewpoints also where no way leads from the drone (a room behind a window)\n"
     "  --no-recheck-views    a new prediction's targets no camera mark credits are not checked against the views so far\n"
@@ -115,12 +116,12 @@ bool metres(const std::string& option, const std::string& v, double lo, double h
 
 // The options followed by a value (each is read in parse's value branch).
 bool takes_value(const std::string& option) {
-  static constexpr std::array<const char*, 24> kValued = {
+  static constexpr std::array<const char*, 25> kValued = {
       "--scene",          "--hover",          "--out",          "--max-time",         "--max-scan",
       "--link-outage",    "--seed",           "--true-mesh",    "--box",              "--explore",
       "--lidar-mount",    "--new-surface-hold", "--observed-reach", "--record-requests", "--rise-persistence",
       "--matched-groups", "--match-radius",   "--min-opening",  "--min-new-targets",  "--coverage-threshold",
-      "--completion-window", "--recheck-support", "--mark-support", "--support-cell"};
+      "--completion-window", "--recheck-support", "--mark-support", "--support-cell", "--normal-radius"};
   for (const char* v : kValued)
     if (option == v) return true;
   return false;
@@ -214,6 +215,7 @@ bool parse(int argc, char** argv, Options& o) {
         o.mission.matched_groups = n;
       }
       if (a == "--match-radius" && !metres(a, v, 0.1, 50, o.mission.match_radius_m)) return false;
+      if (a == "--normal-radius" && !metres(a, v, 0, 10, o.mission.normal_radius_m, true)) return false;
       if (a == "--min-opening" && !metres(a, v, 0.5, 20, o.mission.min_opening_m)) return false;
       if (a == "--recheck-support" && !metres(a, v, 0, 20, o.mission.recheck_support_m)) return false;
       if (a == "--mark-support" && !metres(a, v, 0, 20, o.mission.mark_support_m, true)) return false;

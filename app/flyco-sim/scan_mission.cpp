@@ -200,6 +200,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   scan_config.planner.consistency = opt.consistency;
   if (opt.matched_groups) scan_config.planner.matched_groups = std::size_t(*opt.matched_groups);
   if (opt.match_radius_m) scan_config.planner.match_radius = float(*opt.match_radius_m);
+  if (opt.normal_radius_m) scan_config.planner.target_normal_radius = float(*opt.normal_radius_m);
   scan_config.planner.viewpoints.min_new_targets = std::size_t(opt.min_new_targets.value_or(kMinNewTargets));
   scan_config.coverage.planner_reach = opt.observed_reach_cells;
   if (opt.recheck_views) scan_config.coverage.view_log = kRecheckViews;

@@ -56,6 +56,7 @@ struct ScanMissionOptions {
   // Eq. 12's m for the global planner (GlobalPlannerConfig::matched_groups); unset: its default.
   std::optional<int> matched_groups;
   std::optional<double> match_radius_m;  // GlobalPlannerConfig::match_radius; unset: its default
+  std::optional<double> normal_radius_m;  // GlobalPlannerConfig::target_normal_radius; unset: its default
   // The closed loop's defaults from here to min_new_targets, with mission::MissionConfig's windowed
   // completion at 0.97, were adopted together after the support trial (issue 8, session 39;
   // tests/bench/missions/results/trial-support/): ours 412.6 s / 97.4 % on the fire station

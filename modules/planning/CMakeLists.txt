@@ -10,6 +10,7 @@ flyco_library(planning_global
     global/src/inside_tests.cpp
     global/src/camera_model.cpp
     global/src/viewpoint_generation.cpp
+    global/src/smoothed_normals.cpp
     global/src/viewpoint_selection.cpp
     global/src/route_planning.cpp
     global/src/route_roadmap.cpp

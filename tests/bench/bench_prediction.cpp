@@ -9,7 +9,7 @@
 //   ./build/host-release/tests/bench/bench_prediction --replay DIR [--lidar-mount upright|inverted] [--depth-consensus] [--no-mask-rise]
 //                                                   [--rise-persistence N] [--closure-hold N] [--depth-per-width W]
 //                                                   [--carving-rounds N] [--min-opening M] [--dump DIR]
-//                                                   [--truth MESH --truth-at X,Y,Z]
+//                                                   [--truth MESH --truth-at X,Y,Z [--normal-radius M]]
 //
 // --replay DIR: instead, the requests a flight recorded (flyco-sim --record-requests DIR), in
 // order, through one predictor as the ground station answered them, one line of
@@ -29,7 +29,8 @@
 // --truth MESH --truth-at X,Y,Z (with --replay): each planner mesh against the target's true
 // outer surface (tests/data/closed/, placed where the scene puts the target): its area, the
 // share within 0.5 m of the truth and how far its normals turn there (planner_mesh_fidelity.hpp),
-// then the medians over the flight.
+// then the medians over the flight. --normal-radius: the targets' normals smoothed as the
+// global planner's target_normal_radius does.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -104,7 +105,7 @@ void write_obj(const std::string& path, const prediction::PredictedSurface& surf
 
 // --replay: see the header.
 int replay(const std::string& dir, prediction::GeometricPredictorConfig config, const char* dump,
-           const test::TrueOuterSurface* truth) {
+           const test::TrueOuterSurface* truth, float normal_radius) {
   std::map<std::uint64_t, std::filesystem::path> files;
   std::error_code listed;
   for (const auto& entry : std::filesystem::directory_iterator(dir, listed)) {
@@ -141,7 +142,7 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config, 
     if (dump != nullptr || truth != nullptr) prediction::denormalise(request.normalisation, out);
     if (dump != nullptr) write_obj(std::string(dump) + "/prediction-" + std::to_string(id) + ".obj", out);
     if (truth != nullptr && !out.triangles.empty()) {
-      const test::MeshFidelity f = truth->compare(planning::SurfaceMesh{out.vertices, out.triangles});
+      const test::MeshFidelity f = truth->compare(planning::SurfaceMesh{out.vertices, out.triangles}, normal_radius);
       std::printf("%-7llu planner mesh %.0f m2, %.0f %% within %.1f m of the truth; normals off there by %.0f / %.0f deg (p50 / p90), %.0f %% by more than 30\n",
                   static_cast<unsigned long long>(id), f.area_m2, 100 * f.near_share, double(test::TrueOuterSurface::kNearM),
                   f.normal_error_p50_deg, f.normal_error_p90_deg, 100 * f.normal_over_30_share);
@@ -186,6 +187,7 @@ int main(int argc, char** argv) {
   const char* mount = "inverted";
   const char* truth_mesh = nullptr;
   const char* truth_at = "0,0,0";
+  float normal_radius = 0;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--trials") == 0 && i + 1 < argc) trials = std::atoi(argv[++i]);
     else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
@@ -202,6 +204,7 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--lidar-mount") == 0 && i + 1 < argc) mount = argv[++i];
     else if (std::strcmp(argv[i], "--truth") == 0 && i + 1 < argc) truth_mesh = argv[++i];
     else if (std::strcmp(argv[i], "--truth-at") == 0 && i + 1 < argc) truth_at = argv[++i];
+    else if (std::strcmp(argv[i], "--normal-radius") == 0 && i + 1 < argc) normal_radius = float(std::atof(argv[++i]));
   }
   if (replay_dir != nullptr) {
     hal::LidarMount m{};
@@ -235,7 +238,7 @@ int main(int argc, char** argv) {
       }
       truth = std::make_unique<test::TrueOuterSurface>(mesh);
     }
-    return replay(replay_dir, config, dump, truth.get());
+    return replay(replay_dir, config, dump, truth.get(), normal_radius);
   }
   const std::string data = std::string(FLYCO_SOURCE_DIR) + "/../shared/data/structures/";
   std::printf("%-16s | %-15s | %-15s | %-15s | %-8s | %-9s %-9s %-9s %-9s\n", "structure", "ours CD / F", "observed CD / F",

@@ -5,12 +5,14 @@
 // its facet normals there turn from the true surface's (area-weighted). The planner decides
 // from the normals where a patch can be seen from (70 degrees incidence, paper, "Comparisons
 // with State-of-the-Art Methods"), so a patch in the right place with a normal 45 degrees off
-// asks for a viewpoint the real surface does not need. For bench_prediction --replay --truth.
+// asks for a viewpoint the real surface does not need. The prediction is sampled as the planner
+// samples its targets. For bench_prediction --replay --truth.
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "flyco/planning/point_kd_tree.hpp"
+#include "flyco/planning/smoothed_normals.hpp"
 #include "flyco/planning/surface_mesh.hpp"
 #include "flyco/planning/viewpoint_generation.hpp"
 
@@ -28,14 +30,16 @@ class TrueOuterSurface {
  public:
   static constexpr float kNearM = 0.5F;
   static constexpr float kTruthSpacingM = 0.05F;  // the evaluation's grid
-  static constexpr float kPredictedSpacingM = 0.25F;
+  static constexpr float kPredictedSpacingM = 0.7F;  // the global planner's targets (0.14 x 5 m)
 
   explicit TrueOuterSurface(const planning::SurfaceMesh& truth) : samples_(planning::sample_surface(truth, kTruthSpacingM)) {
     tree_.build(samples_.points);
   }
 
-  MeshFidelity compare(const planning::SurfaceMesh& predicted) const {
-    const planning::CoverageTargets patches = planning::sample_surface(predicted, kPredictedSpacingM);
+  // normal_radius: the planner's target_normal_radius (0: facet normals).
+  MeshFidelity compare(const planning::SurfaceMesh& predicted, float normal_radius = 0) const {
+    planning::CoverageTargets patches = planning::sample_surface(predicted, kPredictedSpacingM);
+    planning::smooth_target_normals(patches, normal_radius);
     struct Near {
       double degrees, area;
     };

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "flyco/planning/smoothed_normals.hpp"
 #include "flyco/platform/clock.hpp"
 
 namespace flyco::planning {
@@ -44,7 +45,8 @@ platform::Status GlobalPlanner::plan(const PlannerInput& input, GlobalPlan& out)
   const std::vector<Eigen::Vector3f> normals = vertex_normals(mesh);
   TriangleBvh bvh;
   bvh.build(mesh);
-  const CoverageTargets targets = sample_surface(mesh, config_.effective_target_spacing());
+  CoverageTargets targets = sample_surface(mesh, config_.effective_target_spacing());
+  smooth_target_normals(targets, config_.target_normal_radius);
   const float mean_edge = mean_edge_length(mesh);
   out.stats.prepare_ms = elapsed_ms(t0);
 

@@ -33,6 +33,10 @@ struct GlobalPlannerConfig {
   float effective_target_spacing() const {
     return target_spacing > 0 ? target_spacing : 0.14F * viewpoints.viewing_distance;
   }
+  // m: each target's normal is averaged over the targets within this (smoothed_normals.hpp),
+  // so that a staircase facet of the voxel-built prediction is judged by its wall's normal.
+  // 0: the facet normals. A variant for now (flyco-sim --normal-radius).
+  float target_normal_radius = 0.0F;
   bool consistency = true;         // Algorithm 2's reuse, seeding and matching
   std::size_t matched_groups = 2;  // m (paper, Implementation Details)
   // m: a group of the last sequence is matched (Eq. 12) only to a current group within this
