@@ -122,7 +122,7 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config, 
               "map_free", "silhouet", "depth", "solid", "opening", "op_held", "seen_mt", "points", "triangles");
   std::size_t replayed = 0, swings = 0, failed = 0;
   double previous_solid = 0;
-  std::vector<double> areas, near_shares, normal_p50s, normal_p90s, over_30s;
+  std::vector<test::MeshFidelity> fidelity;  // --truth: one per prediction
   prediction::GeometricPredictor predictor(config);
   for (const auto& [id, path] : files) {
     std::ifstream in(path, std::ios::binary);
@@ -146,11 +146,7 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config, 
       std::printf("%-7llu planner mesh %.0f m2, %.0f %% within %.1f m of the truth; normals off there by %.0f / %.0f deg (p50 / p90), %.0f %% by more than 30\n",
                   static_cast<unsigned long long>(id), f.area_m2, 100 * f.near_share, double(test::TrueOuterSurface::kNearM),
                   f.normal_error_p50_deg, f.normal_error_p90_deg, 100 * f.normal_over_30_share);
-      areas.push_back(f.area_m2);
-      near_shares.push_back(f.near_share);
-      normal_p50s.push_back(f.normal_error_p50_deg);
-      normal_p90s.push_back(f.normal_error_p90_deg);
-      over_30s.push_back(f.normal_over_30_share);
+      fidelity.push_back(f);
     }
     const prediction::GeometricPredictionStats& st = predictor.last_stats();
     const std::string cells = std::to_string(st.cells[0]) + "x" + std::to_string(st.cells[1]) + "x" + std::to_string(st.cells[2]);
@@ -163,10 +159,17 @@ int replay(const std::string& dir, prediction::GeometricPredictorConfig config, 
   }
   std::printf("replayed %zu requests (%zu failed); the solid changed by more than 10 %% from one to the next %zu times\n", replayed,
               failed, swings);
-  if (!areas.empty())
+  const auto median_of = [&](double test::MeshFidelity::*field) {
+    std::vector<double> values;
+    for (const test::MeshFidelity& f : fidelity) values.push_back(f.*field);
+    return median(values);
+  };
+  if (!fidelity.empty())
     std::printf("planner mesh against the truth, medians over %zu predictions: %.0f m2, %.0f %% near, normals off by %.0f / %.0f deg (p50 / p90), "
                 "%.0f %% by more than 30\n",
-                areas.size(), median(areas), 100 * median(near_shares), median(normal_p50s), median(normal_p90s), 100 * median(over_30s));
+                fidelity.size(), median_of(&test::MeshFidelity::area_m2), 100 * median_of(&test::MeshFidelity::near_share),
+                median_of(&test::MeshFidelity::normal_error_p50_deg), median_of(&test::MeshFidelity::normal_error_p90_deg),
+                100 * median_of(&test::MeshFidelity::normal_over_30_share));
   return failed == 0 ? 0 : 1;
 }
 

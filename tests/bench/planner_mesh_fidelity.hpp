@@ -45,7 +45,7 @@ class TrueOuterSurface {
     };
     std::vector<Near> near;
     MeshFidelity f;
-    double near_area = 0;
+    double near_area = 0, over_30_area = 0;
     for (std::size_t i = 0; i < patches.points.size(); ++i) {
       const double area = patches.areas[i];
       f.area_m2 += area;
@@ -53,27 +53,24 @@ class TrueOuterSurface {
       if ((samples_.points[j] - patches.points[i]).norm() > kNearM) continue;
       // The outer mesh is closed and oriented outwards, and so is the prediction: the sign counts.
       const double c = std::clamp(double(patches.normals[i].dot(samples_.normals[j])), -1.0, 1.0);
-      near.push_back({std::acos(c) * 180.0 / M_PI, area});
+      const double degrees = std::acos(c) * 180.0 / M_PI;
+      near.push_back({degrees, area});
       near_area += area;
+      over_30_area += degrees > 30 ? area : 0;
     }
     if (f.area_m2 > 0) f.near_share = near_area / f.area_m2;
     if (near.empty()) return f;
+    f.normal_over_30_share = over_30_area / near_area;
     std::sort(near.begin(), near.end(), [](const Near& a, const Near& b) { return a.degrees < b.degrees; });
-    double below = 0;
-    bool have_p50 = false;
-    for (const Near& n : near) {
-      below += n.area;
-      if (!have_p50 && below >= 0.5 * near_area) {
-        f.normal_error_p50_deg = n.degrees;
-        have_p50 = true;
-      }
-      if (below >= 0.9 * near_area) {
-        f.normal_error_p90_deg = n.degrees;
-        break;
-      }
-    }
-    for (const Near& n : near)
-      if (n.degrees > 30) f.normal_over_30_share += n.area / near_area;
+    // The error below which `share` of the near area lies.
+    const auto area_quantile = [&](double share) {
+      double below = 0;
+      for (const Near& n : near)
+        if ((below += n.area) >= share * near_area) return n.degrees;
+      return near.back().degrees;
+    };
+    f.normal_error_p50_deg = area_quantile(0.5);
+    f.normal_error_p90_deg = area_quantile(0.9);
     return f;
   }
 
