@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// Seeds for fuzz_prediction: a request and a response made by the project's encoders, each
-// once whole (selector byte 0) and once as its decompressed body (selector 1 or 2), written to
-// <dir>/prediction/.
+// Seeds for fuzz_prediction: two requests (one bare, one with a silhouette and a free-space
+// grid) and a response made by the project's encoders, each once whole (selector byte 0) and
+// once as its decompressed body (selector 1 or 2), written to <dir>/prediction/.
 #include <zstd.h>
 
 #include <cstdio>
@@ -54,6 +54,17 @@ int main(int argc, char** argv) {
   if (!encode_request(req, bytes).is_ok()) return 1;
   write(dir / "request", 0, bytes);
   write(dir / "request_body", 1, body_of(bytes));
+  // The same with the optional parts filled, so that mutations reach their decoders: one
+  // silhouette view and a small grid of the space the map saw empty.
+  PredictionRequest full = req;
+  full.silhouettes.push_back({req.camera, cv::Mat1b(12, 16, 255)});
+  full.free_space.origin = {-0.5F, -0.5F, -0.5F};
+  full.free_space.cell = 0.25F;
+  full.free_space.nx = 4, full.free_space.ny = 3, full.free_space.nz = 2;
+  full.free_space.free = {1, 0, 0, 1, 1, 1, 0, 0, 1, 0, 1, 0, 0, 0, 1, 1, 1, 1, 0, 1, 0, 0, 1, 1};
+  if (!encode_request(full, bytes).is_ok()) return 1;
+  write(dir / "request_full", 0, bytes);
+  write(dir / "request_full_body", 1, body_of(bytes));
 
   PredictionResponse res;
   res.request_id = 3;

@@ -221,6 +221,88 @@ TEST(GeometricPredictor, ByConsensusTheWidestViewKeepsHiddenDepthThatANarrowOneW
   EXPECT_GT(consensus_report.volume, 0.8 * 20 * 6 * 10);
 }
 
+// A house 12 x 8 m with 4 m walls under a gable roof whose ridge runs along x at 7 m, every
+// face sampled (0.25 m), normalised as the request builder does. No observer and no view: only
+// the map's free space can carve the footprint's prism down to the roof.
+struct GableHouse {
+  PredictionRequest request;
+  static float roof_z(float y) { return 7.0F - 0.75F * std::abs(y); }  // 3 m over 4 m
+  static float top_z(float y) { return std::abs(y) <= 4.0F ? roof_z(y) : 4.0F; }
+};
+
+GableHouse gable_house() {
+  std::vector<Eigen::Vector3f> world;
+  const float step = 0.25F;
+  for (float x = -6; x <= 6.001F; x += step)
+    for (float z = 0; z <= 4.001F; z += step) world.emplace_back(x, -4.0F, z), world.emplace_back(x, 4.0F, z);
+  for (float y = -4; y <= 4.001F; y += step)
+    for (float z = 0; z <= GableHouse::roof_z(y) + 0.001F; z += step) world.emplace_back(-6.0F, y, z), world.emplace_back(6.0F, y, z);
+  for (float x = -6; x <= 6.001F; x += step)
+    for (float y = -4; y <= 4.001F; y += step) world.emplace_back(x, y, GableHouse::roof_z(y));
+  GableHouse h;
+  PredictionRequest& r = h.request;
+  r.normalisation = {Eigen::Vector3d(0, 0, 3.5), 9.0};
+  for (const auto& p : world) r.points.push_back(r.normalisation.to_local(p.cast<double>()));
+  r.ground_z = float(r.normalisation.to_local(Eigen::Vector3d::Zero()).z());
+  return h;
+}
+
+// The map's grid of what it saw empty: 0.5 m cells wholly above the roof (and its eaves) or
+// beyond the walls, over the house and 2 m round it, in the request's normalised frame.
+FreeSpaceGrid free_around(const GableHouse& h) {
+  const Normalisation& n = h.request.normalisation;
+  const float cell = 0.5F;
+  const Eigen::Vector3f lo(-8, -6, 0), hi(8, 6, 10);
+  FreeSpaceGrid f;
+  f.origin = n.to_local(lo.cast<double>());
+  f.cell = float(cell / n.scale);
+  f.nx = int((hi.x() - lo.x()) / cell), f.ny = int((hi.y() - lo.y()) / cell), f.nz = int((hi.z() - lo.z()) / cell);
+  f.free.assign(std::size_t(f.nx) * f.ny * f.nz, 0);
+  for (int k = 0; k < f.nz; ++k)
+    for (int j = 0; j < f.ny; ++j)
+      for (int i = 0; i < f.nx; ++i) {
+        const Eigen::Vector3f c0 = lo + cell * Eigen::Vector3f(float(i), float(j), float(k)), c1 = c0 + Eigen::Vector3f::Constant(cell);
+        const bool beside = c1.x() < -6 || c0.x() > 6 || c1.y() < -4 || c0.y() > 4;
+        const bool above = c0.z() > std::max(GableHouse::top_z(c0.y()), GableHouse::top_z(c1.y()));
+        f.free[(std::size_t(k) * f.ny + j) * f.nx + i] = (beside || above) ? 1 : 0;
+      }
+  return f;
+}
+
+// Predicted points (world) more than `margin` above the roof, over the house's footprint.
+std::size_t points_above_the_roof(const PredictionRequest& r, const PredictedSurface& out, float margin) {
+  std::size_t n = 0;
+  for (const auto& p : out.points) {
+    const Eigen::Vector3f w = r.normalisation.to_world(p).cast<float>();
+    if (std::abs(w.x()) < 5.5F && std::abs(w.y()) < 3.5F && w.z() > GableHouse::roof_z(w.y()) + margin) ++n;
+  }
+  return n;
+}
+
+// The house row's tail (issue 8, session 42): the footprint's prism stood 1-3 m over the eaves of
+// a gable roof, where no camera view could see the surface the planner kept sending it to.
+TEST(GeometricPredictor, SpaceTheMapSawEmptyCarvesThePrismDownToAGableRoof) {
+  const GableHouse house = gable_house();
+  GeometricPredictor without_map;
+  PredictedSurface plain;
+  ASSERT_TRUE(without_map.predict(house.request, plain).is_ok());
+  EXPECT_GT(points_above_the_roof(house.request, plain, 1.0F), 100U) << "no evidence: the prism over the eaves stays";
+
+  PredictionRequest r = house.request;
+  r.free_space = free_around(house);
+  GeometricPredictor with_map;
+  PredictedSurface carved;
+  const auto s = with_map.predict(r, carved);
+  ASSERT_TRUE(s.is_ok()) << s.message();
+  EXPECT_GT(with_map.last_stats().map_free_carved, 0U);
+  EXPECT_EQ(points_above_the_roof(r, carved, 1.0F), 0U) << "the space seen empty holds no predicted surface";
+  for (std::size_t i = 0; i < r.points.size(); ++i) ASSERT_EQ(carved.points[i], r.points[i]) << "observed points stay";
+  planning::SurfaceMesh world = as_planner_mesh(carved.vertices, carved.triangles);
+  for (auto& v : world.vertices) v = r.normalisation.to_world(v).cast<float>();
+  const auto check = planning::check_mesh(world);
+  EXPECT_TRUE(check.is_ok()) << check.message();
+}
+
 TEST(GeometricPredictor, RefusesARequestWithTooFewPoints) {
   PredictionRequest r;
   r.points.assign(5, Eigen::Vector3f::Zero());

@@ -135,6 +135,47 @@ TEST(RequestBuilder, SilhouettesComeFromViewsSpreadApartBeforeTheirNeighbours) {
   EXPECT_NEAR(sides[1], 0.5, 1e-6) << "then the neighbour farthest from the image's view";
 }
 
+// The map's free space rides with the request as a grid round the target: a cell is free only
+// where the map saw its centre and its inner points empty, so a cell the cube's top cuts is not.
+TEST(RequestBuilder, TheFreeSpaceGridMarksOnlyCellsTheMapSawEmpty) {
+  const auto points = cube_points(3000);
+  std::vector<perception::SegmentedFrame> frames = {frame_with_mask({215, 75, 210, 210}, 1)};
+  const double roof = 10.0;  // the cube's top: the map saw everything above it empty
+  RequestInputs in{points, frames, {}, 0.0, nullptr, [roof](const Eigen::Vector3d& p) { return p.z() > roof; }, 1, 0};
+  RequestBuilder builder;
+  PredictionRequest req;
+  ASSERT_TRUE(builder.build(in, req).is_ok());
+  const FreeSpaceGrid& f = req.free_space;
+  ASSERT_FALSE(f.empty());
+  ASSERT_EQ(f.free.size(), std::size_t(f.nx) * f.ny * f.nz);
+  EXPECT_LE(std::max({f.nx, f.ny, f.nz}), RequestLimits::kMaxFreeCells);
+  // It reaches past the cube (10 m, +-5 m about (20, 0, 5)) on every side.
+  const Eigen::Vector3d lo = req.normalisation.to_world(f.origin);
+  const Eigen::Vector3d hi = req.normalisation.to_world(Eigen::Vector3f(f.origin + f.cell * Eigen::Vector3f(float(f.nx), float(f.ny), float(f.nz))));
+  EXPECT_LT(lo.x(), 15.0);
+  EXPECT_GT(hi.x(), 25.0);
+  EXPECT_GT(hi.z(), roof);
+  const double cell_m = f.cell * req.normalisation.scale;
+  std::size_t free = 0, straddling_free = 0;
+  for (int k = 0; k < f.nz; ++k) {
+    const double bottom = lo.z() + k * cell_m, centre = bottom + 0.5 * cell_m;
+    for (int j = 0; j < f.ny; ++j)
+      for (int i = 0; i < f.nx; ++i) {
+        const bool marked = f.free[(std::size_t(k) * f.ny + j) * f.nx + i] != 0;
+        free += marked ? 1 : 0;
+        if (bottom > roof + 1e-6) EXPECT_TRUE(marked) << "cell " << i << "," << j << "," << k << " lies wholly above the top";
+        if (centre - 0.25 * cell_m <= roof - 1e-6 && marked) ++straddling_free;
+      }
+  }
+  EXPECT_GT(free, 0U);
+  EXPECT_EQ(straddling_free, 0U) << "a cell whose inner points reach below the top is not free";
+  // Without the map's answer, no grid.
+  in.is_free = nullptr;
+  PredictionRequest bare;
+  ASSERT_TRUE(builder.build(in, bare).is_ok());
+  EXPECT_TRUE(bare.free_space.empty());
+}
+
 TEST(RequestBuilder, WithoutAFrameOnTheTargetTheRequestGoesWithoutAnImage) {
   const auto points = cube_points(3000);
   std::vector<perception::SegmentedFrame> frames = {frame_with_mask({0, 0, 40, 40}, 1)};

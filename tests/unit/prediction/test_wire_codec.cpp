@@ -161,6 +161,56 @@ TEST(WireCodec, OversizedMessagesAndCountsAreRefused) {
   EXPECT_FALSE(encode_request(nan, bytes).is_ok());
 }
 
+// The map's free space as the request builder grids it: 64 x 48 x 40 cells round a building,
+// free outside the building's block.
+FreeSpaceGrid free_round_a_block() {
+  FreeSpaceGrid f;
+  f.origin = Eigen::Vector3f(-0.9F, -0.7F, -0.6F);
+  f.cell = 1.8F / 64.0F;
+  f.nx = 64, f.ny = 48, f.nz = 40;
+  f.free.resize(std::size_t(f.nx) * f.ny * f.nz);
+  std::size_t idx = 0;
+  for (int k = 0; k < f.nz; ++k)
+    for (int j = 0; j < f.ny; ++j)
+      for (int i = 0; i < f.nx; ++i, ++idx) f.free[idx] = (i < 12 || i > 50 || j < 9 || j > 38 || k > 30) ? 1 : 0;
+  return f;
+}
+
+TEST(WireCodec, TheFreeSpaceGridRoundTripsBitForBitWithinTheSizeGoal) {
+  PredictionRequest in = sample_request();
+  in.free_space = free_round_a_block();
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(encode_request(in, bytes).is_ok());
+  EXPECT_LE(bytes.size(), 40U * 1024U) << bytes.size() << " bytes";
+  PredictionRequest out;
+  const auto s = decode_request(bytes, out);
+  ASSERT_TRUE(s.is_ok()) << s.message();
+  EXPECT_EQ(out.free_space.nx, 64);
+  EXPECT_EQ(out.free_space.ny, 48);
+  EXPECT_EQ(out.free_space.nz, 40);
+  EXPECT_EQ(out.free_space.origin, in.free_space.origin);
+  EXPECT_EQ(out.free_space.cell, in.free_space.cell);
+  EXPECT_EQ(out.free_space.free, in.free_space.free);
+}
+
+TEST(WireCodec, AFreeSpaceGridThatDoesNotMatchItsCellsIsRefused) {
+  std::vector<std::uint8_t> bytes;
+  PredictionRequest short_cells = sample_request();
+  short_cells.free_space = free_round_a_block();
+  short_cells.free_space.free.pop_back();
+  EXPECT_NE(encode_request(short_cells, bytes).message().find("free-space grid"), std::string::npos);
+  EXPECT_TRUE(bytes.empty());
+  PredictionRequest too_wide = sample_request();
+  too_wide.free_space = free_round_a_block();
+  too_wide.free_space.nx = RequestLimits::kMaxFreeCells + 1;
+  too_wide.free_space.free.resize(std::size_t(too_wide.free_space.nx) * 48 * 40);
+  EXPECT_NE(encode_request(too_wide, bytes).message().find("free-space grid"), std::string::npos);
+  PredictionRequest nan_origin = sample_request();
+  nan_origin.free_space = free_round_a_block();
+  nan_origin.free_space.origin.x() = std::nanf("");
+  EXPECT_NE(encode_request(nan_origin, bytes).message().find("free-space grid"), std::string::npos);
+}
+
 TEST(WireCodec, JpegFrameSizeIsReadFromTheHeaderAlone) {
   std::vector<std::uint8_t> jpeg;
   ASSERT_TRUE(cv::imencode(".jpg", cv::Mat3b(120, 200, cv::Vec3b(10, 20, 30)), jpeg));
