@@ -28,16 +28,23 @@ void MissionRunner::publish_hold(const hal::FcTelemetry& t) {
 }
 
 // Up to the return height where it is (higher over a taller structure), then across to above
-// the take-off point.
+// the take-off point. Under part of the structure (a tank on legs), level out from under it
+// toward home first, and climb there.
 void MissionRunner::publish_home(const hal::FcTelemetry& t) {
   const auto predicted = scan_.prediction();
-  const double over = predicted != nullptr ? return_height(return_height_, predicted->surface.points, kReturnClearance) : return_height_;
+  const std::span<const Eigen::Vector3f> structure =
+      predicted != nullptr ? std::span<const Eigen::Vector3f>(predicted->surface.points) : std::span<const Eigen::Vector3f>();
+  const double over = return_height(return_height_, structure, kReturnClearance);
   const float z = float(std::max(t.position.z, over));
   const float heading = float(std::atan2(-t.position.y, -t.position.x));
-  route_.count = 2;
+  const Eigen::Vector3d drone(t.position.x, t.position.y, t.position.z);
+  const Eigen::Vector3d climb_at = way_out_from_under(drone, Eigen::Vector2d::Zero(), structure, kOverheadRadius, kReturnClearance).value_or(drone);
+  route_.count = 0;
   route_.truncated = false;
-  route_.points[0] = {float(t.position.x), float(t.position.y), z, 0.0F, heading, -1};
-  route_.points[1] = {0.0F, 0.0F, z, 0.0F, heading, -1};
+  if ((climb_at - drone).head<2>().norm() > 0.1)
+    route_.points[route_.count++] = {float(climb_at.x()), float(climb_at.y()), float(t.position.z), 0.0F, heading, -1};
+  route_.points[route_.count++] = {float(climb_at.x()), float(climb_at.y()), z, 0.0F, heading, -1};
+  route_.points[route_.count++] = {0.0F, 0.0F, z, 0.0F, heading, -1};
   publish(route_);
 }
 

@@ -63,6 +63,11 @@ class MissionRunner {
   // m around the aircraft (horizontally) that must be free of the structure for a landing
   // where it is: its 0.55 m radius plus a metre for the descent's drift.
   static constexpr double kLandingClearance = 1.5;
+  // m (horizontally) within which a part of the structure above the aircraft hangs over it, so
+  // that the way home flies level out from under it before it climbs (way_out_from_under): just
+  // over the local planner's 0.85 m clearance, so that a wall the drone keeps that clearance
+  // from does not count, and under the 0.5 m spacing of the prediction's points twice over.
+  static constexpr double kOverheadRadius = 1.0;
   platform::LatestValue<planning::GlobalPath> routes_;
   planning::GlobalPath route_, planned_;
   std::function<std::uint64_t()> lidar_packets_, camera_frames_;
