@@ -38,7 +38,7 @@ const char* kUsage =
     "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--box X0,Y0,X1,Y1]\n"
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
-    "                 [--observed-reach N] [--map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M] [--normal-radius M]\n"
+    "                 [--observed-reach N] [--no-map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M] [--normal-radius M]\n"
     "                 [--min-opening M] [--min-new-targets N] [--no-reachable-viewpoints] [--no-recheck-views] [--mark-support M | --recheck-support M]\n"
     "                 [--no-imaged-guess-observed] [--support-cell M] [--completion-reach] [--no-delivered-views] [--record-requests DIR] [--record-route-targets]\n"
     "                 [--coverage-threshold F] [--completion-window S]\n"
@@ -58,7 +58,7 @@ const char* kUsage =
     "  --lidar-mount M       the Mid-360 upright on top (blind below -7 degrees) or inverted under the body (blind above +7); default: the scene's\n"
     "  --new-surface-hold N[:M] surface is planned for once N successive predictions have it within M m (default 1: every prediction whole; M default 1)\n"
     "  --observed-reach N      the planner counts a target observed with a camera mark within N cells (0.35 m) of it (default 1)\n"
-    "  --map-free-space      variant: prediction requests carry the space around the target the map has seen empty\n"
+    "  --no-map-free-space   prediction requests do not carry the space around the target the map has seen empty (default: they do)\n"
     "  --depth-consensus     variant: the predictors carve hidden depth only where no view keeps it\n"
     "  --rise-persistence N  the prior rises above the observed top only as far as the masks of N successive requests all show (default 3)\n"
     "  --min-opening M       the planner's mesh is closed over openings narrower than M m, so no route goes in through them (default 2)\n"
@@ -143,7 +143,9 @@ bool parse(int argc, char** argv, Options& o) {
     } else if (a == "--blind-floor") {
       o.mission.blind_floor = true;
     } else if (a == "--map-free-space") {
-      o.mission.map_free_space = true;
+      o.mission.map_free_space = true;  // the default since session 42; kept so that older trials' arguments still run
+    } else if (a == "--no-map-free-space") {
+      o.mission.map_free_space = false;
     } else if (a == "--depth-consensus") {
       o.mission.depth_consensus = true;
     } else if (a == "--no-reachable-viewpoints") {

@@ -131,9 +131,8 @@ struct ScanLoopConfig {
   bool release_passed_lead = false;
   // true: the space around the target the LiDAR has seen empty goes with each prediction
   // request (mapping::SeenFreeGrid), and the predictor carves it. false: requests carry none,
-  // and the grid is not allocated. Off: on the fire station it was not faster (flyco-sim
-  // --map-free-space; issue 8's note, session 31).
-  bool map_free_space = false;
+  // and the grid is not allocated. On: see ScanMissionOptions::map_free_space.
+  bool map_free_space = true;
   mapping::SeenFreeGridConfig seen_free;
   double map_resolution = mapping::OccupancyMapConfig{}.resolution;  // m, the mapping stage's
   float seen_free_margin = 6.0F;  // m around the target's voxels (the request's box reaches ~0.3 of its radius past them)

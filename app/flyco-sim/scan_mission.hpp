@@ -42,12 +42,19 @@ struct ScanMissionOptions {
   // Variant: cells either side within which what the camera saw counts as observed for the
   // planner (planning::CameraCoverageConfig::planner_reach); 1 is what the benchmark flies.
   int observed_reach_cells = 1;
-  // Variants of the prediction, off in the benchmark: on the fire station's ours row neither was
-  // faster than without (issue 8's note, session 31). map_free_space (5 seeds): the requests
-  // carry the space around the target the map has seen empty (ScanLoopConfig::map_free_space);
-  // depth_consensus (seeds 1-2, both slower): both predictors carve hidden depth only where no
-  // view keeps it (prediction::GeometricPredictorConfig::depth_by_consensus).
-  bool map_free_space = false;
+  // The requests carry the space around the target the map has seen empty, and the predictor
+  // carves it (ScanLoopConfig::map_free_space). On by default since session 42: without it the
+  // footprint's prism stood 1-3 m over a gable roof's eaves, where the LiDAR (blind below -7
+  // degrees) and the request's few views never carved it, and the house row's ours spent its
+  // last 100-190 s sending the camera at that air. Over 5 seeds (results/trial-map-free-space)
+  // the house row took 319.3 s against 395.1 s, the shed 116.9 s against 120.8 s, the fire
+  // station was level (412.7 s against 412.6 s); on the water tower the drone now scans between
+  // the legs, and the way home from under the tank needed its own fix (way_out_from_under).
+  // flyco-sim --no-map-free-space turns it off.
+  bool map_free_space = true;
+  // Variant, off in the benchmark: both predictors carve hidden depth only where no view keeps
+  // it (prediction::GeometricPredictorConfig::depth_by_consensus); on the fire station (seeds
+  // 1-2) both were slower (issue 8's note, session 31).
   bool depth_consensus = false;
   // Consecutive requests whose frames' masks must all show the prior's rise above the observed
   // top before both predictors take it (GeometricPredictorConfig::rise_persistence); unset:
