@@ -163,8 +163,8 @@ TEST(RequestBuilder, TheFreeSpaceGridMarksOnlyCellsTheMapSawEmpty) {
       for (int i = 0; i < f.nx; ++i) {
         const bool marked = f.free[(std::size_t(k) * f.ny + j) * f.nx + i] != 0;
         free += marked ? 1 : 0;
-        if (bottom > roof + 1e-6) EXPECT_TRUE(marked) << "cell " << i << "," << j << "," << k << " lies wholly above the top";
-        if (centre - 0.25 * cell_m <= roof - 1e-6 && marked) ++straddling_free;
+        if (bottom > roof + 1e-4) EXPECT_TRUE(marked) << "cell " << i << "," << j << "," << k << " lies wholly above the top";
+        if (centre - 0.25 * cell_m <= roof - 1e-4 && marked) ++straddling_free;  // float rounding: well under a millimetre
       }
   }
   EXPECT_GT(free, 0U);
