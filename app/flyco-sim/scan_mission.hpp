@@ -44,9 +44,10 @@ struct ScanMissionOptions {
   int observed_reach_cells = 1;
   // The requests carry the space around the target the map has seen empty, and the predictor
   // carves it (ScanLoopConfig::map_free_space). On by default since session 42: without it the
-  // footprint's prism stood 1-3 m over a gable roof's eaves, where the LiDAR (blind below -7
-  // degrees) and the request's few views never carved it, and the house row's ours spent its
-  // last 100-190 s sending the camera at that air. Over 5 seeds (results/trial-map-free-space)
+  // footprint's prism stood 1-3 m over a gable roof's eaves, which the predictor's own carving
+  // (rays from at most 32 sampled LiDAR positions to the request's points, eight views'
+  // silhouettes, a few rounds of visibility carving) left standing, and the house row's ours
+  // spent its last 100-190 s sending the camera at that air. Over 5 seeds (results/trial-map-free-space)
   // the house row took 319.3 s against 395.1 s, the shed 116.9 s against 120.8 s, the fire
   // station was level (412.7 s against 412.6 s); on the water tower the drone now scans between
   // the legs, and the way home from under the tank needed its own fix (way_out_from_under).
