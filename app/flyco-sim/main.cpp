@@ -38,7 +38,7 @@ const char* kUsage =
     "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--box X0,Y0,X1,Y1]\n"
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
-    "                 [--observed-reach N] [--no-map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M] [--normal-radius M]\n"
+    "                 [--observed-reach N] [--planner-views N] [--no-map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M] [--normal-radius M]\n"
     "                 [--min-opening M] [--min-new-targets N] [--no-reachable-viewpoints] [--no-recheck-views] [--mark-support M | --recheck-support M]\n"
     "                 [--no-imaged-guess-observed] [--support-cell M] [--completion-reach] [--no-delivered-views] [--record-requests DIR] [--record-route-targets]\n"
     "                 [--coverage-threshold F] [--completion-window S]\n"
@@ -58,6 +58,7 @@ const char* kUsage =
     "  --lidar-mount M       the Mid-360 upright on top (blind below -7 degrees) or inverted under the body (blind above +7); default: the scene's\n"
     "  --new-surface-hold N[:M] surface is planned for once N successive predictions have it within M m (default 1: every prediction whole; M default 1)\n"
     "  --observed-reach N      the planner counts a target observed with a camera mark within N cells (0.35 m) of it (default 1)\n"
+    "  --planner-views N       the planner plans for a target until N views saw it (default 1; completion counts 2)\n"
     "  --no-map-free-space   prediction requests do not carry the space around the target the map has seen empty (default: they do)\n"
     "  --depth-consensus     variant: the predictors carve hidden depth only where no view keeps it\n"
     "  --rise-persistence N  the prior rises above the observed top only as far as the masks of N successive requests all show (default 3)\n"
@@ -116,12 +117,13 @@ bool metres(const std::string& option, const std::string& v, double lo, double h
 
 // The options followed by a value (each is read in parse's value branch).
 bool takes_value(const std::string& option) {
-  static constexpr std::array<const char*, 25> kValued = {
+  static constexpr std::array<const char*, 26> kValued = {
       "--scene",          "--hover",          "--out",          "--max-time",         "--max-scan",
       "--link-outage",    "--seed",           "--true-mesh",    "--box",              "--explore",
       "--lidar-mount",    "--new-surface-hold", "--observed-reach", "--record-requests", "--rise-persistence",
       "--matched-groups", "--match-radius",   "--min-opening",  "--min-new-targets",  "--coverage-threshold",
-      "--completion-window", "--recheck-support", "--mark-support", "--support-cell", "--normal-radius"};
+      "--completion-window", "--recheck-support", "--mark-support", "--support-cell", "--normal-radius",
+      "--planner-views"};
   for (const char* v : kValued)
     if (option == v) return true;
   return false;
@@ -206,6 +208,7 @@ bool parse(int argc, char** argv, Options& o) {
         o.mission.new_surface_tolerance_m = m;
       }
       if (a == "--observed-reach" && !whole_number(a, v, 1, 4, "cells", o.mission.observed_reach_cells)) return false;
+      if (a == "--planner-views" && !whole_number(a, v, 1, 4, "views", o.mission.planner_views)) return false;
       if (a == "--rise-persistence") {
         int n = 0;
         if (!whole_number(a, v, 1, 8, "requests", n)) return false;

@@ -203,6 +203,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   if (opt.normal_radius_m) scan_config.planner.target_normal_radius = float(*opt.normal_radius_m);
   scan_config.planner.viewpoints.min_new_targets = std::size_t(opt.min_new_targets.value_or(kMinNewTargets));
   scan_config.coverage.planner_reach = opt.observed_reach_cells;
+  scan_config.coverage.planner_views = opt.planner_views;
   if (opt.recheck_views) scan_config.coverage.view_log = kRecheckViews;
   if (opt.recheck_support_m) {
     scan_config.support_radius = float(*opt.recheck_support_m);

@@ -42,6 +42,9 @@ struct ScanMissionOptions {
   // Variant: cells either side within which what the camera saw counts as observed for the
   // planner (planning::CameraCoverageConfig::planner_reach); 1 is what the benchmark flies.
   int observed_reach_cells = 1;
+  // Variant: views a target needs before the planner leaves it
+  // (planning::CameraCoverageConfig::planner_views); 1 is what the benchmark flies.
+  int planner_views = 1;
   // The requests carry the space around the target the map has seen empty, and the predictor
   // carves it (ScanLoopConfig::map_free_space). On by default since session 42: without it the
   // footprint's prism stood 1-3 m over a gable roof's eaves, which the predictor's own carving

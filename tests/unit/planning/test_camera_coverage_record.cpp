@@ -197,6 +197,26 @@ TEST(CameraCoverageRecord, CompletionCountsATargetOnlyOnceTwoViewsHaveSeenIt) {
   for (std::size_t i = 0; i < front.points.size(); ++i) EXPECT_EQ(record.views_of(front.points[i], front.normals[i]), 2);
 }
 
+TEST(CameraCoverageRecord, WithTwoPlannerViewsThePlannerKeepsWhatOneViewSawUntilASecondSeesIt) {
+  // The variant --planner-views 2: one image of the face leaves it for the planner to fly to
+  // again; the second makes it observed, for the planner and the completion measure alike.
+  const BoxFront scene;
+  ASSERT_FALSE(scene.front.points.empty());
+  CameraCoverageConfig config;
+  config.planner_views = 2;
+  CameraCoverageRecord record(config);
+  record.add_view(looking_along_x({-7.0, 0.0, 2.0}), scene.front, scene.bvh);
+  for (std::size_t i = 0; i < scene.front.points.size(); ++i) {
+    EXPECT_EQ(record.views_of(scene.front.points[i], scene.front.normals[i]), 1);
+    EXPECT_FALSE(record.observed(scene.front.points[i], scene.front.normals[i])) << "one view of two";
+    EXPECT_TRUE(record.imaged(scene.front.points[i], scene.front.normals[i])) << "imaged counts any view";
+  }
+  record.add_view(looking_along_x({-6.5, 0.2, 2.1}), scene.front, scene.bvh);
+  for (std::size_t i = 0; i < scene.front.points.size(); ++i)
+    EXPECT_TRUE(record.observed(scene.front.points[i], scene.front.normals[i]));
+  EXPECT_DOUBLE_EQ(record.covered_share(scene.front), 1.0);
+}
+
 // A record that keeps `views` views for recheck and counts a target seen by one.
 CameraCoverageConfig one_view_keeping(std::size_t views) {
   CameraCoverageConfig c;

@@ -129,7 +129,8 @@ bool CameraCoverageRecord::any_mark_near(const Eigen::Vector3f& p, const Eigen::
 }
 
 bool CameraCoverageRecord::observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {
-  return any_mark_near(p, normal, [](const Mark& m) { return m.views > 0; });
+  const auto wanted = std::uint32_t(std::max(c_.planner_views, 1));
+  return any_mark_near(p, normal, [wanted](const Mark& m) { return m.views >= wanted; });
 }
 
 bool CameraCoverageRecord::imaged(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {

@@ -58,6 +58,13 @@ struct CameraCoverageConfig {
   // Seeds 2 and 3 with 1 were flown on an AVX2 machine, the rest on AVX-512, where seed 3 with 1
   // gives 557.6 s / 97.7 %: to be flown again on one machine before it is judged.
   int planner_reach = 1;
+  // Views a target needs before the planner stops planning for it (observed()). 1: the planner
+  // leaves what any view saw, and the second view the completion measure asks for comes as the
+  // drone flies past; the fire station's seed 5 with the map's free space ended with 3.4 % of
+  // the true surface in one delivered image only, such as the north wall's bottom metre, which
+  // one image looking down from 3 m took (issue 8, session 43). A variant (flyco-sim
+  // --planner-views): completion_views, so that the planner flies for the second view too.
+  int planner_views = 1;
   // Views kept for recheck, as pose and intrinsics (about 300 bytes each; when full, the oldest
   // make way: their marks stay). 0: none kept, no recheck.
   std::size_t view_log = 0;
@@ -86,9 +93,10 @@ class CameraCoverageRecord final : public ObservedSurface {
   std::size_t recheck(const CoverageTargets& targets, const TriangleBvh& bvh, std::span<const std::uint8_t> eligible = {});
   std::size_t logged_views() const { return log_.size(); }
 
-  // Seen by at least one view that counts (what the planner no longer plans for).
+  // Seen by at least planner_views views that count (what the planner no longer plans for).
   bool observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const override;
-  // Seen by at least one view, eligible or not (at observed()'s reach): without masks, observed().
+  // Seen by at least one view, eligible or not (at observed()'s reach): without masks and with
+  // one planner view, observed().
   bool imaged(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const;
   // The most views any mark next to `p` facing within the incidence of `normal` holds.
   int views_of(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const;
