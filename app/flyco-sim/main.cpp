@@ -38,9 +38,9 @@ const char* kUsage =
     "usage: flyco-sim [--scene FILE] [--out DIR] [--max-time S] [--max-scan S] [--onboard-only] [--link-outage FROM:TO]... [--seed N] [--box X0,Y0,X1,Y1]\n"
     "                 [--true-mesh FILE | --no-consistency | --free-viewpoints | --synchronous | --blind-floor | --two-stage | --explore z1|z2] [--hover S]\n"
     "                 [--lidar-mount upright|inverted] [--new-surface-hold N[:M]]\n"
-    "                 [--observed-reach N] [--planner-views N] [--no-map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M] [--normal-radius M]\n"
+    "                 [--observed-reach N] [--planner-views N] [--own-cell-marks] [--no-map-free-space] [--depth-consensus] [--rise-persistence N] [--matched-groups N] [--match-radius M] [--normal-radius M]\n"
     "                 [--min-opening M] [--min-new-targets N] [--no-reachable-viewpoints] [--no-recheck-views] [--mark-support M | --recheck-support M]\n"
-    "                 [--no-imaged-guess-observed] [--support-cell M] [--completion-reach] [--no-delivered-views] [--record-requests DIR] [--record-route-targets]\n"
+    "                 [--no-imaged-guess-observed] [--support-cell M] [--completion-reach] [--no-delivered-views] [--record-requests DIR] [--record-route-targets] [--record-coverage]\n"
     "                 [--coverage-threshold F] [--completion-window S]\n"
     "  --scene FILE          scene file (default: the bundled fire-station scene)\n"
     "  --out DIR             delivery folder (default ./flyco-sim-out)\n"
@@ -59,6 +59,7 @@ const char* kUsage =
     "  --new-surface-hold N[:M] surface is planned for once N successive predictions have it within M m (default 1: every prediction whole; M default 1)\n"
     "  --observed-reach N      the planner counts a target observed with a camera mark within N cells (0.35 m) of it (default 1)\n"
     "  --planner-views N       the planner plans for a target until N views saw it (default 1; completion counts 2)\n"
+    "  --own-cell-marks      variant: a camera mark counts only for the targets in its own 0.35 m cell (planner and completion)\n"
     "  --no-map-free-space   prediction requests do not carry the space around the target the map has seen empty (default: they do)\n"
     "  --depth-consensus     variant: the predictors carve hidden depth only where no view keeps it\n"
     "  --rise-persistence N  the prior rises above the observed top only as far as the masks of N successive requests all show (default 3)\n"
@@ -80,6 +81,7 @@ const char* kUsage =
     "                        (default 10; 0: the newest prediction, and that many settled in a row)\n"
     "  --record-requests DIR every prediction request sent to the ground is also written to DIR (for bench_prediction --replay)\n"
     "  --record-route-targets the delivery gets route_targets.csv: per global cycle, each route viewpoint and the surface points it covers\n"
+    "  --record-coverage     the delivery gets coverage_targets.csv: the last prediction's targets and the views credited to each\n"
     "  --two-stage           baseline (Plan3D paradigm): lawnmower over the target's area, then one offline coverage plan\n"
     "  --explore z1|z2       baseline (Star-Searcher paradigm): frontier exploration of a box 5 m (z1) or 15 m (z2) around the target\n"
     "  --hover S             fly the systems check (take-off, S s hover with a gimbal sweep, landing)\n";
@@ -158,10 +160,14 @@ bool parse(int argc, char** argv, Options& o) {
       o.mission.imaged_guess_observed = false;
     } else if (a == "--no-recheck-views") {
       o.mission.recheck_views = false;
+    } else if (a == "--own-cell-marks") {
+      o.mission.own_cell_marks = true;
     } else if (a == "--completion-reach") {
       o.mission.completion_within_reach = true;
     } else if (a == "--record-route-targets") {
       o.mission.record_route_targets = true;
+    } else if (a == "--record-coverage") {
+      o.mission.record_coverage = true;
     } else if (takes_value(a) && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") o.scene = v;

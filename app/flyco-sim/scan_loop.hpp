@@ -166,6 +166,8 @@ class ScanLoop {
     return config_.two_stage ? offline_model_.load() : client_.latest();
   }
   const planning::CameraCoverageRecord& coverage() const { return coverage_; }
+  // The newest prediction's targets the completion measure counts (the bottom along the ground left out).
+  const planning::CoverageTargets& completion_targets() const { return completion_targets_; }
   const std::vector<double>& coverage_history() const { return coverage_history_; }  // per global cycle
 
  private:

@@ -21,6 +21,7 @@
 #include "lockstep_stack.hpp"
 #include "mission_report.hpp"
 #include "route_record.hpp"
+#include "coverage_targets_record.hpp"
 #include "route_targets_record.hpp"
 #include "scan_report.hpp"
 #include "scene_seed.hpp"
@@ -204,6 +205,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   scan_config.planner.viewpoints.min_new_targets = std::size_t(opt.min_new_targets.value_or(kMinNewTargets));
   scan_config.coverage.planner_reach = opt.observed_reach_cells;
   scan_config.coverage.planner_views = opt.planner_views;
+  if (opt.own_cell_marks) scan_config.coverage.planner_reach = scan_config.coverage.completion_reach = 0;
   if (opt.recheck_views) scan_config.coverage.view_log = kRecheckViews;
   if (opt.recheck_support_m) {
     scan_config.support_radius = float(*opt.recheck_support_m);
@@ -461,6 +463,7 @@ int run_scan_mission(const hal::sim::Scene& scene_as_written, const hal::sim::Wo
   if (const auto last = scan.prediction(); last != nullptr) note(delivery::write_point_cloud_ply(out / "prediction.ply", last->surface.points));
   note(route_record.write_csv(out / "routes.csv"));
   note(route_targets.close());
+  if (opt.record_coverage) note(write_coverage_targets(out / "coverage_targets.csv", scan.completion_targets(), scan.coverage()));
   const DeliveryEvaluation delivered = evaluate_delivery(truth_surface, out, recorder.images(), scan_config.coverage.max_range);
   note(delivered.model);
   PlotInputs plots;

@@ -45,6 +45,10 @@ struct ScanMissionOptions {
   // Variant: views a target needs before the planner leaves it
   // (planning::CameraCoverageConfig::planner_views); 1 is what the benchmark flies.
   int planner_views = 1;
+  // Variant: a camera mark counts only for the targets in its own cell, for the planner and the
+  // completion measure alike (planning::CameraCoverageConfig::planner_reach and completion_reach
+  // 0; the recheck credits surface a new prediction moved). false is what the benchmark flies.
+  bool own_cell_marks = false;
   // The requests carry the space around the target the map has seen empty, and the predictor
   // carves it (ScanLoopConfig::map_free_space). On by default since session 42: without it the
   // footprint's prism stood 1-3 m over a gable roof's eaves, which the predictor's own carving
@@ -116,6 +120,10 @@ struct ScanMissionOptions {
   // true: the delivery gets route_targets.csv, each route's viewpoints and the surface points
   // each was chosen to cover (RouteTargetsRecord; 260 MB on the fire station).
   bool record_route_targets = false;
+  // true: the delivery gets coverage_targets.csv, the last prediction's targets the completion
+  // measure counts with the views the camera record credits each, to set against the
+  // evaluation's missed cells (plots/missed_points.csv).
+  bool record_coverage = false;
   // true: over the predicted structure, space below the LiDAR's lower edge that no scan saw
   // free is an obstacle (mapping::UnseenObstacles). Off by default: on the small scene it kept
   // the drone from every roof viewpoint below its height (see issue 8's notes).

@@ -225,6 +225,42 @@ CameraCoverageConfig one_view_keeping(std::size_t views) {
   return c;
 }
 
+TEST(CameraCoverageRecord, WithOwnCellMarksAFaceMovedIntoTheNextCellIsLeftToTheRecheck) {
+  // The variant --own-cell-marks (planner_reach and completion_reach 0): the front face moved
+  // 0.3 m back, from the cell at x in [-2.1, -1.75) into the next, is not credited by the old
+  // face's marks, as it is with the default reach of one cell; the kept view, asked again about
+  // where the face is now, credits it in its own cells.
+  const SurfaceMesh box = test::box_block(4, 4, 4);
+  TriangleBvh seen_bvh;
+  seen_bvh.build(box);
+  const CoverageTargets seen = sample_surface(box, 0.5F);
+  SurfaceMesh moved = box;
+  for (auto& v : moved.vertices)
+    if (v.x() < 0) v.x() += 0.3F;  // the front face at x = -1.7
+  TriangleBvh moved_bvh;
+  moved_bvh.build(moved);
+  const CoverageTargets front = front_face_of(sample_surface(moved, 0.5F));
+  ASSERT_FALSE(front.points.empty());
+  CameraCoverageConfig reach_one = one_view_keeping(8);
+  CameraCoverageConfig own_cell = reach_one;
+  own_cell.planner_reach = 0;
+  own_cell.completion_reach = 0;
+  CameraCoverageRecord wide(reach_one), own(own_cell);
+  const PinholeView view = looking_along_x({-7.0, 0.0, 2.0});
+  ASSERT_GT(wide.add_view(view, seen, seen_bvh), 0U);
+  ASSERT_GT(own.add_view(view, seen, seen_bvh), 0U);
+  for (std::size_t i = 0; i < front.points.size(); ++i) {
+    EXPECT_TRUE(wide.observed(front.points[i], front.normals[i])) << front.points[i].transpose();
+    EXPECT_EQ(wide.views_of(front.points[i], front.normals[i]), 1) << front.points[i].transpose();
+    EXPECT_FALSE(own.observed(front.points[i], front.normals[i])) << front.points[i].transpose();
+    EXPECT_EQ(own.views_of(front.points[i], front.normals[i]), 0) << front.points[i].transpose();
+  }
+  // A target whose cell another's recheck has marked already counts, so fewer gain than there are.
+  EXPECT_GT(own.recheck(front, moved_bvh), front.points.size() / 2);
+  for (std::size_t i = 0; i < front.points.size(); ++i) EXPECT_TRUE(own.observed(front.points[i], front.normals[i]));
+  EXPECT_DOUBLE_EQ(own.covered_share(front), 1.0);
+}
+
 TEST(CameraCoverageRecord, RecheckCreditsAMovedFaceToTheViewsThatSeeItWhereItIsNow) {
   // Two views of the front face at x = -2; the next prediction has it 1 m out, at x = -3 (three
   // cells of 0.35 m): no mark reaches it. Asked again, both views see it there.

@@ -114,17 +114,20 @@ std::size_t CameraCoverageRecord::recheck(const CoverageTargets& targets, const 
 
 int CameraCoverageRecord::views_of(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {
   std::uint32_t most = 0;
-  cells_.visit_near(p, normal, cos_max_incidence(), [&](const Mark& m) {
-    most = std::max(most, m.views);
-    return false;
-  });
+  cells_.visit_near(
+      p, normal, cos_max_incidence(),
+      [&](const Mark& m) {
+        most = std::max(most, m.views);
+        return false;
+      },
+      std::max(c_.completion_reach, 0));
   return static_cast<int>(most);  // at most the number of views added
 }
 
 template <typename Holds>
 bool CameraCoverageRecord::any_mark_near(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, Holds&& holds) const {
   bool any = false;
-  cells_.visit_near(p, normal, cos_max_incidence(), [&](const Mark& m) { return any = holds(m); }, c_.planner_reach);
+  cells_.visit_near(p, normal, cos_max_incidence(), [&](const Mark& m) { return any = holds(m); }, std::max(c_.planner_reach, 0));
   return any;
 }
 

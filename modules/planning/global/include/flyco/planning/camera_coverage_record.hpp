@@ -50,7 +50,7 @@ struct CameraCoverageConfig {
   float max_incidence_deg = kPlannedIncidenceDeg;  // between the surface normal and the ray to the camera
   int completion_views = 2;         // views a target needs to count in covered_share
   // Cells either side of a target's own within which a mark makes it observed for the planner
-  // (observed()); the completion measure always looks one cell either side. A variant
+  // (observed()); the completion measure looks completion_reach cells either side. A variant
   // (flyco-sim --observed-reach): a prediction that moves a seen wall 0.5-1 m leaves it outside
   // one cell's reach, so it reads unseen and is planned for again. With 2, fire station seeds
   // 1-3 gave 451.2 s / 99.5 %, a return on a planner failure at 75.5 %, and 446.3 s / 96.6 %,
@@ -58,6 +58,14 @@ struct CameraCoverageConfig {
   // Seeds 2 and 3 with 1 were flown on an AVX2 machine, the rest on AVX-512, where seed 3 with 1
   // gives 557.6 s / 97.7 %: to be flown again on one machine before it is judged.
   int planner_reach = 1;
+  // Cells either side within which a mark counts for the completion measure (views_of). 1 is
+  // what the benchmark flies. A variant (flyco-sim --own-cell-marks) takes 0 here and for
+  // planner_reach, leaving the moved surface to the recheck: on the fire station's seed 5, 4.0 %
+  // of the true surface was missed by the delivered images yet lay within 0.7 m of a target
+  // credited with two views, and for 70 % of those the target itself was in fewer than two
+  // images' view even without occlusion; the marks that credited it lay up to a cell or two
+  // away, at the edge of what the images took (issue 8, session 43).
+  int completion_reach = 1;
   // Views a target needs before the planner stops planning for it (observed()). 1: the planner
   // leaves what any view saw, and the second view the completion measure asks for comes as the
   // drone flies past; the fire station's seed 5 with the map's free space ended with 3.4 % of
@@ -98,7 +106,8 @@ class CameraCoverageRecord final : public ObservedSurface {
   // Seen by at least one view, eligible or not (at observed()'s reach): without masks and with
   // one planner view, observed().
   bool imaged(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const;
-  // The most views any mark next to `p` facing within the incidence of `normal` holds.
+  // The most views any mark within completion_reach cells of `p`, facing within the incidence
+  // of `normal`, holds.
   int views_of(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const;
   // Area-weighted share of `targets` seen by completion_views views (0 for none).
   double covered_share(const CoverageTargets& targets) const;
