@@ -125,19 +125,23 @@ int CameraCoverageRecord::views_of(const Eigen::Vector3f& p, const Eigen::Vector
 }
 
 template <typename Holds>
-bool CameraCoverageRecord::any_mark_near(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, Holds&& holds) const {
+bool CameraCoverageRecord::any_mark_near(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, int reach, Holds&& holds) const {
   bool any = false;
-  cells_.visit_near(p, normal, cos_max_incidence(), [&](const Mark& m) { return any = holds(m); }, std::max(c_.planner_reach, 0));
+  cells_.visit_near(p, normal, cos_max_incidence(), [&](const Mark& m) { return any = holds(m); }, std::max(reach, 0));
   return any;
 }
 
 bool CameraCoverageRecord::observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {
   const auto wanted = std::uint32_t(std::max(c_.planner_views, 1));
-  return any_mark_near(p, normal, [wanted](const Mark& m) { return m.views >= wanted; });
+  return any_mark_near(p, normal, c_.planner_reach, [wanted](const Mark& m) { return m.views >= wanted; });
 }
 
 bool CameraCoverageRecord::imaged(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const {
-  return any_mark_near(p, normal, [](const Mark& m) { return m.imaged; });
+  // Imaged guessed surface is what the predictor moves most from one prediction to the next,
+  // and no recheck follows it (only supported targets are rechecked): it keeps a cell's reach
+  // whatever planner_reach is (with 0, the water tower's seed 4 flew 400 s round the legs and
+  // saw 42 % of the tower; issue 8, session 43).
+  return any_mark_near(p, normal, std::max(c_.planner_reach, 1), [](const Mark& m) { return m.imaged; });
 }
 
 double CameraCoverageRecord::covered_share(const CoverageTargets& targets) const {

@@ -103,8 +103,8 @@ class CameraCoverageRecord final : public ObservedSurface {
 
   // Seen by at least planner_views views that count (what the planner no longer plans for).
   bool observed(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const override;
-  // Seen by at least one view, eligible or not (at observed()'s reach): without masks and with
-  // one planner view, observed().
+  // Seen by at least one view, eligible or not, at observed()'s reach and at least one cell:
+  // without masks, with one planner view and a planner reach of 1 or more, observed().
   bool imaged(const Eigen::Vector3f& p, const Eigen::Vector3f& normal) const;
   // The most views any mark within completion_reach cells of `p`, facing within the incidence
   // of `normal`, holds.
@@ -133,9 +133,9 @@ class CameraCoverageRecord final : public ObservedSurface {
   bool sees(const ViewGeometry& view, const Eigen::Vector3f& p, const Eigen::Vector3f& normal, const TriangleBvh& bvh,
             float cos_max) const;
   float cos_max_incidence() const;
-  // Whether a mark within planner_reach cells of `p`, facing within the incidence of `normal`, holds.
+  // Whether a mark within `reach` cells of `p`, facing within the incidence of `normal`, holds.
   template <typename Holds>
-  bool any_mark_near(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, Holds&& holds) const;
+  bool any_mark_near(const Eigen::Vector3f& p, const Eigen::Vector3f& normal, int reach, Holds&& holds) const;
 
   CameraCoverageConfig c_;
   FacingCellMap<Mark> cells_;
