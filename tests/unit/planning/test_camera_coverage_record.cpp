@@ -254,6 +254,8 @@ TEST(CameraCoverageRecord, WithOwnCellMarksAFaceMovedIntoTheNextCellIsLeftToTheR
     EXPECT_EQ(wide.views_of(front.points[i], front.normals[i]), 1) << front.points[i].transpose();
     EXPECT_FALSE(own.observed(front.points[i], front.normals[i])) << front.points[i].transpose();
     EXPECT_EQ(own.views_of(front.points[i], front.normals[i]), 0) << front.points[i].transpose();
+    // Imaged (what ImagedGuessObserved reads for guessed surface) keeps one cell's reach.
+    EXPECT_TRUE(own.imaged(front.points[i], front.normals[i])) << front.points[i].transpose();
   }
   // A target whose cell another's recheck has marked already counts, so fewer gain than there are.
   EXPECT_GT(own.recheck(front, moved_bvh), front.points.size() / 2);
