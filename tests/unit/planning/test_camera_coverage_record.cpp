@@ -225,21 +225,33 @@ CameraCoverageConfig one_view_keeping(std::size_t views) {
   return c;
 }
 
+// The 4 m box as the views saw it, and the next prediction's box with its front face (x = -2)
+// moved `dx` along x: the targets of each, the moved front face's alone.
+struct MovedFront {
+  SurfaceMesh box = test::box_block(4, 4, 4);
+  SurfaceMesh moved = box;
+  TriangleBvh seen_bvh, moved_bvh;
+  CoverageTargets seen, front;
+  explicit MovedFront(float dx) {
+    for (auto& v : moved.vertices)
+      if (v.x() < 0) v.x() += dx;
+    seen_bvh.build(box);
+    moved_bvh.build(moved);
+    seen = sample_surface(box, 0.5F);
+    front = front_face_of(sample_surface(moved, 0.5F));
+  }
+};
+
 TEST(CameraCoverageRecord, WithOwnCellMarksAFaceMovedIntoTheNextCellIsLeftToTheRecheck) {
   // The variant --own-cell-marks (planner_reach and completion_reach 0): the front face moved
   // 0.3 m back, from the cell at x in [-2.1, -1.75) into the next, is not credited by the old
   // face's marks, as it is with the default reach of one cell; the kept view, asked again about
   // where the face is now, credits it in its own cells.
-  const SurfaceMesh box = test::box_block(4, 4, 4);
-  TriangleBvh seen_bvh;
-  seen_bvh.build(box);
-  const CoverageTargets seen = sample_surface(box, 0.5F);
-  SurfaceMesh moved = box;
-  for (auto& v : moved.vertices)
-    if (v.x() < 0) v.x() += 0.3F;  // the front face at x = -1.7
-  TriangleBvh moved_bvh;
-  moved_bvh.build(moved);
-  const CoverageTargets front = front_face_of(sample_surface(moved, 0.5F));
+  const MovedFront scene(0.3F);  // the front face at x = -1.7
+  const TriangleBvh& seen_bvh = scene.seen_bvh;
+  const TriangleBvh& moved_bvh = scene.moved_bvh;
+  const CoverageTargets& seen = scene.seen;
+  const CoverageTargets& front = scene.front;
   ASSERT_FALSE(front.points.empty());
   CameraCoverageConfig reach_one = one_view_keeping(8);
   CameraCoverageConfig own_cell = reach_one;
@@ -266,16 +278,11 @@ TEST(CameraCoverageRecord, WithOwnCellMarksAFaceMovedIntoTheNextCellIsLeftToTheR
 TEST(CameraCoverageRecord, RecheckCreditsAMovedFaceToTheViewsThatSeeItWhereItIsNow) {
   // Two views of the front face at x = -2; the next prediction has it 1 m out, at x = -3 (three
   // cells of 0.35 m): no mark reaches it. Asked again, both views see it there.
-  const SurfaceMesh box = test::box_block(4, 4, 4);
-  TriangleBvh bvh;
-  bvh.build(box);
-  const CoverageTargets seen_targets = sample_surface(box, 0.5F);
-  SurfaceMesh moved = box;
-  for (auto& v : moved.vertices)
-    if (v.x() < 0) v.x() -= 1.0F;
-  TriangleBvh moved_bvh;
-  moved_bvh.build(moved);
-  const CoverageTargets front = front_face_of(sample_surface(moved, 0.5F));
+  const MovedFront scene(-1.0F);
+  const TriangleBvh& bvh = scene.seen_bvh;
+  const TriangleBvh& moved_bvh = scene.moved_bvh;
+  const CoverageTargets& seen_targets = scene.seen;
+  const CoverageTargets& front = scene.front;
   ASSERT_FALSE(front.points.empty());
   CameraCoverageConfig kept;
   kept.view_log = 8;
